@@ -1,0 +1,36 @@
+#pragma once
+/// @file box.hpp
+/// @brief The simulation box: bounds and per-axis boundary kind, with minimum-image displacements.
+
+#include <array>
+
+#include "mesotherm/types.hpp"
+
+namespace mesotherm {
+
+/// Boundary kind of one axis.
+enum class Boundary { Free, Periodic };
+
+/// An axis-aligned box in D = 2 or 3 dimensions. Positions are stored unwrapped; only
+/// displacements are folded back by the minimum-image convention on periodic axes.
+struct Box {
+    int dim = 2;                                               ///< 2 or 3
+    Vec3 lo = Vec3::Zero();                                    ///< lower corner
+    Vec3 hi = Vec3::Ones();                                    ///< upper corner
+    std::array<Boundary, 3> boundary{Boundary::Free, Boundary::Free, Boundary::Free};
+
+    /// Edge length along @p axis.
+    double length(int axis) const { return hi[axis] - lo[axis]; }
+    /// True when @p axis is periodic.
+    bool periodic(int axis) const { return boundary[axis] == Boundary::Periodic; }
+    /// Folds displacement @p d (first dim entries used) to its minimum image in place.
+    void minimum_image(double* d) const;
+    /// x_j - x_i folded to the minimum image; entries past dim are zero.
+    Vec3 displacement(const double* x_i, const double* x_j) const;
+    /// Volume (area in 2D) of the box.
+    double volume() const;
+    /// Throws mesotherm::Error unless dim is 2 or 3 and every edge is positive.
+    void validate() const;
+};
+
+}  // namespace mesotherm

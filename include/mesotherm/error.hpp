@@ -1,0 +1,23 @@
+#pragma once
+/// @file error.hpp
+/// @brief The one exception type mesotherm throws, and an always-on check.
+
+#include <stdexcept>
+#include <string>
+
+namespace mesotherm {
+
+/// Every failure mesotherm reports: bad input, a solver that gave up, an I/O error.
+/// The message names the cause (and, where known, the file, key, time or return code).
+class Error : public std::runtime_error {
+public:
+    explicit Error(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// Throws mesotherm::Error with @p message when @p condition is false.
+/// Always on, unlike assert: these guard user input and physical validity.
+inline void require(bool condition, const std::string& message) {
+    if (!condition) throw Error(message);
+}
+
+}  // namespace mesotherm

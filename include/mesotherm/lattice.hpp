@@ -1,0 +1,47 @@
+#pragma once
+/// @file lattice.hpp
+/// @brief Perfect crystals: hex and square in 2D, fcc and simple cubic in 3D.
+
+#include <array>
+#include <string>
+
+#include "mesotherm/box.hpp"
+#include "mesotherm/types.hpp"
+
+namespace mesotherm {
+
+/// The lattices mesotherm builds.
+enum class LatticeKind { Hex, Square, Fcc, SimpleCubic };
+
+/// Parses "hex", "square", "fcc", "sc"/"simple_cubic"; throws mesotherm::Error otherwise.
+LatticeKind parse_lattice_kind(const std::string& name);
+/// The case-file name of @p kind.
+std::string to_string(LatticeKind kind);
+/// 2 for hex and square, 3 for fcc and simple cubic.
+int lattice_dimension(LatticeKind kind);
+/// Number of nearest neighbours: hex 6, square 4, fcc 12, simple cubic 6.
+int coordination_number(LatticeKind kind);
+/// The reference lattice of THEORY.md for dimension @p dim: hex in 2D, fcc in 3D.
+LatticeKind reference_lattice(int dim);
+
+/// A lattice request: kind, conventional cells per axis and nearest-neighbour spacing.
+struct LatticeSpec {
+    LatticeKind kind = LatticeKind::Hex;
+    std::array<int, 3> cells{10, 10, 1};                       ///< cells along x, y, z (z ignored in 2D)
+    double spacing = 1.0;                                      ///< nearest-neighbour distance
+    std::array<Boundary, 3> boundary{Boundary::Periodic, Boundary::Periodic, Boundary::Periodic};
+};
+
+/// A built crystal: positions (D x N) and the box around them.
+struct Lattice {
+    Box box;
+    Matrix positions;
+};
+
+/// Builds the crystal. Conventional cells: hex uses the rectangular 2-atom cell
+/// (a, sqrt(3) a); fcc the 4-atom cube of edge sqrt(2) a. On periodic axes the box edge is
+/// cells times the cell edge, so the crystal is perfect across the boundary; on free axes
+/// the box spans the crystal plus half a cell on each side.
+Lattice make_lattice(const LatticeSpec& spec);
+
+}  // namespace mesotherm

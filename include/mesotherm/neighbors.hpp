@@ -1,0 +1,58 @@
+#pragma once
+/// @file neighbors.hpp
+/// @brief Cell-list neighbour search with a Verlet skin, correct under periodic and free boundaries.
+
+#include <cstdint>
+#include <vector>
+
+#include "mesotherm/box.hpp"
+#include "mesotherm/types.hpp"
+
+namespace mesotherm {
+
+/// One unordered pair of particles, i < j, found within cutoff + skin when the list was built.
+struct NeighborPair {
+    int i;
+    int j;
+};
+
+/// A Verlet list built from cell lists in O(N). Pairs are stored once (i < j) and also as a
+/// full per-particle list (CSR: neighbors of i are full_indices()[full_offsets()[i] ..
+/// full_offsets()[i+1]], sorted). Physics terms must still test r against their own cutoff:
+/// the list holds every pair within cutoff + skin at build time.
+class NeighborList {
+public:
+    /// @p cutoff the largest interaction range, @p skin the extra shell (both > 0).
+    NeighborList(double cutoff, double skin);
+
+    /// Rebuilds unconditionally. Throws mesotherm::Error when a periodic edge is shorter than
+    /// 2 (cutoff + skin), where the minimum image would miss pairs.
+    void build(const Box& box, const ConstMatrixRef& positions);
+    /// Rebuilds only when some particle moved more than skin/2 since the last build (or the
+    /// particle count changed). Returns true when it rebuilt.
+    bool update(const Box& box, const ConstMatrixRef& positions);
+    /// True when update() would rebuild.
+    bool needs_rebuild(const Box& box, const ConstMatrixRef& positions) const;
+
+    double cutoff() const { return cutoff_; }
+    double skin() const { return skin_; }
+    const std::vector<NeighborPair>& pairs() const { return pairs_; }
+    const std::vector<std::int64_t>& full_offsets() const { return full_offsets_; }
+    const std::vector<int>& full_indices() const { return full_indices_; }
+    /// How many times the list has been built; the sparsity pattern changes only then.
+    std::int64_t build_count() const { return build_count_; }
+
+private:
+    double cutoff_;
+    double skin_;
+    std::vector<NeighborPair> pairs_;
+    std::vector<std::int64_t> full_offsets_;
+    std::vector<int> full_indices_;
+    Matrix reference_positions_;
+    std::int64_t build_count_ = 0;
+};
+
+/// Every pair within @p range by an O(N^2) scan (tests and small checks only).
+std::vector<NeighborPair> brute_force_pairs(const Box& box, const ConstMatrixRef& positions, double range);
+
+}  // namespace mesotherm

@@ -1,0 +1,64 @@
+#pragma once
+/// @file ode_problem.hpp
+/// @brief What an integrator back end sees of the model: y' = f(t, y), its explicit/implicit
+///        split, its Jacobian (CSR) and Jacobian-vector product, a block preconditioner and
+///        the energy. Back ends know nothing of particular potentials.
+
+#include <cstdint>
+
+#include "mesotherm/sparse.hpp"
+#include "mesotherm/state_layout.hpp"
+
+namespace mesotherm {
+
+/// Which part of f a Jacobian or product refers to.
+enum class RhsPart {
+    Full,      ///< f = f_explicit + f_implicit
+    Explicit,  ///< conservative forces, loads, velocity kinematics (x' = v)
+    Implicit   ///< dissipation, heating and conduction (stiff; see docs/theory.md)
+};
+
+/// A first-order system y' = f(t, y) on the state layout [x, v, T].
+///
+/// Evaluation methods may throw mesotherm::Error; back ends catch it at the C boundary and
+/// turn it into a SUNDIALS error code (recoverable where the step can be retried smaller).
+class OdeProblem {
+public:
+    virtual ~OdeProblem() = default;
+
+    /// The block layout of y.
+    virtual StateLayout layout() const = 0;
+    /// Number of unknowns, layout().size().
+    std::int64_t size() const { return layout().size(); }
+
+    /// ydot = f_part(t, y).
+    virtual void rhs(double t, const double* y, double* ydot, RhsPart part) = 0;
+
+    /// Writes the Jacobian d f_part / dy at (t, y) into @p jac. The pattern is rebuilt only
+    /// when pattern_version() changed since the last call with this matrix; otherwise only
+    /// values are overwritten and the pattern arrays are untouched.
+    virtual void jacobian(double t, const double* y, RhsPart part, CsrMatrix& jac) = 0;
+    /// Jv = (d f_part / dy)(t, y) v without forming the matrix.
+    virtual void jacobian_times_vector(double t, const double* y, const double* v, double* jv,
+                                       RhsPart part) = 0;
+    /// Increments whenever the sparsity pattern of the Jacobian changes (neighbour rebuild).
+    virtual std::int64_t pattern_version() const = 0;
+
+    /// Prepares a solve of (I - gamma J_part) z = r, with J_part approximated by its exact
+    /// velocity-velocity and temperature-temperature blocks (x block: identity coupling).
+    virtual void preconditioner_setup(double t, const double* y, double gamma, RhsPart part) = 0;
+    /// z = P^-1 r for the preconditioner set up last.
+    virtual void preconditioner_solve(const double* r, double* z) = 0;
+
+    /// Called by a back end after every accepted internal step, with the state it will
+    /// continue from: the model may update neighbour lists here.
+    virtual void step_accepted(double t, const double* y) = 0;
+
+    /// Total energy H(y) = kinetic + potential + thermal, for conservation checks.
+    virtual double energy(double t, const double* y) = 0;
+
+    /// Work counters that the model keeps (copied into the integrator statistics).
+    virtual std::int64_t neighbor_rebuilds() const { return 0; }
+};
+
+}  // namespace mesotherm

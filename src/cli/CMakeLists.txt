@@ -1,0 +1,6 @@
+file(GLOB MESOTHERM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(mesotherm_cli ${MESOTHERM_CLI_SOURCES})
+set_target_properties(mesotherm_cli PROPERTIES OUTPUT_NAME mesotherm
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(mesotherm_cli PRIVATE mesotherm CLI11::CLI11 fmt::fmt toml11::toml11)
+target_compile_options(mesotherm_cli PRIVATE -Wall -Wextra -Wpedantic)

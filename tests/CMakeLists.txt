@@ -1,0 +1,17 @@
+# One GoogleTest executable per tests/test_*.cpp; shared helpers live in tests/support/.
+include(GoogleTest)
+file(GLOB MESOTHERM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+file(GLOB MESOTHERM_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(mesotherm_test_support STATIC ${MESOTHERM_TEST_SUPPORT})
+target_link_libraries(mesotherm_test_support PUBLIC mesotherm GTest::gtest)
+target_include_directories(mesotherm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  ${PROJECT_SOURCE_DIR}/src)
+foreach(source ${MESOTHERM_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE mesotherm_test_support GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    MESOTHERM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MESOTHERM_CLI_PATH="$<TARGET_FILE:mesotherm_cli>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
