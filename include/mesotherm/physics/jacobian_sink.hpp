@@ -1,0 +1,29 @@
+#pragma once
+/// @file jacobian_sink.hpp
+/// @brief How a physics term hands its derivative blocks to whoever assembles a Jacobian.
+///
+/// Terms differentiate their own physical outputs (a force, a heat rate, dE/dT) with
+/// respect to particle variables; the model turns those into rows of d y'/d y (dividing by
+/// mass or heat capacity). Terms never see the ODE or SUNDIALS.
+
+#include "mesotherm/state_layout.hpp"
+
+namespace mesotherm {
+
+/// The physical output a derivative block belongs to.
+enum class Output {
+    Force,              ///< F_i, D rows
+    Heat,               ///< heat rate into particle i (heating or conduction), 1 row
+    TemperatureGradient ///< g_i = dE/dT_i of the potential energy, 1 row
+};
+
+/// Receives blocks d out_i / d var_j. A block has rows(out) x cols(var) entries, column
+/// major, where Force has D rows, Heat and TemperatureGradient one; Position and Velocity
+/// variables D columns, Temperature one. Calls for the same (out, var, i, j) add up.
+class JacobianSink {
+public:
+    virtual ~JacobianSink() = default;
+    virtual void add(Output out, Block var, int i, int j, const double* block) = 0;
+};
+
+}  // namespace mesotherm
