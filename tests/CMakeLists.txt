@@ -10,8 +10,10 @@ foreach(source ${MESOTHERM_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE mesotherm_test_support GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
-    MESOTHERM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    MESOTHERM_CLI_PATH="$<TARGET_FILE:mesotherm_cli>")
+  target_compile_definitions(${name} PRIVATE MESOTHERM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(TARGET mesotherm_cli)
+    target_compile_definitions(${name} PRIVATE MESOTHERM_CLI_PATH="$<TARGET_FILE:mesotherm_cli>")
+    add_dependencies(${name} mesotherm_cli)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()

@@ -1,4 +1,8 @@
 file(GLOB MESOTHERM_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT MESOTHERM_CLI_SOURCES)
+  message(WARNING "src/cli has no sources yet: the mesotherm program is not built")
+  return()
+endif()
 add_executable(mesotherm_cli ${MESOTHERM_CLI_SOURCES})
 set_target_properties(mesotherm_cli PROPERTIES OUTPUT_NAME mesotherm
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
