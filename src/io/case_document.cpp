@@ -1,0 +1,100 @@
+#include "io/case_document.hpp"
+
+#include <regex>
+#include <sstream>
+
+#include "mesotherm/error.hpp"
+
+namespace mesotherm {
+namespace {
+
+TomlValue parse_toml(const std::string& text, const std::string& name) {
+    std::istringstream stream(text);
+    return toml::parse<toml::discard_comments, std::map, std::vector>(stream, name);
+}
+
+// toml11 reports "[error] toml::parse_key: an invalid key appeared.\n --> file\n | ..."
+// over several lines; keep the first line without its prefixes, plus the offending line.
+std::string condensed_syntax_error(const toml::syntax_error& error) {
+    std::string first_line = error.what();
+    first_line = first_line.substr(0, first_line.find('\n'));
+    first_line = std::regex_replace(first_line, std::regex(R"(^\[error\]\s*)"), "");
+    first_line = std::regex_replace(first_line, std::regex(R"(^toml::\w+:\s*)"), "");
+    first_line = std::regex_replace(first_line, std::regex(R"(^bad format:\s*)"), "");
+    std::string message = first_line;
+    const std::string source_line = error.location().line_str();
+    if (!source_line.empty()) message += " near `" + source_line + "`";
+    return message;
+}
+
+bool is_bare_word(const std::string& text) {
+    return std::regex_match(text, std::regex(R"([A-Za-z_][A-Za-z0-9_+-]*)"));
+}
+
+bool is_key_part(const std::string& text) {
+    return std::regex_match(text, std::regex(R"([A-Za-z0-9_-]+)"));
+}
+
+}  // namespace
+
+CaseDocument::CaseDocument(const std::string& text, const std::string& name) : name_(name) {
+    try {
+        root_ = parse_toml(text, name);
+    } catch (const toml::syntax_error& error) {
+        throw Error(name_ + ":" + std::to_string(error.location().line()) +
+                    ": malformed TOML: " + condensed_syntax_error(error));
+    }
+}
+
+void CaseDocument::apply_override(const std::string& assignment) {
+    const auto bad = [&](const std::string& problem) {
+        throw Error(name_ + ": bad --set '" + assignment + "': " + problem);
+    };
+    const std::size_t equals = assignment.find('=');
+    if (equals == std::string::npos) bad("expected section.key=value");
+    const std::string key = assignment.substr(0, equals);
+    const std::string value_text = assignment.substr(equals + 1);
+    const std::size_t dot = key.find('.');
+    if (dot == std::string::npos) bad("the key must be section.key, e.g. system.spacing");
+    const std::string section = key.substr(0, dot);
+    const std::string leaf = key.substr(dot + 1);
+    if (!is_key_part(section) || !is_key_part(leaf))
+        bad("the key must be section.key with letters, digits, '_' or '-'");
+    if (value_text.empty()) bad("the value is empty");
+
+    TomlValue value;
+    try {
+        value = parse_toml("value = " + value_text + "\n", "--set").at("value");
+    } catch (const toml::syntax_error&) {
+        // Shells make quoting strings awkward, so a bare word stands for itself.
+        if (!is_bare_word(value_text))
+            bad("the value is not valid TOML (a string with spaces needs quotes: key='some text')");
+        value = TomlValue(value_text);
+    }
+
+    auto& top = root_.as_table();
+    auto found = top.find(section);
+    if (found == top.end()) found = top.emplace(section, TomlValue::table_type{}).first;
+    if (!found->second.is_table()) bad("'" + section + "' is not a [section] table");
+    found->second.as_table()[leaf] = value;
+    override_of_key_[key] = assignment;
+}
+
+const TomlValue* CaseDocument::find_section(const std::string& section) const {
+    const auto& top = root_.as_table();
+    const auto found = top.find(section);
+    return found == top.end() ? nullptr : &found->second;
+}
+
+void CaseDocument::fail(const std::string& what, const TomlValue* value,
+                        const std::string& problem) const {
+    const auto overridden = override_of_key_.find(what);
+    if (overridden != override_of_key_.end())
+        throw Error(name_ + ": " + what + " (from --set " + overridden->second + "): " + problem);
+    std::string where = name_;
+    if (value != nullptr && value->location().file_name() == name_)
+        where += ":" + std::to_string(value->location().line());
+    throw Error(where + ": " + what + ": " + problem);
+}
+
+}  // namespace mesotherm

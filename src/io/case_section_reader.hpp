@@ -1,0 +1,91 @@
+#pragma once
+/// @file case_section_reader.hpp
+/// @brief Private to the case-file reader: typed, range-checked access to one section.
+///
+/// To add a section: write `void read_<name>_section(SectionReader&, Case&)` that asks for
+/// each key with a default, calls finish() (which rejects every key not asked for), then
+/// checks relations between keys; register it in case_file.cpp.
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "io/case_document.hpp"
+#include "mesotherm/error.hpp"
+
+namespace mesotherm {
+
+/// An allowed interval for a number, with a readable description for messages.
+struct Range {
+    double lo = -1e308;
+    double hi = 1e308;
+    bool lo_open = false;  ///< lo itself excluded
+    bool hi_open = false;  ///< hi itself excluded
+
+    static Range any() { return {}; }
+    static Range positive() { return {0.0, 1e308, true, false}; }
+    static Range non_negative() { return {0.0, 1e308, false, false}; }
+    static Range at_least(double lo) { return {lo, 1e308, false, false}; }
+    static Range above(double lo) { return {lo, 1e308, true, false}; }
+    static Range between(double lo, double hi) { return {lo, hi, false, false}; }
+
+    /// True when @p value lies in the interval.
+    bool contains(double value) const;
+    /// E.g. "must be > 0" or "must be in [0, 1]".
+    std::string requirement() const;
+};
+
+/// Reads one `[section]` of a case. Each accessor returns the fallback when the key is
+/// absent, checks type and range otherwise, and records the key as known.
+class SectionReader {
+public:
+    /// Reader for top-level table @p section of @p document (absent: every key defaults).
+    SectionReader(const CaseDocument& document, std::string section);
+
+    /// The section name, e.g. "system".
+    const std::string& section() const { return section_; }
+    /// True when the case sets @p key (it is recorded as known).
+    bool has(const std::string& key);
+
+    /// A finite number (integers accepted) inside @p range.
+    double real(const std::string& key, double fallback, const Range& range = Range::any());
+    /// An integer inside @p range.
+    int integer(const std::string& key, int fallback, const Range& range = Range::any());
+    /// A string.
+    std::string text(const std::string& key, const std::string& fallback);
+    /// An array of integers, each inside @p range.
+    std::vector<int> integers(const std::string& key, const std::vector<int>& fallback,
+                              const Range& range = Range::any());
+    /// An array of strings.
+    std::vector<std::string> texts(const std::string& key, const std::vector<std::string>& fallback);
+
+    /// A string turned into an enum by @p parse (e.g. parse_lattice_kind); a
+    /// mesotherm::Error from @p parse is re-thrown naming the file and key.
+    template <class Parse>
+    auto choice(const std::string& key, const std::string& fallback, Parse parse)
+        -> decltype(parse(std::string())) {
+        const std::string name = text(key, fallback);
+        try {
+            return parse(name);
+        } catch (const Error& error) {
+            fail(key, error.what());
+        }
+    }
+
+    /// Throws mesotherm::Error naming the file, line and `section.key` with @p problem
+    /// (an empty @p key names the whole section).
+    [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
+    /// Throws for the first key of the section that no accessor asked for.
+    void finish() const;
+
+private:
+    const TomlValue* lookup(const std::string& key);
+    std::string dotted(const std::string& key) const { return section_ + "." + key; }
+
+    const CaseDocument& document_;
+    std::string section_;
+    const TomlValue* table_ = nullptr;
+    std::set<std::string> known_keys_;
+};
+
+}  // namespace mesotherm

@@ -1,0 +1,18 @@
+#pragma once
+/// @file case_sections.hpp
+/// @brief Private to the case-file reader: one reader function per case-file section.
+///
+/// Each reads its keys from a SectionReader (which rejects unknown ones) into the Case;
+/// case_file.cpp calls them in order, so a later section may use an earlier one's values.
+
+#include "io/case_section_reader.hpp"
+#include "mesotherm/io/case_file.hpp"
+
+namespace mesotherm {
+
+/// `[potential]` into Case::potential, then PotentialParams::validate().
+void read_potential_section(SectionReader& section, Case& result);
+/// `[system]` into Case::system; the default spacing is potential.r0, so read it second.
+void read_system_section(SectionReader& section, Case& result);
+
+}  // namespace mesotherm

@@ -1,0 +1,219 @@
+// Case-file reading: good cases fill the structs; every bad case in tests/data/cases gives
+// one mesotherm::Error naming the file, the key and the problem (its "# expect:" line).
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "mesotherm/error.hpp"
+#include "mesotherm/io/case_file.hpp"
+
+namespace mesotherm {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path bad_cases_dir = fs::path(MESOTHERM_SOURCE_DIR) / "tests" / "data" / "cases";
+
+std::vector<std::string> bad_case_names() {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(bad_cases_dir))
+        if (entry.path().extension() == ".toml") names.push_back(entry.path().stem().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// The fragment after "# expect: " on the file's first line.
+std::string expected_fragment(const fs::path& path) {
+    std::ifstream file(path);
+    std::string first_line;
+    std::getline(file, first_line);
+    const std::string marker = "# expect: ";
+    EXPECT_EQ(first_line.rfind(marker, 0), 0u) << path << " must start with '" << marker << "'";
+    return first_line.size() > marker.size() ? first_line.substr(marker.size()) : std::string();
+}
+
+// The message of the mesotherm::Error thrown by @p action, or "" when none was thrown.
+template <class Action>
+std::string error_message(Action action) {
+    try {
+        action();
+    } catch (const Error& error) {
+        return error.what();
+    }
+    return "";
+}
+
+Case parse(const std::string& text, const std::vector<std::string>& overrides = {}) {
+    return parse_case(text, "test.toml", overrides);
+}
+
+std::string parse_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
+    return error_message([&] { parse(text, overrides); });
+}
+
+class BadCaseFile : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BadCaseFile, GivesOneLineErrorNamingFileAndKey) {
+    const fs::path path = bad_cases_dir / (GetParam() + ".toml");
+    const std::string fragment = expected_fragment(path);
+    ASSERT_FALSE(fragment.empty());
+    const std::string message = error_message([&] { load_case(path.string()); });
+    ASSERT_FALSE(message.empty()) << path << " was accepted";
+    EXPECT_EQ(message.rfind(path.string(), 0), 0u) << "message must start with the file: " << message;
+    EXPECT_NE(message.find(fragment), std::string::npos)
+        << "expected '" << fragment << "' in: " << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "message must be one line: " << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(CaseFiles, BadCaseFile, ::testing::ValuesIn(bad_case_names()),
+                         [](const auto& info) { return info.param; });
+
+TEST(CaseFile, ThereAreAtLeastTwelveBadInputCases) { EXPECT_GE(bad_case_names().size(), 12u); }
+
+TEST(CaseFile, EmptyTextGivesTheDocumentedDefaults) {
+    const Case c = parse("");
+    const PotentialParams defaults;
+    EXPECT_EQ(c.system.dimension, 2);
+    EXPECT_EQ(c.system.lattice.kind, LatticeKind::Hex);
+    EXPECT_EQ(c.system.lattice.cells[0], 10);
+    EXPECT_EQ(c.system.lattice.cells[1], 10);
+    EXPECT_EQ(c.system.lattice.cells[2], 1);
+    EXPECT_DOUBLE_EQ(c.system.lattice.spacing, defaults.r0);
+    EXPECT_EQ(c.system.lattice.boundary[0], Boundary::Periodic);
+    EXPECT_DOUBLE_EQ(c.system.mass, 1.0);
+    EXPECT_DOUBLE_EQ(c.system.temperature, 0.0);
+    EXPECT_DOUBLE_EQ(c.potential.kernel_radius, defaults.kernel_radius);
+    EXPECT_EQ(c.potential.pair, PairForm::LennardJones);
+    EXPECT_EQ(c.potential.exponents, ManyBodyExponents::Calibrated);
+    EXPECT_EQ(c.potential.mixing, MixingMode::Constant);
+}
+
+TEST(CaseFile, ReadsEveryKeyOfAFullCase) {
+    const Case c = parse(R"(
+[system]
+dimension = 3
+lattice = "sc"
+cells = [3, 4, 5]
+spacing = 1.25
+boundary = ["periodic", "free", "periodic"]
+mass = 2.5
+temperature = 0.3
+
+[potential]
+V0 = 2.0
+r0 = 1.5
+pair = "ostermeyer"
+pair_cutoff = 2.2
+kernel_radius = 1.8
+exponents = "paper"
+mixing = "first-order"
+alpha = 0.25
+Tc = 1.4
+Tm = 0.6
+width = 0.02
+)");
+    EXPECT_EQ(c.system.dimension, 3);
+    EXPECT_EQ(c.system.lattice.kind, LatticeKind::SimpleCubic);
+    EXPECT_EQ(c.system.lattice.cells, (std::array<int, 3>{3, 4, 5}));
+    EXPECT_DOUBLE_EQ(c.system.lattice.spacing, 1.25);
+    EXPECT_EQ(c.system.lattice.boundary[1], Boundary::Free);
+    EXPECT_EQ(c.system.lattice.boundary[2], Boundary::Periodic);
+    EXPECT_DOUBLE_EQ(c.system.mass, 2.5);
+    EXPECT_DOUBLE_EQ(c.system.temperature, 0.3);
+    EXPECT_DOUBLE_EQ(c.potential.V0, 2.0);
+    EXPECT_DOUBLE_EQ(c.potential.r0, 1.5);
+    EXPECT_EQ(c.potential.pair, PairForm::Ostermeyer);
+    EXPECT_DOUBLE_EQ(c.potential.pair_cutoff, 2.2);
+    EXPECT_DOUBLE_EQ(c.potential.kernel_radius, 1.8);
+    EXPECT_EQ(c.potential.exponents, ManyBodyExponents::Paper);
+    EXPECT_EQ(c.potential.mixing, MixingMode::FirstOrder);
+    EXPECT_DOUBLE_EQ(c.potential.alpha, 0.25);
+    EXPECT_DOUBLE_EQ(c.potential.Tc, 1.4);
+    EXPECT_DOUBLE_EQ(c.potential.Tm, 0.6);
+    EXPECT_DOUBLE_EQ(c.potential.width, 0.02);
+}
+
+TEST(CaseFile, DimensionAndLatticeDefaultFromEachOther) {
+    EXPECT_EQ(parse("[system]\ndimension = 3\n").system.lattice.kind, LatticeKind::Fcc);
+    const Case square = parse("[system]\nlattice = \"square\"\n");
+    EXPECT_EQ(square.system.dimension, 2);
+    const Case fcc = parse("[system]\nlattice = \"fcc\"\n");
+    EXPECT_EQ(fcc.system.dimension, 3);
+    EXPECT_EQ(fcc.system.lattice.cells, (std::array<int, 3>{5, 5, 5}));
+}
+
+TEST(CaseFile, SpacingDefaultsToR0AndIntegersCountAsNumbers) {
+    const Case c = parse("[potential]\nr0 = 2\n");
+    EXPECT_DOUBLE_EQ(c.potential.r0, 2.0);
+    EXPECT_DOUBLE_EQ(c.system.lattice.spacing, 2.0);
+}
+
+TEST(CaseFile, TheDefaultExampleParses) {
+    const fs::path example = fs::path(MESOTHERM_SOURCE_DIR) / "examples" / "melting-slab.toml";
+    const Case c = load_case(example.string());
+    EXPECT_EQ(c.name, example.string());
+    EXPECT_EQ(c.system.dimension, 2);
+    EXPECT_EQ(c.system.lattice.kind, LatticeKind::Hex);
+    EXPECT_GT(c.system.temperature, 0.0);
+    EXPECT_NE(c.source_text.find("[potential]"), std::string::npos);
+}
+
+TEST(CaseFile, OverridesReplaceAndAddKeys) {
+    const Case c = parse("[system]\nspacing = 1.0\n",
+                         {"system.spacing=1.1", "system.cells=[3, 7]", "potential.mixing=linear",
+                          "system.lattice='square'"});
+    EXPECT_DOUBLE_EQ(c.system.lattice.spacing, 1.1);
+    EXPECT_EQ(c.system.lattice.cells[1], 7);
+    EXPECT_EQ(c.system.lattice.kind, LatticeKind::Square);
+    EXPECT_EQ(c.potential.mixing, MixingMode::Linear);
+    EXPECT_EQ(c.source_text, "[system]\nspacing = 1.0\n");
+    EXPECT_NE(c.annotated_text().find("#   system.spacing=1.1"), std::string::npos);
+}
+
+TEST(CaseFile, LaterOverrideWins) {
+    EXPECT_DOUBLE_EQ(parse("", {"system.mass=2", "system.mass=3"}).system.mass, 3.0);
+}
+
+TEST(CaseFile, BadOverridesAreNamed) {
+    EXPECT_NE(parse_error("", {"system.spacing"}).find("test.toml: bad --set 'system.spacing': expected section.key=value"),
+              std::string::npos);
+    EXPECT_NE(parse_error("", {"spacing=1"}).find("bad --set 'spacing=1': the key must be section.key"),
+              std::string::npos);
+    EXPECT_NE(parse_error("", {"system.cells=[1,"}).find("bad --set 'system.cells=[1,': the value is not valid TOML"),
+              std::string::npos);
+    EXPECT_NE(parse_error("", {"system.mass="}).find("the value is empty"), std::string::npos);
+}
+
+TEST(CaseFile, ErrorsInOverridesPointAtTheOverride) {
+    const std::string range = parse_error("[system]\nspacing = 1.0\n", {"system.spacing=-1"});
+    EXPECT_NE(range.find("test.toml: system.spacing (from --set system.spacing=-1): must be > 0, got -1"),
+              std::string::npos) << range;
+    const std::string unknown = parse_error("", {"system.spaceing=1"});
+    EXPECT_NE(unknown.find("system.spaceing (from --set system.spaceing=1): unknown key"), std::string::npos)
+        << unknown;
+    EXPECT_NE(parse_error("", {"heat.kappa=1"}).find("[heat]: section not supported"), std::string::npos);
+    EXPECT_NE(parse_error("", {"system.lattice=cubic"}).find("unknown lattice 'cubic'"), std::string::npos);
+}
+
+TEST(CaseFile, ErrorNamesTheLineOfTheBadValue) {
+    const std::string message = parse_error("# comment\n[system]\nlattice = \"hex\"\n\nmass = -2\n");
+    EXPECT_EQ(message.rfind("test.toml:5: system.mass: must be > 0, got -2", 0), 0u) << message;
+}
+
+TEST(CaseFile, UnknownKeyListsTheKnownOnes) {
+    const std::string message = parse_error("[potential]\nkernel = 2\n");
+    EXPECT_NE(message.find("potential.kernel: unknown key"), std::string::npos) << message;
+    EXPECT_NE(message.find("kernel_radius"), std::string::npos) << message;
+}
+
+TEST(CaseFile, MissingFileIsNamed) {
+    const std::string message = error_message([] { load_case("/nonexistent/case.toml"); });
+    EXPECT_EQ(message, "/nonexistent/case.toml: cannot open case file");
+}
+
+}  // namespace
+}  // namespace mesotherm
