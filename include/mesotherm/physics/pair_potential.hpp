@@ -1,0 +1,59 @@
+#pragma once
+/// @file pair_potential.hpp
+/// @brief Pair potentials of THEORY.md section 1: Lennard-Jones (eq. 2) and Ostermeyer (eq. 1).
+///
+/// Both are written phi(r) = R(r) - s A(r), with repulsion R = V0 (r0/r)^12 S(r) and
+/// attraction A = 2 V0 (r0/r)^6 S(r), S the C2 switching polynomial over the last 20% of the
+/// cutoff. Lennard-Jones has s = 1; Ostermeyer's bond (i, j) has s = (s(T_i) + s(T_j)) / 2.
+
+#include "mesotherm/physics/mixing.hpp"
+#include "mesotherm/physics/potential_params.hpp"
+
+namespace mesotherm {
+
+/// Repulsive and attractive parts of a pair at one distance, with first and second r-derivatives.
+struct PairTerms {
+    double repulsion = 0.0, d_repulsion = 0.0, dd_repulsion = 0.0;  ///< R, R', R''
+    double attraction = 0.0, d_attraction = 0.0, dd_attraction = 0.0;  ///< A, A', A''
+
+    /// phi = R - s A.
+    double energy(double s) const { return repulsion - s * attraction; }
+    /// dphi/dr.
+    double first(double s) const { return d_repulsion - s * d_attraction; }
+    /// d2phi/dr2.
+    double second(double s) const { return dd_repulsion - s * dd_attraction; }
+};
+
+/// Fraction of the Ostermeyer attraction scale s(T) near Tc that is regularised: s is exact
+/// for T <= (1 - 0.05) Tc, a quintic reaching 0 with zero slope and curvature at Tc above.
+inline constexpr double kAttractionScaleBlend = 0.05;
+
+/// The switched radial pair potential of a PotentialParams.
+class PairPotential {
+public:
+    /// Reads V0, r0 and pair_cutoff from @p params (validated).
+    explicit PairPotential(const PotentialParams& params);
+
+    /// R, A and their derivatives at distance @p r (> 0); all zero at r >= cutoff().
+    PairTerms terms(double r) const;
+    /// Outer cutoff rc = pair_cutoff * r0.
+    double cutoff() const { return cutoff_; }
+    /// Where the switching starts: 0.8 rc.
+    double switch_start() const { return switch_start_; }
+
+private:
+    double V0_;
+    double r0_;
+    double cutoff_;
+    double switch_start_;
+};
+
+/// The C2 switching function S(r): 1 below @p r_on, 0 above @p r_c, the quintic
+/// 1 - 10t^3 + 15t^4 - 6t^5 of t = (r - r_on)/(r_c - r_on) between.
+TemperatureFactor switching_function(double r, double r_on, double r_c);
+
+/// Ostermeyer's attraction scale s(T) = sqrt(1 - (T/Tc)^2) (regularised near Tc, 0 above);
+/// 1 for the Lennard-Jones form.
+TemperatureFactor attraction_scale(const PotentialParams& params, double temperature);
+
+}  // namespace mesotherm
