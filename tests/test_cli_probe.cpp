@@ -1,0 +1,199 @@
+// The `mesotherm` program end to end: exit codes, one-line errors for every bad case in
+// tests/data/cases, and `probe --json` output that parses and carries the case's physics.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path source_dir = MESOTHERM_SOURCE_DIR;
+const fs::path bad_cases_dir = source_dir / "tests" / "data" / "cases";
+const std::string example = (source_dir / "examples" / "melting-slab.toml").string();
+
+struct Outcome {
+    int status = -1;
+    std::string out;
+    std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+    std::ifstream file(path);
+    std::ostringstream text;
+    text << file.rdbuf();
+    return text.str();
+}
+
+std::string quoted(const std::string& word) {
+    std::string text = "'";
+    for (char c : word) text += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return text + "'";
+}
+
+// Runs the built CLI with @p args, capturing stdout and stderr separately.
+Outcome run_cli(const std::vector<std::string>& args) {
+    const fs::path dir = fs::path(::testing::TempDir()) / ("mesotherm_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const fs::path out = dir / "stdout", err = dir / "stderr";
+    std::string command = quoted(MESOTHERM_CLI_PATH);
+    for (const std::string& arg : args) command += " " + quoted(arg);
+    command += " >" + quoted(out.string()) + " 2>" + quoted(err.string());
+    const int raw = std::system(command.c_str());
+    Outcome outcome;
+    outcome.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    outcome.out = slurp(out);
+    outcome.err = slurp(err);
+    return outcome;
+}
+
+// Parses a flat JSON object of numbers {"key": number, ...}; fails the test on anything else.
+std::map<std::string, double> parse_flat_json(const std::string& text) {
+    std::map<std::string, double> values;
+    const std::regex object(R"(^\s*\{(.*)\}\s*$)");
+    std::smatch match;
+    EXPECT_TRUE(std::regex_match(text, match, object)) << "not one JSON object: " << text;
+    if (match.empty()) return values;
+    const std::string body = match[1];
+    const std::regex member(R"re(\s*"([a-z_]+)"\s*:\s*(-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][-+]?[0-9]+)?)\s*(,|$))re");
+    auto position = body.cbegin();
+    while (position != body.cend()) {
+        std::smatch item;
+        const bool ok = std::regex_search(position, body.cend(), item, member,
+                                          std::regex_constants::match_continuous);
+        EXPECT_TRUE(ok) << "bad JSON member at: " << std::string(position, body.cend());
+        if (!ok) break;
+        EXPECT_EQ(values.count(item[1]), 0u) << "duplicate key " << item[1];
+        values[item[1]] = std::stod(item[2]);
+        position = item[0].second;
+    }
+    return values;
+}
+
+std::map<std::string, double> probe_json(const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"probe", example, "--json"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Outcome outcome = run_cli(args);
+    EXPECT_EQ(outcome.status, 0) << outcome.err;
+    EXPECT_EQ(outcome.err, "");
+    return parse_flat_json(outcome.out);
+}
+
+std::vector<std::string> bad_case_names() {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(bad_cases_dir))
+        if (entry.path().extension() == ".toml") names.push_back(entry.path().stem().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+void expect_bad_input(const Outcome& outcome, const std::string& fragment) {
+    EXPECT_EQ(outcome.status, 2);
+    EXPECT_EQ(outcome.out, "") << "nothing may reach stdout on bad input";
+    EXPECT_EQ(outcome.err.rfind("mesotherm: error: ", 0), 0u) << outcome.err;
+    EXPECT_EQ(std::count(outcome.err.begin(), outcome.err.end(), '\n'), 1) << "one line: " << outcome.err;
+    EXPECT_NE(outcome.err.find(fragment), std::string::npos) << "expected '" << fragment << "' in " << outcome.err;
+}
+
+class CliBadCase : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CliBadCase, ExitsTwoWithOneLineOnStderr) {
+    const fs::path path = bad_cases_dir / (GetParam() + ".toml");
+    std::ifstream file(path);
+    std::string first_line;
+    std::getline(file, first_line);
+    const std::string fragment = first_line.substr(std::string("# expect: ").size());
+    expect_bad_input(run_cli({"probe", path.string()}), path.string());
+    expect_bad_input(run_cli({"probe", path.string(), "--json"}), fragment);
+}
+
+INSTANTIATE_TEST_SUITE_P(CaseFiles, CliBadCase, ::testing::ValuesIn(bad_case_names()),
+                         [](const auto& info) { return info.param; });
+
+TEST(CliProbe, VersionAndHelpSucceed) {
+    const Outcome version = run_cli({"--version"});
+    EXPECT_EQ(version.status, 0);
+    EXPECT_NE(version.out.find("mesotherm 0."), std::string::npos) << version.out;
+    const Outcome help = run_cli({"--help"});
+    EXPECT_EQ(help.status, 0);
+    EXPECT_NE(help.out.find("probe"), std::string::npos) << help.out;
+    const Outcome probe_help = run_cli({"probe", "--help"});
+    EXPECT_EQ(probe_help.status, 0);
+    EXPECT_NE(probe_help.out.find("--temperature"), std::string::npos) << probe_help.out;
+}
+
+TEST(CliProbe, UsageErrorsAreBadInput) {
+    expect_bad_input(run_cli({}), "subcommand");
+    expect_bad_input(run_cli({"probe"}), "case");
+    expect_bad_input(run_cli({"probe", example, "--no-such-option"}), "--no-such-option");
+    expect_bad_input(run_cli({"probe", example, "--temperature", "-1"}), "--temperature: must be >= 0");
+    expect_bad_input(run_cli({"probe", "/nonexistent/case.toml"}), "/nonexistent/case.toml: cannot open case file");
+}
+
+TEST(CliProbe, BadOverridesAreBadInput) {
+    expect_bad_input(run_cli({"probe", example, "--set", "system.spacing"}), "bad --set 'system.spacing'");
+    expect_bad_input(run_cli({"probe", example, "--set", "system.cells=[1,"}), "not valid TOML");
+    expect_bad_input(run_cli({"probe", example, "--set", "system.mass=0"}),
+                     "system.mass (from --set system.mass=0): must be > 0");
+    expect_bad_input(run_cli({"probe", "--set", "potential.kernel_radius=0.9", example}),
+                     "potential.kernel_radius (from --set potential.kernel_radius=0.9): must be >= 1");
+}
+
+TEST(CliProbe, TableNamesEveryQuantity) {
+    const Outcome outcome = run_cli({"probe", example});
+    ASSERT_EQ(outcome.status, 0) << outcome.err;
+    EXPECT_EQ(outcome.err, "");
+    for (const char* word : {"spacing", "kernel exponent", "energy", "bulk modulus", "shear modulus",
+                             "pair", "many-body", "mixed"})
+        EXPECT_NE(outcome.out.find(word), std::string::npos) << word << " missing from:\n" << outcome.out;
+}
+
+TEST(CliProbe, JsonHasEveryKeyAndTheCaseTemperature) {
+    const auto values = probe_json({});
+    const std::vector<std::string> keys = {"temperature", "spacing", "energy_pair", "energy_many",
+                                           "kernel_exponent", "bulk_pair", "bulk_many", "bulk_mix",
+                                           "shear_pair", "shear_many", "shear_mix"};
+    EXPECT_EQ(values.size(), keys.size());
+    for (const std::string& key : keys) {
+        ASSERT_EQ(values.count(key), 1u) << key;
+        EXPECT_TRUE(std::isfinite(values.at(key))) << key;
+    }
+    EXPECT_EQ(values.at("temperature"), 0.1);  // [system] temperature of the example
+    EXPECT_EQ(probe_json({"--temperature", "0.3"}).at("temperature"), 0.3);
+}
+
+// Affine moduli at r0 are linear in the energy, so with constant mixing the mixed modulus is
+// alpha * pair + (1 - alpha) * many-body; this also shows --set reaches the potential and
+// that the numbers are printed to full precision.
+TEST(CliProbe, ConstantMixingModuliAreTheWeightedSum) {
+    const double alpha = 0.3;
+    const auto values = probe_json({"--set", "potential.mixing=constant", "--set", "potential.alpha=0.3"});
+    for (const std::string part : {"bulk", "shear"}) {
+        const double expected = alpha * values.at(part + "_pair") + (1 - alpha) * values.at(part + "_many");
+        EXPECT_NEAR(values.at(part + "_mix"), expected, 1e-12 * std::abs(expected)) << part;
+    }
+}
+
+// Energies and moduli scale with V0 at fixed r0; the spacing and kernel exponent do not.
+TEST(CliProbe, DoublingV0DoublesEnergiesAndModuli) {
+    const auto base = probe_json({});
+    const auto doubled = probe_json({"--set", "potential.V0=2"});
+    for (const char* key : {"spacing", "kernel_exponent"})
+        EXPECT_NEAR(doubled.at(key), base.at(key), 1e-9 * std::abs(base.at(key))) << key;
+    for (const char* key : {"energy_pair", "energy_many", "bulk_pair", "bulk_many", "bulk_mix",
+                            "shear_pair", "shear_mix"})
+        EXPECT_NEAR(doubled.at(key), 2 * base.at(key), 1e-9 * std::abs(base.at(key))) << key;
+}
+
+}  // namespace
