@@ -1,0 +1,81 @@
+#pragma once
+/// @file model.hpp
+/// @brief The coupled thermo-mechanical model as an OdeProblem: it sums the physics terms into
+///        f(t, y) with y = [x, v, T], its explicit/implicit split, the exact Jacobian and the energy.
+
+#include <memory>
+
+#include "mesotherm/model_options.hpp"
+#include "mesotherm/ode_problem.hpp"
+#include "mesotherm/system.hpp"
+
+namespace mesotherm {
+
+/// The parts of the total energy H = kinetic + potential + thermal at one state.
+struct EnergyParts {
+    double kinetic = 0.0;
+    double potential = 0.0;
+    double thermal = 0.0;            ///< sum_i c_i T_i
+    double dissipation_rate = 0.0;   ///< D (the mechanical power lost is 2 D)
+    double total() const { return kinetic + potential + thermal; }
+};
+
+/// Energy that entered or left through the boundaries since the start, integrated over the
+/// accepted steps with the trapezoidal rule (see docs/theory.md, "Energy budget").
+struct EnergyFlows {
+    double dissipated = 0.0;         ///< integral of 2 D: mechanical energy turned into heat
+    double reservoir_heat = 0.0;     ///< heat put in by held-temperature groups (negative: removed)
+    double prescribed_work = 0.0;    ///< work done by the holders of held-velocity groups
+    double external_work = 0.0;      ///< work of external forces on free particles
+    /// Energy the paper closure creates with a temperature-dependent potential: the integral of
+    /// sum_i (dE/dT_i) dT_i/dt (zero with the consistent closure; THEORY.md 5).
+    double closure_defect = 0.0;
+    double supplied() const { return reservoir_heat + prescribed_work + external_work; }
+};
+
+/// The model of THEORY.md: conservative forces, dissipation, heating and conduction over one
+/// System, with group conditions. It owns a neighbour list (rebuilt when a particle moved more
+/// than half the skin, at which point pattern_version() increments) and the Jacobian pattern.
+///
+/// Split: explicit = x' = v and the conservative and external forces; implicit = dissipative
+/// forces, heating and conduction (and, with the consistent closure, the effective capacity).
+class Model final : public OdeProblem {
+public:
+    /// Takes a copy of @p system; validates everything (groups named in conditions must exist).
+    Model(const System& system, const ModelOptions& options);
+    ~Model() override;
+    Model(const Model&) = delete;
+    Model& operator=(const Model&) = delete;
+
+    /// The starting state built from the system, with held velocities and temperatures applied.
+    Vector initial_state() const;
+    /// The system this model was built from (positions etc. as given, not as integrated).
+    const System& system() const;
+    const ModelOptions& options() const;
+
+    StateLayout layout() const override;
+    void rhs(double t, const double* y, double* ydot, RhsPart part) override;
+    void jacobian(double t, const double* y, RhsPart part, CsrMatrix& jac) override;
+    void jacobian_times_vector(double t, const double* y, const double* v, double* jv, RhsPart part) override;
+    std::int64_t pattern_version() const override;
+    void preconditioner_setup(double t, const double* y, double gamma, RhsPart part) override;
+    void preconditioner_solve(const double* r, double* z) override;
+    void step_accepted(double t, const double* y) override;
+    double energy(double t, const double* y) override;
+    std::int64_t neighbor_rebuilds() const override;
+
+    /// Kinetic, potential and thermal energy and the dissipation rate at @p y.
+    EnergyParts energy_parts(const double* y);
+    /// Boundary flows accumulated over the accepted steps so far.
+    const EnergyFlows& flows() const;
+    /// Restarts the flow accumulators (e.g. after resetting an integrator), starting at (t, y).
+    void reset_flows(double t, const double* y);
+    /// Forces (conservative + dissipative + external) on every particle at @p y, D x N.
+    Matrix total_forces(const double* y);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mesotherm

@@ -1,0 +1,43 @@
+#pragma once
+/// @file model_options.hpp
+/// @brief The physics of a run as plain structs: potential, dissipation, heat, group conditions.
+
+#include <string>
+#include <vector>
+
+#include "mesotherm/physics/dissipation_params.hpp"
+#include "mesotherm/physics/heat_params.hpp"
+#include "mesotherm/physics/potential_params.hpp"
+#include "mesotherm/types.hpp"
+
+namespace mesotherm {
+
+/// What a named group of particles is held at or pushed with.
+///
+/// A held velocity makes the group prescribed: its velocities stay at @p velocity (their
+/// rates are zero, their positions move with it), whatever forces act on it. A held
+/// temperature makes the group a heat reservoir (heater or cooler). An external force acts
+/// on every free particle of the group (on prescribed particles it is taken up by the holder).
+struct GroupCondition {
+    std::string group;                   ///< name of a System group
+    bool hold_velocity = false;
+    Vec3 velocity = Vec3::Zero();
+    bool hold_temperature = false;
+    double temperature = 0.0;
+    Vec3 force = Vec3::Zero();           ///< external force per particle
+};
+
+/// Everything the model needs besides the System itself.
+struct ModelOptions {
+    PotentialParams potential;
+    bool dissipation_enabled = false;    ///< off: no dissipative force and no heating
+    DissipationParams dissipation;
+    HeatParams heat;                     ///< heat.conductivity = 0 switches conduction off
+    std::vector<GroupCondition> conditions;
+    double skin = 0.3;                   ///< Verlet skin of the neighbour list, in units of r0
+
+    /// Throws mesotherm::Error naming the parameter when a value is out of range.
+    void validate() const;
+};
+
+}  // namespace mesotherm

@@ -1,0 +1,217 @@
+// The assembled model: its RHS split, its exact Jacobian against finite differences, and its
+// instantaneous energy balance.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mesotherm/error.hpp"
+#include "mesotherm/jacobian_check.hpp"
+#include "mesotherm/model.hpp"
+#include "support/configurations.hpp"
+
+namespace mesotherm {
+namespace {
+
+struct ModelCase {
+    int dim;
+    bool periodic;
+    MixingMode mixing;
+    PairForm pair;
+    HeatClosure closure;
+    HeatingMode heating;
+    bool groups;
+};
+
+std::string case_name(const ModelCase& c) {
+    std::string s = std::to_string(c.dim) + "D";
+    s += c.periodic ? "Periodic" : "Free";
+    s += c.mixing == MixingMode::Constant ? "Const" : c.mixing == MixingMode::Linear ? "Linear" : "FirstOrder";
+    s += c.pair == PairForm::Ostermeyer ? "Ostermeyer" : "LJ";
+    s += c.closure == HeatClosure::Consistent ? "Consistent" : "PaperClosure";
+    s += c.heating == HeatingMode::Local ? "Local" : "PaperHeating";
+    if (c.groups) s += "Groups";
+    return s;
+}
+
+ModelOptions options_for(const ModelCase& c) {
+    ModelOptions o;
+    o.potential.pair = c.pair;
+    o.potential.mixing = c.mixing;
+    o.potential.alpha = 0.6;
+    o.potential.Tc = 1.0;
+    o.potential.Tm = 0.5;
+    o.potential.width = 0.2;
+    o.potential.pair_cutoff = 1.8;
+    o.potential.kernel_radius = 1.8;
+    o.dissipation_enabled = true;
+    o.dissipation.eta = 0.7;
+    o.dissipation.zeta = 0.4;
+    o.dissipation.radius = 1.7;
+    // The consistent closure needs c + dE/dT > 0: dE/dT is large inside the first-order step.
+    o.heat.capacity = c.closure == HeatClosure::Consistent ? 25.0 : 2.0;
+    o.heat.conductivity = 0.3;
+    o.heat.radius = 1.6;
+    o.heat.closure = c.closure;
+    o.heat.heating = c.heating;
+    if (c.groups) {
+        GroupCondition wall;
+        wall.group = "bottom";
+        wall.hold_velocity = true;
+        wall.velocity = Vec3(0.2, 0.0, 0.0);
+        wall.hold_temperature = true;
+        wall.temperature = 0.3;
+        GroupCondition push;
+        push.group = "top";
+        push.force = Vec3(0.1, -0.05, 0.02);
+        o.conditions = {wall, push};
+    }
+    return o;
+}
+
+System system_for(const ModelCase& c) {
+    System s = testing::disordered_crystal(testing::small_spec(c.dim, c.dim == 2 ? 5 : 3, c.periodic), 0.08, 11,
+                                           0.1, 0.8, 0.3);
+    Region bottom;
+    bottom.hi[1] = s.box().lo[1] + 1.0;
+    Region top;
+    top.lo[1] = s.box().hi[1] - 1.2;
+    s.add_group("bottom", bottom);
+    s.add_group("top", top);
+    return s;
+}
+
+class ModelJacobian : public ::testing::TestWithParam<ModelCase> {};
+
+TEST_P(ModelJacobian, EveryBlockMatchesFiniteDifferences) {
+    const ModelCase c = GetParam();
+    Model model(system_for(c), options_for(c));
+    const Vector y = model.initial_state();
+    for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
+        JacobianCheckOptions o;
+        o.part = part;
+        const JacobianCheckResult r = check_jacobian(model, 0.0, y.data(), o);
+        for (const auto& [block, error] : r.block_error) {
+            EXPECT_LT(error, 1e-6) << "part " << int(part) << " block " << block;
+        }
+    }
+}
+
+TEST_P(ModelJacobian, ExplicitPlusImplicitIsTheFullRhs) {
+    const ModelCase c = GetParam();
+    Model model(system_for(c), options_for(c));
+    const Vector y = model.initial_state();
+    Vector full(y.size()), fe(y.size()), fi(y.size());
+    model.rhs(0.0, y.data(), full.data(), RhsPart::Full);
+    model.rhs(0.0, y.data(), fe.data(), RhsPart::Explicit);
+    model.rhs(0.0, y.data(), fi.data(), RhsPart::Implicit);
+    EXPECT_LT((fe + fi - full).cwiseAbs().maxCoeff(), 1e-12 * full.cwiseAbs().maxCoeff());
+}
+
+TEST_P(ModelJacobian, EnergyChangesOnlyByTheBoundaryFlows) {
+    // dH/dt along f equals the reported flow rates: holders, reservoirs, external forces and
+    // (paper closure only) the closure defect.
+    const ModelCase c = GetParam();
+    Model model(system_for(c), options_for(c));
+    const Vector y = model.initial_state();
+    Vector f(y.size());
+    model.rhs(0.0, y.data(), f.data(), RhsPart::Full);
+    const double h = 1e-5;
+    const Vector yp = y + h * f, ym = y - h * f;
+    const double dH = (model.energy(0.0, yp.data()) - model.energy(0.0, ym.data())) / (2 * h);
+    // Flow rates at y: accumulate over a tiny interval and divide.
+    model.reset_flows(0.0, y.data());
+    model.step_accepted(1.0, y.data());
+    const EnergyFlows& flows = model.flows();
+    const double rate = flows.supplied() + flows.closure_defect;
+    const double scale = std::abs(flows.dissipated) + std::abs(rate) + 1e-3;
+    EXPECT_NEAR(dH, rate, 1e-6 * scale) << "dissipated " << flows.dissipated;
+    if (c.closure == HeatClosure::Consistent || c.mixing == MixingMode::Constant && c.pair == PairForm::LennardJones) {
+        EXPECT_NEAR(flows.closure_defect, 0.0, 1e-12 * scale);
+    }
+    EXPECT_GT(flows.dissipated, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Configurations, ModelJacobian,
+    ::testing::Values(
+        ModelCase{2, true, MixingMode::Linear, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Local, false},
+        ModelCase{2, false, MixingMode::FirstOrder, PairForm::Ostermeyer, HeatClosure::Consistent, HeatingMode::Paper, false},
+        ModelCase{2, true, MixingMode::Linear, PairForm::Ostermeyer, HeatClosure::Consistent, HeatingMode::Local, true},
+        ModelCase{2, false, MixingMode::Constant, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Paper, true},
+        ModelCase{3, true, MixingMode::Linear, PairForm::Ostermeyer, HeatClosure::Consistent, HeatingMode::Local, false},
+        ModelCase{3, false, MixingMode::FirstOrder, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Paper, true}),
+    [](const auto& info) { return case_name(info.param); });
+
+TEST(Model, HeldGroupsKeepTheirVelocityAndTemperature) {
+    const ModelCase c{2, true, MixingMode::Linear, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Local, true};
+    Model model(system_for(c), options_for(c));
+    const Vector y = model.initial_state();
+    Vector f(y.size());
+    model.rhs(0.0, y.data(), f.data(), RhsPart::Full);
+    const StateLayout L = model.layout();
+    for (int i : model.system().group("bottom").members) {
+        EXPECT_DOUBLE_EQ(L.velocities(y.data())(0, i), 0.2);
+        EXPECT_DOUBLE_EQ(L.temperatures(y.data())[i], 0.3);
+        EXPECT_EQ(L.velocities(f.data()).col(i).norm(), 0.0);
+        EXPECT_EQ(L.temperatures(f.data())[i], 0.0);
+        EXPECT_DOUBLE_EQ(L.positions(f.data())(0, i), 0.2);
+    }
+}
+
+TEST(Model, RejectsAConditionOnAnUnknownGroup) {
+    const ModelCase c{2, true, MixingMode::Linear, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Local, false};
+    ModelOptions o = options_for(c);
+    GroupCondition g;
+    g.group = "nowhere";
+    o.conditions.push_back(g);
+    EXPECT_THROW(Model(system_for(c), o), Error);
+}
+
+TEST(Model, RejectsOverlappingParticles) {
+    const ModelCase c{2, true, MixingMode::Linear, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Local, false};
+    System s = system_for(c);
+    s.positions().col(3) = s.positions().col(4);
+    EXPECT_THROW(Model(s, options_for(c)), Error);
+}
+
+TEST(Model, NonFiniteStateIsAnError) {
+    const ModelCase c{2, true, MixingMode::Linear, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Local, false};
+    Model model(system_for(c), options_for(c));
+    Vector y = model.initial_state();
+    y[y.size() - 1] = std::nan("");
+    Vector f(y.size());
+    EXPECT_THROW(model.rhs(0.0, y.data(), f.data(), RhsPart::Full), Error);
+}
+
+TEST(Model, PreconditionerSolvesItsOwnBlockSystem) {
+    const ModelCase c{2, true, MixingMode::Linear, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Local, false};
+    Model model(system_for(c), options_for(c));
+    const Vector y = model.initial_state();
+    const double gamma = 0.05;
+    model.preconditioner_setup(0.0, y.data(), gamma, RhsPart::Full);
+    const StateLayout L = model.layout();
+    // Build r = P z for a known z, using the exact vv and TT blocks from the Jacobian.
+    CsrMatrix jac;
+    model.jacobian(0.0, y.data(), RhsPart::Full, jac);
+    Vector z(y.size());
+    for (Eigen::Index k = 0; k < z.size(); ++k) z[k] = std::cos(0.3 * double(k));
+    Vector r = z;
+    const auto nv = L.block_size(Block::Velocity);
+    for (std::int64_t row = L.offset(Block::Velocity); row < L.size(); ++row) {
+        const bool t_row = row >= L.offset(Block::Temperature);
+        for (std::int64_t k = jac.row_start[row]; k < jac.row_start[row + 1]; ++k) {
+            const std::int64_t col = jac.col_index[k];
+            const bool same_block = t_row ? col >= L.offset(Block::Temperature)
+                                          : (col >= L.offset(Block::Velocity) && col < L.offset(Block::Temperature));
+            if (same_block) r[row] -= gamma * jac.values[k] * z[col];
+        }
+    }
+    r.head(nv) -= gamma * z.segment(nv, nv);
+    Vector solved(y.size());
+    model.preconditioner_solve(r.data(), solved.data());
+    EXPECT_LT((solved - z).cwiseAbs().maxCoeff(), 1e-10);
+}
+
+}  // namespace
+}  // namespace mesotherm
