@@ -1,0 +1,77 @@
+#pragma once
+/// @file conservative_potential.hpp
+/// @brief The mixed potential E(x, T) of THEORY.md sections 1-3 (corrected eq. 12):
+/// E = sum_i [ alpha(T_i) (1/2) sum_j phi_ij + beta(T_i) V*(n_i) ], beta = 1 - alpha.
+
+#include <vector>
+
+#include "mesotherm/box.hpp"
+#include "mesotherm/neighbors.hpp"
+#include "mesotherm/physics/density_kernel.hpp"
+#include "mesotherm/physics/jacobian_sink.hpp"
+#include "mesotherm/physics/many_body.hpp"
+#include "mesotherm/physics/mixing.hpp"
+#include "mesotherm/physics/pair_potential.hpp"
+#include "mesotherm/physics/potential_params.hpp"
+#include "mesotherm/types.hpp"
+
+namespace mesotherm {
+
+/// Everything one evaluation of the potential produces.
+struct PotentialEvaluation {
+    double energy = 0.0;                  ///< E
+    double energy_pair = 0.0;             ///< sum_i alpha_i (1/2) sum_j phi_ij
+    double energy_many = 0.0;             ///< sum_i beta_i V*(n_i)
+    double energy_pair_unweighted = 0.0;  ///< sum over bonds of phi_ij (alpha = 1)
+    double energy_many_unweighted = 0.0;  ///< sum_i V*(n_i) (beta = 1)
+    Matrix forces;                        ///< D x N, F = -dE/dx
+    Vector energy_gradient_T;             ///< N, g_i = dE/dT_i
+    Vector particle_energy;               ///< N, e_i = alpha_i (1/2) sum_j phi_ij + beta_i V*(n_i); sums to E
+    Vector density;                       ///< N, n_i
+};
+
+/// The conservative potential: pair part, many-body part and their temperature-dependent mix.
+class ConservativePotential {
+public:
+    /// Validates @p params; @p dim is 2 or 3 (it fixes the reference lattice, Z and n0).
+    ConservativePotential(const PotentialParams& params, int dim);
+
+    /// The largest interaction range, max(pair cutoff, kernel support): build the NeighborList with it.
+    double cutoff() const;
+    int dim() const { return dim_; }
+    const PotentialParams& params() const { return params_; }
+    const PairPotential& pair() const { return pair_; }
+    const DensityKernel& kernel() const { return kernel_; }
+    const ManyBodyEnergy& many_body() const { return many_; }
+
+    /// Energy, forces, dE/dT, per-particle energies and densities of positions @p x (D x N)
+    /// and temperatures @p T (N). @p neighbors must hold every pair within cutoff() (the list
+    /// may hold more; pairs beyond the cutoffs are skipped). Minimum image through @p box.
+    void evaluate(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
+                  const ConstVectorRef& T, PotentialEvaluation& out) const;
+    /// Same, returning a fresh result.
+    PotentialEvaluation evaluate(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
+                                 const ConstVectorRef& T) const;
+
+    /// Adds the exact derivative blocks to @p sink: Force w.r.t. Position (minus the Hessian,
+    /// with the many-body two-hop terms through n_k) and Temperature; TemperatureGradient
+    /// (dE/dT_i) w.r.t. Position and Temperature. Blocks are added per pair and per
+    /// two-hop pair, so the same (out, var, i, j) may be reported several times.
+    void add_jacobian(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
+                      const ConstVectorRef& T, JacobianSink& sink) const;
+
+private:
+    struct Bond;
+    struct ParticleState;
+    struct Workspace;
+    void prepare(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
+                 const ConstVectorRef& T, Workspace& work) const;
+
+    PotentialParams params_;
+    int dim_;
+    PairPotential pair_;
+    DensityKernel kernel_;
+    ManyBodyEnergy many_;
+};
+
+}  // namespace mesotherm
