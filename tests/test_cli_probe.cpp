@@ -147,7 +147,7 @@ TEST(CliProbe, BadOverridesAreBadInput) {
     expect_bad_input(run_cli({"probe", example, "--set", "system.mass=0"}),
                      "system.mass (from --set system.mass=0): must be > 0");
     expect_bad_input(run_cli({"probe", "--set", "potential.kernel_radius=0.9", example}),
-                     "potential.kernel_radius (from --set potential.kernel_radius=0.9): must be >= 1");
+                     "potential.kernel_radius (from --set potential.kernel_radius=0.9): must be > 1");
 }
 
 TEST(CliProbe, TableNamesEveryQuantity) {
