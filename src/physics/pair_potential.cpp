@@ -10,8 +10,10 @@ namespace mesotherm {
 TemperatureFactor switching_function(double r, double r_on, double r_c) {
     if (r <= r_on) return {1.0, 0.0, 0.0};
     if (r >= r_c) return {0.0, 0.0, 0.0};
-    const TemperatureFactor up = smootherstep(r, r_on, r_c);
-    return {1.0 - up.value, -up.first, -up.second};
+    // The step in x = -r from -r_c to -r_on: evaluated directly (not 1 - step) so S >= 0 to
+    // the last bit near r_c; d/dr = -d/dx.
+    const TemperatureFactor down = smootherstep(-r, -r_c, -r_on);
+    return {down.value, -down.first, down.second};
 }
 
 PairPotential::PairPotential(const PotentialParams& params)
