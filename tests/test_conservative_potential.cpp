@@ -126,6 +126,17 @@ TEST_P(PotentialDerivatives, ForcesDEdTAndJacobianMatchFiniteDifferences) {
     // Symmetry of the Hessian is a separate, exact check of the two-hop assembly.
     EXPECT_LT(relative_error(sink.force_x.transpose(), sink.force_x), 1e-12);
     EXPECT_LT(relative_error(sink.grad_x, -sink.force_T.transpose()), 1e-12);
+    // The matrix-free product equals the assembled Jacobian applied to a random direction.
+    const Matrix dx = Matrix::Random(D, n);
+    const Vector dT = Vector::Random(n);
+    Matrix dF;
+    Vector dg;
+    potential.apply_jacobian(box, list, x, T, dx, dT, dF, dg);
+    const Vector dx_flat = Eigen::Map<const Vector>(dx.data(), D * n);
+    const Vector dF_assembled = sink.force_x * dx_flat + sink.force_T * dT;
+    const Vector dg_assembled = sink.grad_x * dx_flat + sink.grad_T * dT;
+    EXPECT_LT(relative_error(Eigen::Map<const Vector>(dF.data(), D * n), dF_assembled), 1e-12) << "Jv forces";
+    EXPECT_LT(relative_error(dg, dg_assembled), 1e-12) << "Jv dE/dT";
     const bool depends_on_T = !(c.mixing == MixingMode::Constant && c.pair == PairForm::LennardJones);
     if (depends_on_T) {
         EXPECT_LT(relative_error(fd_dEdT, base.energy_gradient_T), 1e-6) << "dE/dT";

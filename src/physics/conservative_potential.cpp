@@ -133,6 +133,38 @@ PotentialEvaluation ConservativePotential::evaluate(const Box& box, const Neighb
     return out;
 }
 
+/// Second derivatives of one bond's energy w_ij phi_ij + (beta_i V*_i + beta_j V*_j)|_bond.
+struct ConservativePotential::BondDerivatives {
+    double d1;      ///< dE/dr at fixed n in V*' (the force magnitude c)
+    double d2;      ///< d2E/dr2 at fixed n in V*'
+    double q_i;     ///< d(dE/dr)/dT_i; F_i = c e gives dF_i/dT_i = q_i e, dg_i/dx_i = -q_i e^T
+    double q_j;     ///< d(dE/dr)/dT_j
+    double tt_ii;   ///< this bond's share of d2E/dT_i^2
+    double tt_jj;   ///< this bond's share of d2E/dT_j^2
+    double tt_ij;   ///< d2E/dT_i dT_j
+};
+
+ConservativePotential::BondDerivatives ConservativePotential::differentiate(const Bond& b, const ParticleState& pi,
+                                                                            const ParticleState& pj) {
+    const double s_mean = 0.5 * (pi.s.value + pj.s.value);
+    const double w = 0.5 * (pi.alpha.value + pj.alpha.value);
+    const double embed_sum = (1.0 - pi.alpha.value) * pi.embed.first + (1.0 - pj.alpha.value) * pj.embed.first;
+    const double phi = b.pair.energy(s_mean);
+    const double dphi = b.pair.first(s_mean);
+    const double A = b.pair.attraction;
+    BondDerivatives d;
+    d.d1 = w * dphi + embed_sum * b.kernel.first;
+    d.d2 = w * b.pair.second(s_mean) + embed_sum * b.kernel.second;
+    d.q_i = 0.5 * pi.alpha.first * dphi - 0.5 * w * pi.s.first * b.pair.d_attraction -
+            pi.alpha.first * pi.embed.first * b.kernel.first;
+    d.q_j = 0.5 * pj.alpha.first * dphi - 0.5 * w * pj.s.first * b.pair.d_attraction -
+            pj.alpha.first * pj.embed.first * b.kernel.first;
+    d.tt_ii = 0.5 * pi.alpha.second * phi - 0.5 * pi.alpha.first * pi.s.first * A - 0.5 * w * pi.s.second * A;
+    d.tt_jj = 0.5 * pj.alpha.second * phi - 0.5 * pj.alpha.first * pj.s.first * A - 0.5 * w * pj.s.second * A;
+    d.tt_ij = -0.25 * A * (pi.alpha.first * pj.s.first + pj.alpha.first * pi.s.first);
+    return d;
+}
+
 void ConservativePotential::add_jacobian(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
                                          const ConstVectorRef& T, JacobianSink& sink) const {
     Workspace work;
@@ -150,32 +182,18 @@ void ConservativePotential::add_jacobian(const Box& box, const NeighborList& nei
     for (int k = 0; k < n_particles; ++k) density_gradient[k].emplace_back(k, SmallVector::Zero(dim_));
 
     for (const Bond& b : work.bonds) {
-        const ParticleState& pi = work.particles[b.i];
-        const ParticleState& pj = work.particles[b.j];
-        const double s_mean = 0.5 * (pi.s.value + pj.s.value);
-        const double w = 0.5 * (pi.alpha.value + pj.alpha.value);
-        const double beta_i = 1.0 - pi.alpha.value, beta_j = 1.0 - pj.alpha.value;
-        const double embed_sum = beta_i * pi.embed.first + beta_j * pj.embed.first;
-        const double phi = b.pair.energy(s_mean);
-        const double dphi = b.pair.first(s_mean);
+        const BondDerivatives d = differentiate(b, work.particles[b.i], work.particles[b.j]);
 
         // Radial part: d2E/dx_i2 = U'' e e^T + (U'/r)(I - e e^T) with n fixed in V*'.
-        const double d1 = w * dphi + embed_sum * b.kernel.first;
-        const double d2 = w * b.pair.second(s_mean) + embed_sum * b.kernel.second;
         const SmallMatrix eet = b.e * b.e.transpose();
-        const SmallMatrix hessian = d2 * eet + (d1 / b.r) * (identity - eet);
+        const SmallMatrix hessian = d.d2 * eet + (d.d1 / b.r) * (identity - eet);
         const SmallMatrix minus_hessian = -hessian;
         sink.add(Output::Force, Block::Position, b.i, b.i, minus_hessian.data());
         sink.add(Output::Force, Block::Position, b.j, b.j, minus_hessian.data());
         sink.add(Output::Force, Block::Position, b.i, b.j, hessian.data());
         sink.add(Output::Force, Block::Position, b.j, b.i, hessian.data());
 
-        // q_k = d(dE/dr)/dT_k; F_i = c e, so dF_i/dT_k = q_k e and dg_k/dx_i = -q_k e^T.
-        const double q_i = 0.5 * pi.alpha.first * dphi - 0.5 * w * pi.s.first * b.pair.d_attraction -
-                           pi.alpha.first * pi.embed.first * b.kernel.first;
-        const double q_j = 0.5 * pj.alpha.first * dphi - 0.5 * w * pj.s.first * b.pair.d_attraction -
-                           pj.alpha.first * pj.embed.first * b.kernel.first;
-        const SmallVector fq_i = q_i * b.e, fq_j = q_j * b.e;
+        const SmallVector fq_i = d.q_i * b.e, fq_j = d.q_j * b.e;
         const SmallVector mfq_i = -fq_i, mfq_j = -fq_j;
         sink.add(Output::Force, Block::Temperature, b.i, b.i, fq_i.data());
         sink.add(Output::Force, Block::Temperature, b.i, b.j, fq_j.data());
@@ -186,16 +204,11 @@ void ConservativePotential::add_jacobian(const Box& box, const NeighborList& nei
         sink.add(Output::TemperatureGradient, Block::Position, b.j, b.i, mfq_j.data());
         sink.add(Output::TemperatureGradient, Block::Position, b.j, b.j, fq_j.data());
 
-        // d2E/dT2 from this bond's w(T_i, T_j) phi(r, s_mean(T_i, T_j)).
-        const double A = b.pair.attraction;
-        tt_diagonal[b.i] += 0.5 * pi.alpha.second * phi - 0.5 * pi.alpha.first * pi.s.first * A -
-                            0.5 * w * pi.s.second * A;
-        tt_diagonal[b.j] += 0.5 * pj.alpha.second * phi - 0.5 * pj.alpha.first * pj.s.first * A -
-                            0.5 * w * pj.s.second * A;
-        const double tt_off = -0.25 * A * (pi.alpha.first * pj.s.first + pj.alpha.first * pi.s.first);
-        if (tt_off != 0.0) {
-            sink.add(Output::TemperatureGradient, Block::Temperature, b.i, b.j, &tt_off);
-            sink.add(Output::TemperatureGradient, Block::Temperature, b.j, b.i, &tt_off);
+        tt_diagonal[b.i] += d.tt_ii;
+        tt_diagonal[b.j] += d.tt_jj;
+        if (d.tt_ij != 0.0) {
+            sink.add(Output::TemperatureGradient, Block::Temperature, b.i, b.j, &d.tt_ij);
+            sink.add(Output::TemperatureGradient, Block::Temperature, b.j, b.i, &d.tt_ij);
         }
 
         if (b.kernel.first != 0.0) {
@@ -221,6 +234,45 @@ void ConservativePotential::add_jacobian(const Box& box, const NeighborList& nei
                 const SmallMatrix block = -coefficient * ga * gb.transpose();
                 sink.add(Output::Force, Block::Position, a, b, block.data());
             }
+    }
+}
+
+void ConservativePotential::apply_jacobian(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
+                                           const ConstVectorRef& T, const ConstMatrixRef& dx,
+                                           const ConstVectorRef& dT, Matrix& dF, Vector& dg) const {
+    Workspace work;
+    prepare(box, neighbors, x, T, work);
+    const int n_particles = static_cast<int>(x.cols());
+    require(dx.rows() == dim_ && dx.cols() == n_particles && dT.size() == n_particles,
+            "apply_jacobian: direction sizes do not match the particles");
+    dF.setZero(dim_, n_particles);
+    dg.setZero(n_particles);
+    // Each bond's length change, and through it every density change: the two-hop terms
+    // enter as dG_k = beta_k V*''(n_k) dn_k, so the product costs two passes over the bonds.
+    std::vector<double> bond_dr(work.bonds.size());
+    Vector dn = Vector::Zero(n_particles);
+    for (std::size_t m = 0; m < work.bonds.size(); ++m) {
+        const Bond& b = work.bonds[m];
+        bond_dr[m] = b.e.dot(dx.col(b.j) - dx.col(b.i));
+        dn[b.i] += b.kernel.first * bond_dr[m];
+        dn[b.j] += b.kernel.first * bond_dr[m];
+    }
+    for (int i = 0; i < n_particles; ++i) {
+        const ParticleState& p = work.particles[i];
+        dg[i] = -p.alpha.second * p.embed.value * dT[i];
+        dn[i] *= (1.0 - p.alpha.value) * p.embed.second;  // now dG_i
+    }
+    for (std::size_t m = 0; m < work.bonds.size(); ++m) {
+        const Bond& b = work.bonds[m];
+        const BondDerivatives d = differentiate(b, work.particles[b.i], work.particles[b.j]);
+        const double dr = bond_dr[m];
+        const SmallVector dd = dx.col(b.j) - dx.col(b.i);
+        const double dc = d.d2 * dr + (dn[b.i] + dn[b.j]) * b.kernel.first + d.q_i * dT[b.i] + d.q_j * dT[b.j];
+        const SmallVector change = dc * b.e + (d.d1 / b.r) * (dd - b.e * dr);
+        dF.col(b.i) += change;
+        dF.col(b.j) -= change;
+        dg[b.i] += d.q_i * dr + d.tt_ii * dT[b.i] + d.tt_ij * dT[b.j];
+        dg[b.j] += d.q_j * dr + d.tt_jj * dT[b.j] + d.tt_ij * dT[b.i];
     }
 }
 

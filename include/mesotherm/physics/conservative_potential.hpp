@@ -60,10 +60,19 @@ public:
     void add_jacobian(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
                       const ConstVectorRef& T, JacobianSink& sink) const;
 
+    /// The Jacobian applied to a direction (@p dx, D x N; @p dT, N) without assembling it:
+    /// @p dF = dF/dx dx + dF/dT dT (D x N) and @p dg = d(dE/dT)/dx dx + d(dE/dT)/dT dT (N).
+    /// Two passes over the pairs (the two-hop terms go through the density changes).
+    void apply_jacobian(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
+                        const ConstVectorRef& T, const ConstMatrixRef& dx, const ConstVectorRef& dT, Matrix& dF,
+                        Vector& dg) const;
+
 private:
     struct Bond;
     struct ParticleState;
     struct Workspace;
+    struct BondDerivatives;
+    static BondDerivatives differentiate(const Bond& b, const ParticleState& pi, const ParticleState& pj);
     void prepare(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
                  const ConstVectorRef& T, Workspace& work) const;
 
