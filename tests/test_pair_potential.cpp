@@ -82,7 +82,7 @@ TEST(PairPotential, CoincidentParticlesAreAnError) {
 
 TEST(AttractionScale, IsExactBelowTheBlendAndZeroAboveTc) {
     const PotentialParams p = ostermeyer();
-    for (double u : {0.0, 0.3, 0.6, 0.9, 0.94}) {
+    for (double u : {0.0, 0.3, 0.6, 0.85, 0.9}) {
         const TemperatureFactor s = attraction_scale(p, u * p.Tc);
         EXPECT_NEAR(s.value, std::sqrt(1.0 - u * u), 1e-15) << u;
         EXPECT_NEAR(s.first, -u / (std::sqrt(1.0 - u * u) * p.Tc), 1e-12) << u;

@@ -25,8 +25,8 @@ struct PairTerms {
 };
 
 /// Fraction of the Ostermeyer attraction scale s(T) near Tc that is regularised: s is exact
-/// for T <= (1 - 0.05) Tc, a quintic reaching 0 with zero slope and curvature at Tc above.
-inline constexpr double kAttractionScaleBlend = 0.05;
+/// for T <= (1 - 0.1) Tc, a quintic reaching 0 with zero slope and curvature at Tc above.
+inline constexpr double kAttractionScaleBlend = 0.1;
 
 /// The switched radial pair potential of a PotentialParams.
 class PairPotential {
