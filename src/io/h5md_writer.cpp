@@ -1,0 +1,372 @@
+#include "mesotherm/io/h5md_writer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "io/hdf5_handle.hpp"
+#include "mesotherm/error.hpp"
+#include "mesotherm/io/xdmf.hpp"
+
+namespace mesotherm {
+
+namespace {
+
+using hdf5::Handle;
+
+constexpr const char* creator_version = "0.1.0";  // the project() version in CMakeLists.txt
+
+/// One H5MD time-dependent element: step, time and value grown together by one entry per frame.
+struct Series {
+    Handle group;
+    Handle step;
+    Handle time;
+    Handle value;
+    std::vector<hsize_t> entry_shape;   // shape of one entry of value: {}, {N} or {N, D}
+    hsize_t entries = 0;                // committed entries (steps written)
+};
+
+Handle chunked_dataset(hid_t group, const char* name, hid_t file_type, const std::vector<hsize_t>& entry_shape,
+                       hsize_t entries_per_chunk, hid_t fill_type, const void* fill) {
+    std::vector<hsize_t> dims{0}, max_dims{H5S_UNLIMITED}, chunk{entries_per_chunk};
+    for (hsize_t extent : entry_shape) {
+        dims.push_back(extent);
+        max_dims.push_back(extent);
+        chunk.push_back(std::max<hsize_t>(extent, 1));
+    }
+    Handle space = hdf5::checked_space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()),
+                                       std::string("cannot create the space of '") + name + "'");
+    Handle properties = hdf5::checked_plist(H5Pcreate(H5P_DATASET_CREATE), "cannot create dataset properties");
+    hdf5::check(H5Pset_chunk(properties.get(), static_cast<int>(chunk.size()), chunk.data()), "cannot set chunking");
+    hdf5::check(H5Pset_fill_value(properties.get(), fill_type, fill), "cannot set a fill value");
+    hdf5::check(H5Pset_obj_track_times(properties.get(), false), "cannot switch off time tracking");
+    return hdf5::checked_dataset(
+        H5Dcreate2(group, name, file_type, space.get(), H5P_DEFAULT, properties.get(), H5P_DEFAULT),
+        std::string("cannot create dataset '") + name + "'");
+}
+
+Series create_series(hid_t parent, const std::string& name, const std::vector<hsize_t>& entry_shape) {
+    Series series;
+    series.group = hdf5::create_group(parent, name);
+    series.entry_shape = entry_shape;
+    const std::int64_t step_fill = h5md_unwritten_step;
+    const double value_fill = std::numeric_limits<double>::quiet_NaN();
+    // step and time are tiny: many entries per chunk; value: one frame per chunk.
+    series.step = chunked_dataset(series.group.get(), "step", H5T_STD_I64LE, {}, 256, H5T_NATIVE_INT64, &step_fill);
+    series.time = chunked_dataset(series.group.get(), "time", H5T_IEEE_F64LE, {}, 256, H5T_NATIVE_DOUBLE, &value_fill);
+    const hsize_t value_chunk = entry_shape.empty() ? 256 : 1;
+    series.value = chunked_dataset(series.group.get(), "value", H5T_IEEE_F64LE, entry_shape, value_chunk,
+                                   H5T_NATIVE_DOUBLE, &value_fill);
+    return series;
+}
+
+/// Grows @p dataset to @p entries entries along its first axis and writes entry
+/// entries - 1 from @p data (memory type @p memory_type, shape @p entry_shape).
+void write_entry(hid_t dataset, hsize_t entries, const std::vector<hsize_t>& entry_shape, hid_t memory_type,
+                 const void* data) {
+    std::vector<hsize_t> dims{entries}, start{entries - 1}, count{1};
+    for (hsize_t extent : entry_shape) {
+        dims.push_back(extent);
+        start.push_back(0);
+        count.push_back(extent);
+    }
+    hdf5::check(H5Dset_extent(dataset, dims.data()), "cannot extend a time series");
+    Handle file_space = hdf5::checked_space(H5Dget_space(dataset), "cannot get a dataset's space");
+    hdf5::check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr),
+                "cannot select a frame");
+    Handle memory_space = hdf5::checked_space(
+        H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), "cannot create a memory space");
+    hdf5::check(H5Dwrite(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, data),
+                "cannot write a frame");
+}
+
+/// Phase one of an append: the entry's value and time (invisible to readers until its step).
+void write_value_and_time(Series& series, double time, const double* value) {
+    write_entry(series.value.get(), series.entries + 1, series.entry_shape, H5T_NATIVE_DOUBLE, value);
+    write_entry(series.time.get(), series.entries + 1, {}, H5T_NATIVE_DOUBLE, &time);
+}
+
+/// Phase two: the step, which commits the entry.
+void commit_step(Series& series, std::int64_t step) {
+    write_entry(series.step.get(), series.entries + 1, {}, H5T_NATIVE_INT64, &step);
+    ++series.entries;
+}
+
+std::string boundary_name(Boundary boundary) { return boundary == Boundary::Periodic ? "periodic" : "none"; }
+
+std::string file_stem_name(const std::string& path) {
+    const auto slash = path.find_last_of('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+struct H5mdWriter::Impl {
+    std::string path;
+    H5mdWriterOptions options;
+    Box box;
+    std::int64_t particle_count = 0;
+    Handle file;
+    Handle particles;        // /particles/all
+    Handle observables;      // /observables
+    Handle parameters;       // /parameters
+    Series position, velocity, temperature;
+    std::optional<Series> force;
+    std::map<std::string, Series> observable_series;
+    std::vector<double> frame_times;
+    std::optional<std::int64_t> last_step;
+    std::size_t frames_in_sidecar = 0;
+
+    [[noreturn]] void fail(const std::string& what) const {
+        throw Error("H5MD file '" + path + "': " + what);
+    }
+
+    template <class Action>
+    void guarded(Action action) {
+        hdf5::QuietErrors quiet;
+        if (!file.valid()) fail("already closed");
+        try {
+            action();
+        } catch (const Error& error) {
+            fail(error.what());
+        }
+    }
+
+    void create_file();
+    void write_fixed_parts(const Vector& masses);
+    void flush_file();
+    void update_sidecar(bool force_rewrite);
+    void write_case(const std::string& text);
+};
+
+void H5mdWriter::Impl::create_file() {
+    Handle access = hdf5::checked_plist(H5Pcreate(H5P_FILE_ACCESS), "cannot create file access properties");
+    // No lock: a monitor may read the file during the run (see the header comment).
+    hdf5::check(H5Pset_file_locking(access.get(), false, true), "cannot switch off file locking");
+    const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get());
+    if (id < 0) {
+        const std::string cause = hdf5::last_error_description();
+        fail("cannot create the file" + (cause.empty() ? std::string() : ": " + cause));
+    }
+    file = Handle(id, H5Fclose);
+}
+
+void H5mdWriter::Impl::write_fixed_parts(const Vector& masses) {
+    const int dim = box.dim;
+    Handle h5md = hdf5::create_group(file.get(), "h5md");
+    hdf5::write_attribute(h5md.get(), "version", std::vector<int>{1, 1});
+    Handle author = hdf5::create_group(h5md.get(), "author");
+    hdf5::write_attribute(author.get(), "name", options.author);
+    Handle creator = hdf5::create_group(h5md.get(), "creator");
+    hdf5::write_attribute(creator.get(), "name", std::string("mesotherm"));
+    hdf5::write_attribute(creator.get(), "version", std::string(creator_version));
+
+    Handle particles_root = hdf5::create_group(file.get(), "particles");
+    particles = hdf5::create_group(particles_root.get(), "all");
+    Handle box_group = hdf5::create_group(particles.get(), "box");
+    hdf5::write_attribute(box_group.get(), "dimension", std::vector<int>{dim});
+    std::vector<std::string> boundary;
+    std::vector<double> edges, lower;
+    for (int axis = 0; axis < dim; ++axis) {
+        boundary.push_back(boundary_name(box.boundary[axis]));
+        edges.push_back(box.length(axis));
+        lower.push_back(box.lo[axis]);
+    }
+    hdf5::write_attribute(box_group.get(), "boundary", boundary);
+    const std::vector<hsize_t> axis_dims{static_cast<hsize_t>(dim)};
+    hdf5::write_double_dataset(box_group.get(), "edges", axis_dims, edges.data());
+    hdf5::write_double_dataset(box_group.get(), "lower_corner", axis_dims, lower.data());
+    hdf5::write_double_dataset(particles.get(), "mass", {static_cast<hsize_t>(particle_count)}, masses.data());
+
+    const auto n = static_cast<hsize_t>(particle_count);
+    const auto d = static_cast<hsize_t>(dim);
+    position = create_series(particles.get(), "position", {n, d});
+    velocity = create_series(particles.get(), "velocity", {n, d});
+    temperature = create_series(particles.get(), "temperature", {n});
+    observables = hdf5::create_group(file.get(), "observables");
+    parameters = hdf5::create_group(file.get(), "parameters");
+    Handle solver = hdf5::create_group(parameters.get(), "solver");
+    if (!options.case_text.empty()) write_case(options.case_text);
+}
+
+void H5mdWriter::Impl::flush_file() {
+    hdf5::check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "cannot flush");
+}
+
+void H5mdWriter::Impl::write_case(const std::string& text) {
+    if (H5Lexists(parameters.get(), "case", H5P_DEFAULT) > 0)
+        hdf5::check(H5Ldelete(parameters.get(), "case", H5P_DEFAULT), "cannot replace /parameters/case");
+    hdf5::write_string_dataset(parameters.get(), "case", text);
+}
+
+void H5mdWriter::Impl::update_sidecar(bool force_rewrite) {
+    if (!options.write_xdmf) return;
+    const std::size_t frames = frame_times.size();
+    // Rewriting costs O(frames), so after the first frames the sidecar is refreshed only once
+    // it lags by a sixteenth: O(1) amortised per frame, and close() brings it up to date.
+    const std::size_t lag = frames - frames_in_sidecar;
+    if (!force_rewrite && lag < std::max<std::size_t>(1, frames / 16)) return;
+    if (force_rewrite && lag == 0 && frames_in_sidecar > 0) return;
+    XdmfLayout layout;
+    layout.h5_file_name = file_stem_name(path);
+    layout.dimension = box.dim;
+    layout.particle_count = particle_count;
+    layout.times = frame_times;
+    layout.has_forces = force.has_value();
+    write_xdmf(xdmf_path_for(path), layout);
+    frames_in_sidecar = frames;
+}
+
+H5mdWriter::H5mdWriter(const std::string& path, const Box& box, const Vector& masses,
+                       const H5mdWriterOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+    Impl& impl = *impl_;
+    impl.path = path;
+    impl.options = options;
+    impl.box = box;
+    impl.particle_count = masses.size();
+    hdf5::QuietErrors quiet;
+    try {
+        box.validate();
+    } catch (const Error& error) {
+        impl.fail(error.what());
+    }
+    impl.create_file();
+    impl.guarded([&] {
+        impl.write_fixed_parts(masses);
+        impl.flush_file();
+    });
+}
+
+H5mdWriter::~H5mdWriter() {
+    if (!impl_) return;
+    try {
+        close();
+    } catch (...) {
+        // A destructor must not throw; close() explicitly to see the error.
+    }
+}
+
+H5mdWriter::H5mdWriter(H5mdWriter&&) noexcept = default;
+H5mdWriter& H5mdWriter::operator=(H5mdWriter&&) noexcept = default;
+
+void H5mdWriter::append_frame(std::int64_t step, double time, const ConstMatrixRef& x, const ConstMatrixRef& v,
+                              const ConstVectorRef& T, const Matrix* forces) {
+    Impl& impl = *impl_;
+    const auto d = static_cast<Eigen::Index>(impl.box.dim);
+    const auto n = static_cast<Eigen::Index>(impl.particle_count);
+    auto require_shape = [&](const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows) {
+        if (rows != want_rows || cols != n)
+            impl.fail(std::string(what) + " has shape " + std::to_string(rows) + " x " + std::to_string(cols) +
+                      ", expected " + std::to_string(want_rows) + " x " + std::to_string(n));
+    };
+    require_shape("positions", x.rows(), x.cols(), d);
+    require_shape("velocities", v.rows(), v.cols(), d);
+    if (T.size() != n)
+        impl.fail("temperatures have " + std::to_string(T.size()) + " entries, expected " + std::to_string(n));
+    if (forces != nullptr) require_shape("forces", forces->rows(), forces->cols(), d);
+    if (!std::isfinite(time)) impl.fail("frame time " + std::to_string(time) + " is not finite");
+    if (impl.last_step && step <= *impl.last_step)
+        impl.fail("step " + std::to_string(step) + " does not follow step " + std::to_string(*impl.last_step));
+    const bool first_frame = impl.frame_times.empty();
+    if (!first_frame && (forces != nullptr) != impl.force.has_value())
+        impl.fail(impl.force ? "this file stores forces, but the frame has none"
+                             : "forces were not stored from the first frame, so they cannot be added later");
+
+    impl.guarded([&] {
+        if (first_frame && forces != nullptr)
+            impl.force = create_series(impl.particles.get(), "force",
+                                       {static_cast<hsize_t>(n), static_cast<hsize_t>(d)});
+        // Eigen arrays may be strided views: copy to contiguous storage (D x N column-major =
+        // the [N][D] row-major layout of one H5MD entry).
+        const Matrix positions = x, velocities = v;
+        const Vector temperatures = T;
+        write_value_and_time(impl.position, time, positions.data());
+        write_value_and_time(impl.velocity, time, velocities.data());
+        write_value_and_time(impl.temperature, time, temperatures.data());
+        if (impl.force) write_value_and_time(*impl.force, time, forces->data());
+        impl.flush_file();
+        commit_step(impl.position, step);
+        commit_step(impl.velocity, step);
+        commit_step(impl.temperature, step);
+        if (impl.force) commit_step(*impl.force, step);
+        impl.flush_file();
+        impl.frame_times.push_back(time);
+        impl.last_step = step;
+        impl.update_sidecar(false);
+    });
+}
+
+void H5mdWriter::append_observables(std::int64_t step, double time, const std::map<std::string, double>& values) {
+    Impl& impl = *impl_;
+    for (const auto& [name, value] : values) {
+        (void)value;
+        if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+            impl.fail("observable name '" + name + "' is empty or contains '/'");
+    }
+    impl.guarded([&] {
+        for (const auto& [name, value] : values) {
+            auto found = impl.observable_series.find(name);
+            if (found == impl.observable_series.end())
+                found = impl.observable_series.emplace(name, create_series(impl.observables.get(), name, {})).first;
+            write_value_and_time(found->second, time, &value);
+        }
+        impl.flush_file();
+        for (const auto& entry : values) commit_step(impl.observable_series.at(entry.first), step);
+        impl.flush_file();
+    });
+}
+
+void H5mdWriter::write_parameters(const std::string& case_text, const SolverStatistics& statistics) {
+    Impl& impl = *impl_;
+    impl.guarded([&] {
+        impl.write_case(case_text);
+        Handle solver = hdf5::open_group(impl.parameters.get(), "solver");
+        for (const std::string& old : hdf5::attribute_names(solver.get()))
+            hdf5::check(H5Adelete(solver.get(), old.c_str()), "cannot remove solver statistic '" + old + "'");
+        for (const auto& [name, value] : statistics) {
+            if (const auto* count = std::get_if<std::int64_t>(&value))
+                hdf5::write_attribute(solver.get(), name, *count);
+            else
+                hdf5::write_attribute(solver.get(), name, std::get<double>(value));
+        }
+        impl.flush_file();
+    });
+}
+
+void H5mdWriter::flush() {
+    impl_->guarded([&] { impl_->flush_file(); });
+}
+
+void H5mdWriter::close() {
+    Impl& impl = *impl_;
+    if (!impl.file.valid()) return;
+    hdf5::QuietErrors quiet;
+    std::string failure;
+    try {
+        impl.update_sidecar(true);
+    } catch (const Error& error) {
+        failure = error.what();
+    }
+    // Close every object before the file so H5Fclose really releases it.
+    impl.force.reset();
+    impl.observable_series.clear();
+    impl.position = Series{};
+    impl.velocity = Series{};
+    impl.temperature = Series{};
+    impl.particles.reset();
+    impl.observables.reset();
+    impl.parameters.reset();
+    if (!impl.file.reset() && failure.empty()) failure = "cannot close: " + hdf5::last_error_description();
+    if (!failure.empty()) impl.fail(failure);
+}
+
+const std::string& H5mdWriter::path() const { return impl_->path; }
+
+std::string H5mdWriter::xdmf_path() const { return xdmf_path_for(impl_->path); }
+
+std::int64_t H5mdWriter::frame_count() const { return static_cast<std::int64_t>(impl_->frame_times.size()); }
+
+}  // namespace mesotherm

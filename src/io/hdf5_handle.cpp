@@ -1,0 +1,305 @@
+#include "io/hdf5_handle.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "mesotherm/error.hpp"
+
+namespace mesotherm::hdf5 {
+
+Handle& Handle::operator=(Handle&& other) noexcept {
+    if (this != &other) {
+        reset();
+        id_ = other.id_;
+        closer_ = other.closer_;
+        other.id_ = H5I_INVALID_HID;
+    }
+    return *this;
+}
+
+bool Handle::reset() noexcept {
+    bool ok = true;
+    if (id_ >= 0 && closer_ != nullptr) ok = closer_(id_) >= 0;
+    id_ = H5I_INVALID_HID;
+    return ok;
+}
+
+QuietErrors::QuietErrors() {
+    H5Eget_auto2(H5E_DEFAULT, &previous_function_, &previous_data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+QuietErrors::~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, previous_function_, previous_data_); }
+
+namespace {
+
+herr_t keep_innermost(unsigned position, const H5E_error2_t* entry, void* client) {
+    // Walking upward, position 0 is where the library detected the problem.
+    if (position == 0 && entry->desc != nullptr) *static_cast<std::string*>(client) = entry->desc;
+    return 0;
+}
+
+}  // namespace
+
+std::string last_error_description() {
+    std::string description;
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, keep_innermost, &description);
+    return description;
+}
+
+void check(herr_t status, const std::string& what) {
+    if (status >= 0) return;
+    const std::string cause = last_error_description();
+    throw Error(cause.empty() ? what : what + ": " + cause);
+}
+
+Handle checked(hid_t id, Handle::Closer closer, const std::string& what) {
+    if (id < 0) check(-1, what);
+    return Handle(id, closer);
+}
+
+Handle checked_group(hid_t id, const std::string& what) { return checked(id, H5Gclose, what); }
+Handle checked_dataset(hid_t id, const std::string& what) { return checked(id, H5Dclose, what); }
+Handle checked_space(hid_t id, const std::string& what) { return checked(id, H5Sclose, what); }
+Handle checked_type(hid_t id, const std::string& what) { return checked(id, H5Tclose, what); }
+Handle checked_plist(hid_t id, const std::string& what) { return checked(id, H5Pclose, what); }
+Handle checked_attribute(hid_t id, const std::string& what) { return checked(id, H5Aclose, what); }
+
+bool path_exists(hid_t location, const std::string& path) {
+    // H5Lexists fails (rather than answering false) when an intermediate group is missing,
+    // so test one component at a time.
+    std::string prefix;
+    std::istringstream parts(path);
+    std::string part;
+    while (std::getline(parts, part, '/')) {
+        if (part.empty()) continue;
+        prefix += (prefix.empty() ? "" : "/") + part;
+        if (H5Lexists(location, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    }
+    return true;
+}
+
+Handle create_group(hid_t location, const std::string& name) {
+    return checked_group(H5Gcreate2(location, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                         "cannot create group '" + name + "'");
+}
+
+Handle open_group(hid_t location, const std::string& path) {
+    return checked_group(H5Gopen2(location, path.c_str(), H5P_DEFAULT), "cannot open group '" + path + "'");
+}
+
+Handle open_dataset(hid_t location, const std::string& path) {
+    return checked_dataset(H5Dopen2(location, path.c_str(), H5P_DEFAULT),
+                           "cannot open dataset '" + path + "'");
+}
+
+Handle string_type(std::size_t length) {
+    Handle type = checked_type(H5Tcopy(H5T_C_S1), "cannot copy the string type");
+    check(H5Tset_size(type.get(), length < 1 ? 1 : length), "cannot size a string type");
+    check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), "cannot set string padding");
+    check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "cannot set string character set");
+    return type;
+}
+
+namespace {
+
+void write_attribute_raw(hid_t object, const std::string& name, hid_t file_type, hid_t memory_type,
+                         const std::vector<hsize_t>& dims, const void* data) {
+    if (H5Aexists(object, name.c_str()) > 0) check(H5Adelete(object, name.c_str()), "cannot replace attribute '" + name + "'");
+    Handle space = dims.empty() ? checked_space(H5Screate(H5S_SCALAR), "cannot create a scalar space")
+                                : checked_space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                                                "cannot create an attribute space");
+    Handle attribute = checked_attribute(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+                                         "cannot create attribute '" + name + "'");
+    check(H5Awrite(attribute.get(), memory_type, data), "cannot write attribute '" + name + "'");
+}
+
+Handle open_attribute(hid_t object, const std::string& name) {
+    return checked_attribute(H5Aopen(object, name.c_str(), H5P_DEFAULT), "cannot open attribute '" + name + "'");
+}
+
+hssize_t attribute_size(hid_t attribute, const std::string& name) {
+    Handle space = checked_space(H5Aget_space(attribute), "cannot read the shape of attribute '" + name + "'");
+    return H5Sget_simple_extent_npoints(space.get());
+}
+
+}  // namespace
+
+void write_attribute(hid_t object, const std::string& name, const std::vector<int>& values) {
+    write_attribute_raw(object, name, H5T_STD_I32LE, H5T_NATIVE_INT, {values.size()}, values.data());
+}
+
+void write_attribute(hid_t object, const std::string& name, std::int64_t value) {
+    write_attribute_raw(object, name, H5T_STD_I64LE, H5T_NATIVE_INT64, {}, &value);
+}
+
+void write_attribute(hid_t object, const std::string& name, double value) {
+    write_attribute_raw(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value);
+}
+
+void write_attribute(hid_t object, const std::string& name, const std::string& value) {
+    Handle type = string_type(value.size() + 1);
+    write_attribute_raw(object, name, type.get(), type.get(), {}, value.c_str());
+}
+
+void write_attribute(hid_t object, const std::string& name, const std::vector<std::string>& values) {
+    std::size_t width = 1;
+    for (const auto& value : values) width = std::max(width, value.size() + 1);
+    std::vector<char> packed(width * values.size(), '\0');
+    for (std::size_t i = 0; i < values.size(); ++i) values[i].copy(packed.data() + i * width, values[i].size());
+    Handle type = string_type(width);
+    write_attribute_raw(object, name, type.get(), type.get(), {values.size()}, packed.data());
+}
+
+bool has_attribute(hid_t object, const std::string& name) { return H5Aexists(object, name.c_str()) > 0; }
+
+namespace {
+
+herr_t collect_attribute_name(hid_t, const char* name, const H5A_info_t*, void* client) {
+    static_cast<std::vector<std::string>*>(client)->emplace_back(name);
+    return 0;
+}
+
+herr_t collect_link_name(hid_t, const char* name, const H5L_info_t*, void* client) {
+    static_cast<std::vector<std::string>*>(client)->emplace_back(name);
+    return 0;
+}
+
+}  // namespace
+
+std::vector<std::string> attribute_names(hid_t object) {
+    std::vector<std::string> names;
+    hsize_t position = 0;
+    check(H5Aiterate2(object, H5_INDEX_NAME, H5_ITER_INC, &position, collect_attribute_name, &names),
+          "cannot list attributes");
+    return names;
+}
+
+bool attribute_is_integer(hid_t object, const std::string& name) {
+    Handle attribute = open_attribute(object, name);
+    Handle type = checked_type(H5Aget_type(attribute.get()), "cannot read the type of attribute '" + name + "'");
+    return H5Tget_class(type.get()) == H5T_INTEGER;
+}
+
+std::vector<int> read_int_attribute(hid_t object, const std::string& name) {
+    Handle attribute = open_attribute(object, name);
+    std::vector<int> values(static_cast<std::size_t>(attribute_size(attribute.get(), name)));
+    check(H5Aread(attribute.get(), H5T_NATIVE_INT, values.data()), "cannot read attribute '" + name + "'");
+    return values;
+}
+
+std::int64_t read_int64_attribute(hid_t object, const std::string& name) {
+    Handle attribute = open_attribute(object, name);
+    if (attribute_size(attribute.get(), name) != 1) throw Error("attribute '" + name + "' is not a scalar");
+    std::int64_t value = 0;
+    check(H5Aread(attribute.get(), H5T_NATIVE_INT64, &value), "cannot read attribute '" + name + "'");
+    return value;
+}
+
+double read_double_attribute(hid_t object, const std::string& name) {
+    Handle attribute = open_attribute(object, name);
+    if (attribute_size(attribute.get(), name) != 1) throw Error("attribute '" + name + "' is not a scalar");
+    double value = 0.0;
+    check(H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value), "cannot read attribute '" + name + "'");
+    return value;
+}
+
+namespace {
+
+/// Reads @p count strings stored with file type @p stored_type through @p read.
+template <class ReadFunction>
+std::vector<std::string> read_strings(hid_t stored_type, std::size_t count, const std::string& what,
+                                      ReadFunction read) {
+    if (H5Tget_class(stored_type) != H5T_STRING) throw Error(what + " is not a string");
+    std::vector<std::string> values;
+    if (H5Tis_variable_str(stored_type) > 0) {
+        Handle memory_type = checked_type(H5Tcopy(H5T_C_S1), "cannot copy the string type");
+        check(H5Tset_size(memory_type.get(), H5T_VARIABLE), "cannot make a variable string type");
+        std::vector<char*> pointers(count, nullptr);
+        check(read(memory_type.get(), pointers.data()), "cannot read " + what);
+        for (char* pointer : pointers) {
+            values.emplace_back(pointer != nullptr ? pointer : "");
+            H5free_memory(pointer);
+        }
+        return values;
+    }
+    const std::size_t width = H5Tget_size(stored_type);
+    Handle memory_type = checked_type(H5Tcopy(stored_type), "cannot copy a string type");
+    std::vector<char> packed(width * count + 1, '\0');
+    check(read(memory_type.get(), packed.data()), "cannot read " + what);
+    for (std::size_t i = 0; i < count; ++i) {
+        const char* start = packed.data() + i * width;
+        std::size_t length = 0;
+        while (length < width && start[length] != '\0') ++length;
+        values.emplace_back(start, length);
+    }
+    return values;
+}
+
+}  // namespace
+
+std::vector<std::string> read_string_attribute(hid_t object, const std::string& name) {
+    Handle attribute = open_attribute(object, name);
+    Handle type = checked_type(H5Aget_type(attribute.get()), "cannot read the type of attribute '" + name + "'");
+    const auto count = static_cast<std::size_t>(attribute_size(attribute.get(), name));
+    return read_strings(type.get(), count, "attribute '" + name + "'",
+                        [&](hid_t memory_type, void* buffer) { return H5Aread(attribute.get(), memory_type, buffer); });
+}
+
+void write_double_dataset(hid_t location, const std::string& name, const std::vector<hsize_t>& dims,
+                          const double* data) {
+    Handle space = checked_space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                                 "cannot create the space of '" + name + "'");
+    Handle dataset = checked_dataset(H5Dcreate2(location, name.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                                                H5P_DEFAULT, H5P_DEFAULT),
+                                     "cannot create dataset '" + name + "'");
+    check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+          "cannot write dataset '" + name + "'");
+}
+
+void write_string_dataset(hid_t location, const std::string& name, const std::string& text) {
+    Handle type = string_type(text.size() + 1);
+    Handle space = checked_space(H5Screate(H5S_SCALAR), "cannot create a scalar space");
+    Handle dataset = checked_dataset(H5Dcreate2(location, name.c_str(), type.get(), space.get(), H5P_DEFAULT,
+                                                H5P_DEFAULT, H5P_DEFAULT),
+                                     "cannot create dataset '" + name + "'");
+    check(H5Dwrite(dataset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, text.c_str()),
+          "cannot write dataset '" + name + "'");
+}
+
+std::vector<hsize_t> dataset_dims(hid_t dataset) {
+    Handle space = checked_space(H5Dget_space(dataset), "cannot read a dataset's shape");
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank < 0) check(-1, "cannot read a dataset's rank");
+    std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+    if (rank > 0) check(H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr), "cannot read a dataset's shape");
+    return dims;
+}
+
+std::vector<double> read_doubles(hid_t dataset) {
+    hsize_t count = 1;
+    for (hsize_t extent : dataset_dims(dataset)) count *= extent;
+    std::vector<double> values(static_cast<std::size_t>(count));
+    if (count > 0)
+        check(H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+              "cannot read a dataset");
+    return values;
+}
+
+std::string read_string_dataset(hid_t dataset) {
+    Handle type = checked_type(H5Dget_type(dataset), "cannot read a dataset's type");
+    const auto strings = read_strings(type.get(), 1, "a text dataset", [&](hid_t memory_type, void* buffer) {
+        return H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);
+    });
+    return strings.front();
+}
+
+std::vector<std::string> child_names(hid_t group) {
+    std::vector<std::string> names;
+    hsize_t position = 0;
+    check(H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &position, collect_link_name, &names),
+          "cannot list a group");
+    return names;
+}
+
+}  // namespace mesotherm::hdf5
