@@ -37,8 +37,9 @@ struct EnergyFlows {
 /// System, with group conditions. It owns a neighbour list (rebuilt when a particle moved more
 /// than half the skin, at which point pattern_version() increments) and the Jacobian pattern.
 ///
-/// Split: explicit = x' = v and the conservative and external forces; implicit = dissipative
-/// forces, heating and conduction (and, with the consistent closure, the effective capacity).
+/// Split: explicit = the conservative and external forces; implicit = dissipative forces,
+/// heating and conduction (and, with the consistent closure, the effective capacity); the
+/// kinematics x' = v goes with the implicit part unless options.implicit_kinematics is false.
 class Model final : public OdeProblem {
 public:
     /// Takes a copy of @p system; validates everything (groups named in conditions must exist).
@@ -70,6 +71,8 @@ public:
     const EnergyFlows& flows() const;
     /// Restarts the flow accumulators (e.g. after resetting an integrator), starting at (t, y).
     void reset_flows(double t, const double* y);
+    /// Continues the accounting of an earlier run (restart from a checkpoint).
+    void restore_flows(const EnergyFlows& flows);
     /// Forces (conservative + dissipative + external) on every particle at @p y, D x N.
     Matrix total_forces(const double* y);
 

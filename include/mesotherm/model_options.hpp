@@ -35,6 +35,10 @@ struct ModelOptions {
     HeatParams heat;                     ///< heat.conductivity = 0 switches conduction off
     std::vector<GroupCondition> conditions;
     double skin = 0.3;                   ///< Verlet skin of the neighbour list, in units of r0
+    /// IMEX split: true puts the kinematics x' = v into the implicit part with the dissipation
+    /// (the fast damped [x, v] subsystem is then solved implicitly as a whole); false keeps it
+    /// explicit with the conservative forces. See docs/theory.md, "IMEX split".
+    bool implicit_kinematics = true;
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.
     void validate() const;

@@ -14,8 +14,8 @@ namespace mesotherm {
 /// Which part of f a Jacobian or product refers to.
 enum class RhsPart {
     Full,      ///< f = f_explicit + f_implicit
-    Explicit,  ///< conservative forces, loads, velocity kinematics (x' = v)
-    Implicit   ///< dissipation, heating and conduction (stiff; see docs/theory.md)
+    Explicit,  ///< non-stiff part (for the model: conservative forces and loads)
+    Implicit   ///< stiff part (for the model: dissipation, heating, conduction, kinematics)
 };
 
 /// A first-order system y' = f(t, y) on the state layout [x, v, T].

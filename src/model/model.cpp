@@ -137,10 +137,9 @@ void Model::rhs(double t, const double* y, double* ydot, RhsPart part) {
     xdot.setZero();
     vdot.setZero();
     Tdot.setZero();
-    if (explicit_terms) {
-        xdot = L.velocities(y);
-        vdot = m.terms.potential.forces + m.external_force;
-    }
+    const bool kinematics = m.options.implicit_kinematics ? implicit_terms : explicit_terms;
+    if (kinematics) xdot = L.velocities(y);
+    if (explicit_terms) vdot = m.terms.potential.forces + m.external_force;
     if (implicit_terms) {
         if (m.dissipation_on) vdot += m.terms.dissipation.forces;
         Tdot = m.terms.heat_power.cwiseQuotient(m.terms.capacity);
@@ -209,6 +208,8 @@ void Model::step_accepted(double t, const double* y) {
 }
 
 const EnergyFlows& Model::flows() const { return impl_->flows; }
+
+void Model::restore_flows(const EnergyFlows& flows) { impl_->flows = flows; }
 
 void Model::reset_flows(double t, const double* y) {
     impl_->flows = EnergyFlows{};

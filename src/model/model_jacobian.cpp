@@ -111,7 +111,7 @@ const CsrMatrix& Model::Impl::assemble(double t, const double* y, RhsPart part) 
     std::fill(jac.values.begin(), jac.values.end(), 0.0);
 
     const int n = layout.particles;
-    if (explicit_terms) {
+    if (options.implicit_kinematics ? implicit_terms : explicit_terms) {
         for (std::int64_t r = 0; r < layout.block_size(Block::Position); ++r) jac.values[jac.row_start[r]] = 1.0;
     }
     const ConstMatrixMap x = layout.positions(y);

@@ -41,8 +41,10 @@ void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPar
            shifted_block(jac, L.offset(Block::Velocity), L.block_size(Block::Velocity), gamma), "velocity");
     factor(m.temperature_solver,
            shifted_block(jac, L.offset(Block::Temperature), L.block_size(Block::Temperature), gamma), "temperature");
-    // Without x' = v in the part (IMEX implicit part) the x block of P is the identity.
-    m.preconditioner_gamma = part == RhsPart::Implicit ? 0.0 : gamma;
+    // Without x' = v in the part the x block of P is the identity.
+    const bool kinematics = part == RhsPart::Full ||
+                            (part == RhsPart::Implicit) == m.options.implicit_kinematics;
+    m.preconditioner_gamma = kinematics ? gamma : 0.0;
 }
 
 void Model::preconditioner_solve(const double* r, double* z) {

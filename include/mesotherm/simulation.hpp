@@ -1,0 +1,66 @@
+#pragma once
+/// @file simulation.hpp
+/// @brief The one object a host needs: a System, its physics and an integrator, advanced in time.
+///
+/// @code
+/// mesotherm::System system = mesotherm::System::from_lattice(spec);
+/// mesotherm::Simulation sim(system, model_options, integrator_options);
+/// sim.advance_to(10.0);
+/// std::cout << sim.energy().total() << "\n";
+/// @endcode
+
+#include <memory>
+
+#include "mesotherm/integrator.hpp"
+#include "mesotherm/model.hpp"
+
+namespace mesotherm {
+
+/// A running simulation. Owns its Model and Integrator (and through it its SUNDIALS context):
+/// two Simulations in one process, on one thread or two, never share state.
+class Simulation {
+public:
+    /// Builds the model from @p system and @p model, and an integrator starting at @p t0.
+    /// Throws mesotherm::Error naming the first invalid input.
+    Simulation(const System& system, const ModelOptions& model, const IntegratorOptions& integrator, double t0 = 0.0);
+    ~Simulation();
+    Simulation(Simulation&&) noexcept;
+    Simulation& operator=(Simulation&&) noexcept;
+
+    /// Integrates to time @p t (exact value there). Throws mesotherm::Error on solver failure.
+    void advance_to(double t);
+    /// One internal step of the integrator.
+    void step();
+
+    /// Current time.
+    double time() const;
+    /// Current state y = [x, v, T] (layout() tells the blocks).
+    const double* state() const;
+    StateLayout layout() const;
+    /// Positions, velocities (D x N) and temperatures (N) of the current state.
+    Matrix positions() const;
+    Matrix velocities() const;
+    Vector temperatures() const;
+
+    /// Kinetic, potential and thermal energy now.
+    EnergyParts energy();
+    /// Energy that crossed the boundaries (and was dissipated) since the start.
+    const EnergyFlows& flows() const;
+    /// Solver work counters and timings.
+    IntegratorStats stats() const;
+
+    /// Replaces the state (e.g. from a checkpoint) and restarts the integrator at @p t.
+    /// @p flows continues the energy accounting of an earlier run.
+    void restart(double t, const double* y, const EnergyFlows& flows = {});
+
+    Model& model();
+    const Model& model() const;
+    Integrator& integrator();
+    const IntegratorOptions& integrator_options() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mesotherm

@@ -1,0 +1,206 @@
+// The model driven by every integrator: conservation, energy balance with dissipation, the stiff
+// viscous case, linear-solver agreement, and independence of concurrent simulations.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <thread>
+
+#include "mesotherm/error.hpp"
+#include "mesotherm/simulation.hpp"
+#include "support/configurations.hpp"
+
+namespace mesotherm {
+namespace {
+
+System small_crystal(double speed) {
+    // 30 particles in a periodic 2D hex crystal, warm and slightly disordered.
+    LatticeSpec spec = testing::small_spec(2, 5, true);
+    spec.cells = {5, 3, 1};
+    return testing::disordered_crystal(spec, 0.05, 5, 0.2, 0.2, speed);
+}
+
+ModelOptions conservative_options() {
+    ModelOptions o;
+    o.potential.pair_cutoff = 1.8;
+    o.potential.kernel_radius = 1.8;
+    o.potential.mixing = MixingMode::Constant;
+    o.potential.alpha = 0.5;
+    return o;
+}
+
+ModelOptions dissipative_options(double eta) {
+    ModelOptions o = conservative_options();
+    o.dissipation_enabled = true;
+    o.dissipation.eta = eta;
+    o.dissipation.zeta = eta;
+    o.dissipation.radius = 1.8;
+    o.heat.conductivity = 0.5;
+    o.heat.radius = 1.6;
+    return o;
+}
+
+IntegratorOptions method_options(Method method, double rtol) {
+    IntegratorOptions o;
+    o.method = method;
+    o.rtol = rtol;
+    o.atol_position = o.atol_velocity = o.atol_temperature = rtol * 1e-2;
+    o.max_steps = 1000000;
+    if (method == Method::Verlet) o.dt = std::sqrt(rtol) * 0.5;  // tighter "tolerance", smaller step
+    return o;
+}
+
+double energy_drift(const ModelOptions& model, const IntegratorOptions& integrator, double t_end) {
+    Simulation sim(small_crystal(0.3), model, integrator);
+    const double h0 = sim.energy().total();
+    sim.advance_to(t_end);
+    return std::abs(sim.energy().total() - h0);
+}
+
+class EveryMethod : public ::testing::TestWithParam<Method> {};
+
+TEST_P(EveryMethod, ConservesEnergyWithinABoundThatShrinksWithTolerance) {
+    const Method method = GetParam();
+    const double loose = energy_drift(conservative_options(), method_options(method, 1e-4), 1.5);
+    const double tight = energy_drift(conservative_options(), method_options(method, 1e-7), 1.5);
+    EXPECT_LT(tight, loose) << to_string(method);
+    EXPECT_LT(tight, 1e-4) << to_string(method);
+}
+
+TEST_P(EveryMethod, DissipationTurnsKineticEnergyIntoHeatAtConstantTotal) {
+    const Method method = GetParam();
+    Simulation sim(small_crystal(0.3), dissipative_options(0.5), method_options(method, 1e-7));
+    const EnergyParts start = sim.energy();
+    sim.advance_to(1.0);
+    const EnergyParts end = sim.energy();
+    const double dissipated = sim.flows().dissipated;
+    EXPECT_GT(dissipated, 0.05 * start.kinetic) << to_string(method);
+    EXPECT_LT(end.kinetic, start.kinetic);
+    EXPECT_NEAR(end.thermal - start.thermal, dissipated, 1e-3 * dissipated);
+    EXPECT_LT(std::abs(end.total() - start.total()), 1e-3 * dissipated) << to_string(method);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, EveryMethod,
+                         ::testing::Values(Method::CvodeBdf, Method::CvodeAdams, Method::ArkodeErk, Method::ArkodeDirk,
+                                           Method::ArkodeImex, Method::Verlet),
+                         [](const auto& info) {
+                             std::string s = to_string(info.param);
+                             for (char& c : s) if (c == '-') c = '_';
+                             return s;
+                         });
+
+/// Largest |eigenvalue| of the velocity-velocity block of the Jacobian at @p y.
+double stiffest_rate(Model& model, const Vector& y) {
+    CsrMatrix jac;
+    model.jacobian(0.0, y.data(), RhsPart::Full, jac);
+    const StateLayout L = model.layout();
+    const auto n = L.block_size(Block::Velocity), off = L.offset(Block::Velocity);
+    Eigen::MatrixXd vv = Eigen::MatrixXd::Zero(n, n);
+    for (std::int64_t r = 0; r < n; ++r)
+        for (std::int64_t k = jac.row_start[off + r]; k < jac.row_start[off + r + 1]; ++k) {
+            const std::int64_t c = jac.col_index[k] - off;
+            if (c >= 0 && c < n) vv(r, c) = jac.values[k];
+        }
+    return vv.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+double rms_difference(const Matrix& a, const Matrix& b) {
+    return std::sqrt((a - b).squaredNorm() / double(a.size()));
+}
+
+TEST(StiffViscousCase, ImplicitMethodsNeedAHundredTimesFewerStepsThanStableVerlet) {
+    const ModelOptions model = dissipative_options(4000.0);
+    const double t_end = 2.0;
+    Model probe(small_crystal(0.3), model);
+    const double rate = stiffest_rate(probe, probe.initial_state());
+    const double verlet_limit = 2.0 / rate;  // explicit damping is stable only for dt * rate < 2
+    const double verlet_steps = t_end / verlet_limit;
+    std::printf("stiffest rate %.4g, verlet stable dt <= %.3g, >= %.0f steps\n", rate, verlet_limit, verlet_steps);
+    ASSERT_GT(t_end / verlet_limit, 1000.0);  // the case really is stiff
+
+    // Verlet is indeed unstable above the limit and stable below it.
+    {
+        IntegratorOptions o = method_options(Method::Verlet, 1e-6);
+        o.dt = 1.5 * verlet_limit;
+        bool blew_up = false;
+        try {
+            Simulation sim(small_crystal(0.3), model, o);
+            sim.advance_to(200 * o.dt);
+            blew_up = !(sim.energy().kinetic < 1e3);
+        } catch (const Error&) {
+            blew_up = true;
+        }
+        EXPECT_TRUE(blew_up);
+        o.dt = 0.5 * verlet_limit;
+        Simulation sim(small_crystal(0.3), model, o);
+        sim.advance_to(200 * o.dt);
+        EXPECT_LT(sim.energy().kinetic, 1.0);
+    }
+
+    IntegratorOptions reference_options = method_options(Method::CvodeBdf, 1e-10);
+    Simulation reference(small_crystal(0.0), model, reference_options);
+    reference.advance_to(t_end);
+    for (Method method : {Method::CvodeBdf, Method::ArkodeImex}) {
+        IntegratorOptions o = method_options(method, 1e-6);
+        Simulation sim(small_crystal(0.0), model, o);
+        sim.advance_to(t_end);
+        const double steps = double(sim.stats().steps);
+        std::printf("%s: %.0f steps\n", to_string(method).c_str(), steps);
+        EXPECT_LT(100.0 * steps, verlet_steps) << to_string(method);
+        const double scale = std::sqrt(reference.velocities().squaredNorm() / double(reference.velocities().size()));
+        EXPECT_LT(rms_difference(sim.positions(), reference.positions()), 1e-4) << to_string(method);
+        EXPECT_LT(rms_difference(sim.velocities(), reference.velocities()), 1e-4 * std::max(scale, 1e-2));
+        EXPECT_LT(rms_difference(sim.temperatures(), reference.temperatures()), 1e-4);
+    }
+}
+
+TEST(LinearSolvers, KluAndDenseGiveTheSameTrajectory) {
+    IntegratorOptions dense = method_options(Method::CvodeBdf, 1e-8);
+    dense.linear_solver = LinearSolver::Dense;
+    IntegratorOptions klu = dense;
+    klu.linear_solver = LinearSolver::Klu;
+    Simulation a(small_crystal(0.3), dissipative_options(5.0), dense);
+    Simulation b(small_crystal(0.3), dissipative_options(5.0), klu);
+    a.advance_to(0.5);
+    b.advance_to(0.5);
+    EXPECT_LT(rms_difference(a.positions(), b.positions()), 1e-6);
+    EXPECT_LT(rms_difference(a.temperatures(), b.temperatures()), 1e-6);
+    EXPECT_GT(b.stats().klu_symbolic_analyses, 0);
+}
+
+TEST(LinearSolvers, PreconditionedGmresNeedsFewerIterations) {
+    IntegratorOptions plain = method_options(Method::CvodeBdf, 1e-6);
+    plain.linear_solver = LinearSolver::Gmres;
+    plain.use_preconditioner = false;
+    IntegratorOptions preconditioned = plain;
+    preconditioned.use_preconditioner = true;
+    Simulation a(small_crystal(0.3), dissipative_options(50.0), plain);
+    Simulation b(small_crystal(0.3), dissipative_options(50.0), preconditioned);
+    a.advance_to(0.5);
+    b.advance_to(0.5);
+    std::printf("GMRES linear iterations: %lld without, %lld with the preconditioner\n",
+                static_cast<long long>(a.stats().linear_iterations), static_cast<long long>(b.stats().linear_iterations));
+    EXPECT_LT(b.stats().linear_iterations, a.stats().linear_iterations);
+    EXPECT_LT(rms_difference(a.positions(), b.positions()), 1e-4);
+}
+
+TEST(Concurrency, TwoSimulationsOnTwoThreadsGetWhatTheyGetAlone) {
+    auto run = [](double eta, Method method) {
+        Simulation sim(small_crystal(0.3), dissipative_options(eta), method_options(method, 1e-7));
+        sim.advance_to(0.5);
+        return Vector(Eigen::Map<const Vector>(sim.state(), sim.layout().size()));
+    };
+    const Vector alone_a = run(2.0, Method::CvodeBdf);
+    const Vector alone_b = run(0.5, Method::ArkodeImex);
+    Vector threaded_a, threaded_b;
+    std::thread ta([&] { threaded_a = run(2.0, Method::CvodeBdf); });
+    std::thread tb([&] { threaded_b = run(0.5, Method::ArkodeImex); });
+    ta.join();
+    tb.join();
+    EXPECT_EQ(alone_a, threaded_a);
+    EXPECT_EQ(alone_b, threaded_b);
+}
+
+}  // namespace
+}  // namespace mesotherm
