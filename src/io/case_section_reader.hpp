@@ -17,16 +17,22 @@ namespace mesotherm {
 
 /// An allowed interval for a number, with a readable description for messages.
 struct Range {
-    double lo = -1e308;
-    double hi = 1e308;
+    double lo = -1e308;    ///< lower bound (-1e308: none)
+    double hi = 1e308;     ///< upper bound (1e308: none)
     bool lo_open = false;  ///< lo itself excluded
     bool hi_open = false;  ///< hi itself excluded
 
+    /// Every finite number.
     static Range any() { return {}; }
+    /// value > 0
     static Range positive() { return {0.0, 1e308, true, false}; }
+    /// value >= 0
     static Range non_negative() { return {0.0, 1e308, false, false}; }
+    /// value >= @p lo
     static Range at_least(double lo) { return {lo, 1e308, false, false}; }
+    /// value > @p lo
     static Range above(double lo) { return {lo, 1e308, true, false}; }
+    /// @p lo <= value <= @p hi
     static Range between(double lo, double hi) { return {lo, hi, false, false}; }
 
     /// True when @p value lies in the interval.
