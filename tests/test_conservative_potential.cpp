@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "mesotherm/error.hpp"
@@ -43,19 +44,22 @@ struct Case {
     bool periodic;
     MixingMode mixing;
     PairForm pair;
+    ManyBodyExponents exponents = ManyBodyExponents::Calibrated;
 };
 
 std::string name_of(const ::testing::TestParamInfo<Case>& info) {
     const Case& c = info.param;
     const char* mix = c.mixing == MixingMode::Constant ? "Constant" : c.mixing == MixingMode::Linear ? "Linear" : "FirstOrder";
     return std::to_string(c.dim) + "D" + (c.periodic ? "Periodic" : "Free") + mix +
-           (c.pair == PairForm::LennardJones ? "LJ" : "Ostermeyer");
+           (c.pair == PairForm::LennardJones ? "LJ" : "Ostermeyer") +
+           (c.exponents == ManyBodyExponents::Paper ? "PaperExponents" : "");
 }
 
 PotentialParams params_for(const Case& c) {
     PotentialParams p;
     p.pair = c.pair;
     p.mixing = c.mixing;
+    p.exponents = c.exponents;
     p.alpha = 0.6;
     p.Tc = 1.0;
     p.Tm = 0.5;
@@ -120,6 +124,10 @@ TEST_P(PotentialDerivatives, ForcesDEdTAndJacobianMatchFiniteDifferences) {
         fd_grad_T.col(k) = (p.energy_gradient_T - m.energy_gradient_T) / (2 * hT);
     }
     const Vector force_flat = Eigen::Map<const Vector>(base.forces.data(), D * n);
+    std::printf("relative errors: F %.1e  dF/dx %.1e  dg/dx %.1e  dE/dT %.1e  dF/dT %.1e  dg/dT %.1e\n",
+                relative_error(-fd_dEdx, force_flat), relative_error(sink.force_x, fd_force_x),
+                relative_error(sink.grad_x, fd_grad_x), relative_error(fd_dEdT, base.energy_gradient_T),
+                relative_error(sink.force_T, fd_force_T), relative_error(sink.grad_T, fd_grad_T));
     EXPECT_LT(relative_error(-fd_dEdx, force_flat), 1e-6) << "forces vs -dE/dx";
     EXPECT_LT(relative_error(sink.force_x, fd_force_x), 1e-6) << "dF/dx";
     EXPECT_LT(relative_error(sink.grad_x, fd_grad_x), 1e-6) << "d(dE/dT)/dx";
@@ -156,6 +164,8 @@ std::vector<Case> all_cases() {
         for (bool periodic : {true, false})
             for (MixingMode m : {MixingMode::Constant, MixingMode::Linear, MixingMode::FirstOrder})
                 for (PairForm f : {PairForm::LennardJones, PairForm::Ostermeyer}) cases.push_back({dim, periodic, m, f});
+    for (int dim : {2, 3})
+        cases.push_back({dim, true, MixingMode::Linear, PairForm::Ostermeyer, ManyBodyExponents::Paper});
     return cases;
 }
 

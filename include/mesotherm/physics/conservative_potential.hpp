@@ -38,10 +38,15 @@ public:
 
     /// The largest interaction range, max(pair cutoff, kernel support): build the NeighborList with it.
     double cutoff() const;
+    /// Dimension D the potential was built for.
     int dim() const { return dim_; }
+    /// The validated parameters.
     const PotentialParams& params() const { return params_; }
+    /// The switched radial pair potential.
     const PairPotential& pair() const { return pair_; }
+    /// The density kernel K(r), normalised on the reference lattice.
     const DensityKernel& kernel() const { return kernel_; }
+    /// The many-body energy V*(n).
     const ManyBodyEnergy& many_body() const { return many_; }
 
     /// Energy, forces, dE/dT, per-particle energies and densities of positions @p x (D x N)
