@@ -1,0 +1,112 @@
+#include "mesotherm/physics/conduction.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "mesotherm/error.hpp"
+#include "mesotherm/physics/velocity_gradient.hpp"
+
+namespace mesotherm {
+
+double conduction_kernel(double r, double support, double r0) {
+    return compact_bump(r, support) / compact_bump(r0, support);
+}
+
+double conduction_kernel_derivative(double r, double support, double r0) {
+    return compact_bump_derivative(r, support) / compact_bump(r0, support);
+}
+
+namespace {
+
+/// Checks sizes and calls @p visit(i, j, d_ij, r_ij) for every pair inside the kernel.
+template <typename Visit>
+void for_each_bond(const HeatParams& params, double r0, const Box& box, const ConstMatrixRef& x,
+                   const ConstVectorRef& T, const NeighborList& list, Visit visit) {
+    params.validate();
+    require(r0 > 0.0 && std::isfinite(r0), "conduction: r0 must be positive");
+    require(x.rows() == box.dim && T.size() == x.cols(),
+            "conduction: positions must be D x N with one temperature per particle");
+    const double support = params.radius * r0;
+    require(list.cutoff() >= support * (1.0 - 1e-12),
+            "conduction: neighbour cutoff " + std::to_string(list.cutoff()) +
+                " is shorter than the conduction radius " + std::to_string(support));
+    for (const NeighborPair& pair : list.pairs()) {
+        const Vec3 d = box.displacement(x.col(pair.i).data(), x.col(pair.j).data());
+        const double r = d.norm();
+        if (r < support && r > 0.0) visit(pair.i, pair.j, d, r);
+    }
+}
+
+}  // namespace
+
+ConductionResult conduct(const HeatParams& params, double r0, const Box& box,
+                         const ConstMatrixRef& positions, const ConstVectorRef& temperatures,
+                         const NeighborList& neighbors, const std::vector<bool>& held) {
+    require(held.empty() || static_cast<Eigen::Index>(held.size()) == temperatures.size(),
+            "conduction: held mask must be empty or have one flag per particle");
+    ConductionResult out;
+    out.heat = Vector::Zero(temperatures.size());
+    const double support = params.radius * r0;
+    for_each_bond(params, r0, box, positions, temperatures, neighbors,
+                  [&](int i, int j, const Vec3&, double r) {
+                      const double flux = params.conductivity * conduction_kernel(r, support, r0) *
+                                          (temperatures[j] - temperatures[i]);
+                      out.heat[i] += flux;
+                      out.heat[j] -= flux;
+                  });
+    for (std::size_t i = 0; i < held.size(); ++i)
+        if (held[i]) out.into_held += out.heat[static_cast<Eigen::Index>(i)];
+    return out;
+}
+
+void add_conduction_jacobian(const HeatParams& params, double r0, const Box& box,
+                             const ConstMatrixRef& positions, const ConstVectorRef& temperatures,
+                             const NeighborList& neighbors, JacobianSink& sink) {
+    const double support = params.radius * r0;
+    for_each_bond(params, r0, box, positions, temperatures, neighbors,
+                  [&](int i, int j, const Vec3& d, double r) {
+                      // flux f = kappa Psi(r) (T_j - T_i) enters Q_i with +, Q_j with -.
+                      const double g = params.conductivity * conduction_kernel(r, support, r0);
+                      const double plus = g, minus = -g;
+                      sink.add(Output::Heat, Block::Temperature, i, j, &plus);
+                      sink.add(Output::Heat, Block::Temperature, i, i, &minus);
+                      sink.add(Output::Heat, Block::Temperature, j, i, &plus);
+                      sink.add(Output::Heat, Block::Temperature, j, j, &minus);
+                      const double slope = params.conductivity *
+                                           conduction_kernel_derivative(r, support, r0) *
+                                           (temperatures[j] - temperatures[i]) / r;
+                      const Vec3 df_dxj = slope * d;  // dr/dx_j = d_ij / r
+                      const Vec3 df_dxi = -df_dxj;
+                      sink.add(Output::Heat, Block::Position, i, j, df_dxj.data());
+                      sink.add(Output::Heat, Block::Position, i, i, df_dxi.data());
+                      sink.add(Output::Heat, Block::Position, j, j, df_dxi.data());
+                      sink.add(Output::Heat, Block::Position, j, i, df_dxj.data());
+                  });
+}
+
+Vector effective_capacities(HeatClosure closure, const ConstVectorRef& capacities,
+                            const ConstVectorRef& temperature_gradient) {
+    const bool consistent = closure == HeatClosure::Consistent;
+    require(!consistent || temperature_gradient.size() == capacities.size(),
+            "heat closure: need one dE/dT per particle for the consistent closure");
+    Vector effective = capacities;
+    if (consistent) effective += temperature_gradient;
+    for (Eigen::Index i = 0; i < effective.size(); ++i) {
+        require(std::isfinite(effective[i]) && effective[i] > 0.0,
+                "heat closure: effective heat capacity of particle " + std::to_string(i) + " is " +
+                    std::to_string(effective[i]) +
+                    " (must be positive; c + dE/dT under the consistent closure)");
+    }
+    return effective;
+}
+
+Vector temperature_rates(HeatClosure closure, const ConstVectorRef& capacities,
+                         const ConstVectorRef& temperature_gradient, const ConstVectorRef& heating,
+                         const ConstVectorRef& conduction) {
+    require(heating.size() == capacities.size() && conduction.size() == capacities.size(),
+            "heat closure: heating and conduction need one value per particle");
+    const Vector effective = effective_capacities(closure, capacities, temperature_gradient);
+    return ((heating + conduction).array() / effective.array()).matrix();
+}
+
+}  // namespace mesotherm
