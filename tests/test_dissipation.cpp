@@ -160,6 +160,21 @@ TEST_P(Dissipation, ConservesMomentumAndAngularMomentum) {
     EXPECT_LE(torque.cwiseAbs().maxCoeff(), 1e-13 * scale * x.cwiseAbs().maxCoeff());
 }
 
+TEST_P(Dissipation, VirialOfForcesIsTheSumOfParticleStresses) {
+    // sum_s x_k(s) c_s^T = I (the fit is exact on affine fields), hence
+    // sum_k x_k F_k^T = -sum_i w_i chi_i sigma_i: the continuum stress, see docs.
+    if (GetParam().periodic) GTEST_SKIP() << "needs unwrapped positions";
+    const Scene s(GetParam().dim, false, 19);
+    const DissipationEvaluation e = s.eval(s.sys.velocities());
+    const int dim = s.dim();
+    const Matrix virial = s.sys.positions() * e.forces.transpose();
+    Matrix stress = Matrix::Zero(dim, dim);
+    for (int i = 0; i < s.n(); ++i)
+        stress += s.weights[i] * s.stencil.confidence[i] *
+                  Eigen::Map<const Eigen::MatrixXd>(e.stress.col(i).data(), dim, dim);
+    EXPECT_LE((virial + stress).cwiseAbs().maxCoeff(), 1e-12 * stress.cwiseAbs().maxCoeff());
+}
+
 TEST_P(Dissipation, EulerIdentityAndHeatingTotals) {
     const Scene s(GetParam().dim, GetParam().periodic, 7);
     const Matrix& v = s.sys.velocities();
