@@ -1,0 +1,138 @@
+#pragma once
+/// @file integrator.hpp
+/// @brief Time integration of an OdeProblem: method and linear-solver choice, tolerances,
+///        stepping (advance_to / step), statistics.
+///
+/// The back ends (CVODE, ARKODE, velocity Verlet) live in src/integrators/ and see the model
+/// only through OdeProblem. SUNDIALS is not visible from this header.
+///
+/// Default linear solvers (LinearSolver::Automatic):
+/// - cvode-bdf, arkode-dirk, arkode-imex: Dense for up to 100 unknowns, Klu above.
+/// - cvode-adams: no linear solver; the Adams corrector uses fixed-point iteration. Any
+///   explicit choice (dense, klu, gmres) switches it to Newton iteration with that solver.
+/// - arkode-erk, verlet: none (explicit); an explicit choice is rejected by validate().
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "mesotherm/ode_problem.hpp"
+
+namespace mesotherm {
+
+/// Time integration method.
+enum class Method {
+    CvodeBdf,    ///< CVODE, variable-order BDF (stiff), Newton iteration
+    CvodeAdams,  ///< CVODE, variable-order Adams-Moulton (non-stiff)
+    ArkodeErk,   ///< ARKODE ERKStep, adaptive explicit Runge-Kutta (default order 4)
+    ArkodeDirk,  ///< ARKODE ARKStep, diagonally implicit RK on the full f
+    ArkodeImex,  ///< ARKODE ARKStep, explicit on RhsPart::Explicit, implicit on RhsPart::Implicit
+    Verlet       ///< fixed-step velocity Verlet with a second-order dissipative correction
+};
+
+/// Linear solver inside the Newton iteration of implicit methods.
+enum class LinearSolver {
+    Automatic,  ///< chosen per method and size (see the file comment)
+    Dense,      ///< dense LU of the Jacobian assembled from the problem's CSR
+    Klu,        ///< sparse direct LU (KLU), symbolic analysis redone only on pattern changes
+    Gmres       ///< matrix-free GMRES with the problem's Jacobian-vector product
+};
+
+/// "cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk", "arkode-imex" or "verlet".
+std::string to_string(Method method);
+/// "auto", "dense", "klu" or "gmres".
+std::string to_string(LinearSolver solver);
+/// Inverse of to_string(Method); throws mesotherm::Error listing the valid names.
+Method parse_method(const std::string& name);
+/// Inverse of to_string(LinearSolver); throws mesotherm::Error listing the valid names.
+LinearSolver parse_linear_solver(const std::string& name);
+
+/// Everything that configures an integrator; a plain struct a case file or a host fills.
+struct IntegratorOptions {
+    Method method = Method::CvodeBdf;                 ///< time integration method
+    LinearSolver linear_solver = LinearSolver::Automatic;  ///< for implicit methods
+    double rtol = 1e-6;                               ///< relative tolerance (SUNDIALS methods)
+    double atol_position = 1e-8;                      ///< absolute tolerance on the x block
+    double atol_velocity = 1e-8;                      ///< absolute tolerance on the v block
+    double atol_temperature = 1e-8;                   ///< absolute tolerance on the T block
+    double initial_step = 0.0;                        ///< first step; 0 lets the solver estimate it
+    double max_step = 0.0;                            ///< largest step; 0 means unlimited
+    /// Most internal steps one advance_to() may take before failing with "too much work".
+    std::int64_t max_steps = 100000;
+    /// Fixed step size. Required (> 0) for verlet; for arkode-* a value > 0 switches off
+    /// adaptivity (fixed-step mode); not allowed for cvode-* (must be 0).
+    double dt = 0.0;
+    /// ARKODE only: the implicit part (RhsPart::Implicit for arkode-imex, the full f for
+    /// arkode-dirk) is linear in y, so one Newton iteration per stage suffices. The
+    /// dissipative heating is quadratic in v: set this only when the model says so.
+    bool implicit_is_linear = false;
+    /// Gmres only: use the problem's block preconditioner (left preconditioning).
+    bool use_preconditioner = true;
+    /// Gmres only: Krylov subspace dimension (0: SUNDIALS default, 5).
+    int krylov_dimension = 0;
+    /// true: advance_to(t) makes the solver stop exactly at t (SUNDIALS stop time), so the
+    /// state is a genuine step end. false: the solver steps past t and the output is its
+    /// interpolant (CVodeGetDky / ARKStepGetDky); cheaper for dense output.
+    bool stop_at_output = true;
+
+    /// Throws mesotherm::Error naming the first inconsistent option.
+    void validate() const;
+};
+
+/// Work counters and timings since creation or the last reset().
+struct IntegratorStats {
+    std::int64_t steps = 0;                  ///< accepted internal steps
+    std::int64_t failed_steps = 0;           ///< error-test plus nonlinear-convergence failures
+    std::int64_t rhs_evaluations = 0;        ///< evaluations of f (explicit and implicit parts)
+    std::int64_t jacobian_setups = 0;        ///< Jacobian matrix evaluations
+    std::int64_t preconditioner_setups = 0;  ///< preconditioner_setup calls
+    std::int64_t preconditioner_solves = 0;  ///< preconditioner_solve calls
+    std::int64_t newton_iterations = 0;      ///< nonlinear (Newton or fixed-point) iterations
+    std::int64_t linear_iterations = 0;      ///< Krylov iterations (GMRES)
+    std::int64_t neighbor_rebuilds = 0;      ///< reported by the problem
+    std::int64_t klu_symbolic_analyses = 0;  ///< KLU symbolic factorisations (pattern changes)
+    double rhs_seconds = 0.0;                ///< wall time in f
+    double jacobian_seconds = 0.0;           ///< wall time in Jacobian and preconditioner setups
+    /// Wall time in linear-solver setup and solve (for GMRES this includes the Jacobian-vector
+    /// products and preconditioner solves done inside the Krylov iteration).
+    double linear_solve_seconds = 0.0;
+    double total_seconds = 0.0;              ///< wall time in advance_to() and step()
+};
+
+/// One line per counter, for logs and the CLI.
+std::string to_string(const IntegratorStats& stats);
+
+/// A time integrator bound to one OdeProblem (which must outlive it).
+///
+/// Each instance owns all its solver state (its own SUNDIALS context), so integrators on
+/// different threads do not interact. The problem's step_accepted() is called after every
+/// accepted internal step.
+class Integrator {
+public:
+    virtual ~Integrator() = default;
+
+    /// Builds the back end chosen by @p options (validated first) starting from y(t0) = y0,
+    /// where y0 has problem.size() entries.
+    static std::unique_ptr<Integrator> create(OdeProblem& problem, const IntegratorOptions& options,
+                                              double t0, const double* y0);
+
+    /// Integrates to @p t (>= time()); afterwards time() == t and state() is y(t): a step end
+    /// when options.stop_at_output (stop time), else the solver's interpolant at t.
+    /// Throws mesotherm::Error naming time, cause and the solver's return code on failure.
+    virtual void advance_to(double t) = 0;
+    /// Takes one internal step from where the solver stands (after an interpolated output
+    /// that may be ahead of time()); afterwards time() and state() are that step's end.
+    virtual void step() = 0;
+    /// Time of state().
+    virtual double time() const = 0;
+    /// The state at time(): problem.size() values in the [x, v, T] layout.
+    virtual const double* state() const = 0;
+    /// Counters and timings since creation or the last reset().
+    virtual IntegratorStats stats() const = 0;
+    /// Restarts from y(t) = y (e.g. after the host changed the state); zeroes the statistics.
+    virtual void reset(double t, const double* y) = 0;
+    /// Human-readable back end, e.g. "cvode-bdf + klu" or "cvode-adams + fixed-point".
+    virtual std::string description() const = 0;
+};
+
+}  // namespace mesotherm

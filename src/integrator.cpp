@@ -1,0 +1,151 @@
+#include "mesotherm/integrator.hpp"
+
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "integrators/sundials/sundials_factory.hpp"
+#include "integrators/verlet.hpp"
+#include "mesotherm/error.hpp"
+
+namespace mesotherm {
+namespace {
+
+const std::vector<std::pair<Method, std::string>>& method_names() {
+    static const std::vector<std::pair<Method, std::string>> names{
+        {Method::CvodeBdf, "cvode-bdf"},   {Method::CvodeAdams, "cvode-adams"},
+        {Method::ArkodeErk, "arkode-erk"}, {Method::ArkodeDirk, "arkode-dirk"},
+        {Method::ArkodeImex, "arkode-imex"}, {Method::Verlet, "verlet"}};
+    return names;
+}
+
+const std::vector<std::pair<LinearSolver, std::string>>& linear_solver_names() {
+    static const std::vector<std::pair<LinearSolver, std::string>> names{
+        {LinearSolver::Automatic, "auto"}, {LinearSolver::Dense, "dense"},
+        {LinearSolver::Klu, "klu"}, {LinearSolver::Gmres, "gmres"}};
+    return names;
+}
+
+template <class Enum>
+std::string name_of(const std::vector<std::pair<Enum, std::string>>& names, Enum value) {
+    for (const auto& [v, name] : names)
+        if (v == value) return name;
+    throw Error("unknown enumerator value " + std::to_string(static_cast<int>(value)));
+}
+
+template <class Enum>
+Enum parse_name(const std::vector<std::pair<Enum, std::string>>& names, const std::string& name,
+                const char* what) {
+    std::string valid;
+    for (const auto& [v, n] : names) {
+        if (n == name) return v;
+        valid += (valid.empty() ? "" : ", ") + n;
+    }
+    throw Error(fmt::format("unknown {} '{}' (valid: {})", what, name, valid));
+}
+
+bool is_explicit(Method m) { return m == Method::ArkodeErk || m == Method::Verlet; }
+bool is_cvode(Method m) { return m == Method::CvodeBdf || m == Method::CvodeAdams; }
+
+void require_positive_finite(double value, const char* name) {
+    require(std::isfinite(value) && value > 0.0,
+            fmt::format("integrator option {} must be positive and finite, got {}", name, value));
+}
+
+void require_non_negative_finite(double value, const char* name) {
+    require(std::isfinite(value) && value >= 0.0,
+            fmt::format("integrator option {} must be >= 0 and finite, got {}", name, value));
+}
+
+}  // namespace
+
+std::string to_string(Method method) { return name_of(method_names(), method); }
+std::string to_string(LinearSolver solver) { return name_of(linear_solver_names(), solver); }
+Method parse_method(const std::string& name) { return parse_name(method_names(), name, "method"); }
+LinearSolver parse_linear_solver(const std::string& name) {
+    return parse_name(linear_solver_names(), name, "linear solver");
+}
+
+void IntegratorOptions::validate() const {
+    require_positive_finite(rtol, "rtol");
+    require(rtol < 1.0, fmt::format("integrator option rtol must be < 1, got {}", rtol));
+    require_positive_finite(atol_position, "atol_position");
+    require_positive_finite(atol_velocity, "atol_velocity");
+    require_positive_finite(atol_temperature, "atol_temperature");
+    require_non_negative_finite(initial_step, "initial_step");
+    require_non_negative_finite(max_step, "max_step");
+    require_non_negative_finite(dt, "dt");
+    require(max_steps > 0, fmt::format("integrator option max_steps must be > 0, got {}", max_steps));
+    require(krylov_dimension >= 0,
+            fmt::format("integrator option krylov_dimension must be >= 0, got {}", krylov_dimension));
+    require(!(max_step > 0.0 && initial_step > max_step),
+            fmt::format("integrator option initial_step ({}) exceeds max_step ({})", initial_step, max_step));
+    if (method == Method::Verlet)
+        require(dt > 0.0, "method 'verlet' needs a fixed step: set integrator option dt > 0");
+    if (is_cvode(method))
+        require(dt == 0.0, fmt::format("method '{}' is adaptive: integrator option dt must be 0 (got {}); "
+                                       "use max_step to limit the step",
+                                       to_string(method), dt));
+    if (is_explicit(method))
+        require(linear_solver == LinearSolver::Automatic,
+                fmt::format("method '{}' is explicit and solves no linear systems: linear_solver '{}' "
+                            "is not allowed (use 'auto')",
+                            to_string(method), to_string(linear_solver)));
+    if (implicit_is_linear)
+        require(method == Method::ArkodeDirk || method == Method::ArkodeImex,
+                fmt::format("integrator option implicit_is_linear applies to arkode-dirk and arkode-imex "
+                            "only, not '{}'",
+                            to_string(method)));
+}
+
+std::string to_string(const IntegratorStats& s) {
+    return fmt::format(
+        "steps                  {}\n"
+        "failed steps           {}\n"
+        "rhs evaluations        {}\n"
+        "jacobian setups        {}\n"
+        "preconditioner setups  {}\n"
+        "preconditioner solves  {}\n"
+        "newton iterations      {}\n"
+        "linear iterations      {}\n"
+        "neighbor rebuilds      {}\n"
+        "klu symbolic analyses  {}\n"
+        "time rhs               {:.6f} s\n"
+        "time jacobian          {:.6f} s\n"
+        "time linear solve      {:.6f} s\n"
+        "time total             {:.6f} s\n",
+        s.steps, s.failed_steps, s.rhs_evaluations, s.jacobian_setups, s.preconditioner_setups,
+        s.preconditioner_solves, s.newton_iterations, s.linear_iterations, s.neighbor_rebuilds,
+        s.klu_symbolic_analyses, s.rhs_seconds, s.jacobian_seconds, s.linear_solve_seconds,
+        s.total_seconds);
+}
+
+LinearSolver resolve_linear_solver(LinearSolver requested, std::int64_t size) {
+    if (requested != LinearSolver::Automatic) return requested;
+    // Dense LU is cheapest for tiny systems; beyond that the model's sparsity pays off.
+    return size <= 100 ? LinearSolver::Dense : LinearSolver::Klu;
+}
+
+std::unique_ptr<Integrator> Integrator::create(OdeProblem& problem, const IntegratorOptions& options,
+                                               double t0, const double* y0) {
+    options.validate();
+    require(y0 != nullptr, "Integrator::create: initial state y0 is null");
+    require(std::isfinite(t0), fmt::format("Integrator::create: initial time {} is not finite", t0));
+    require(problem.size() > 0, "Integrator::create: the problem has no unknowns");
+    for (std::int64_t i = 0; i < problem.size(); ++i)
+        require(std::isfinite(y0[i]),
+                fmt::format("Integrator::create: initial state entry {} is not finite ({})", i, y0[i]));
+    switch (options.method) {
+    case Method::CvodeBdf:
+    case Method::CvodeAdams: return make_cvode_integrator(problem, options, t0, y0);
+    case Method::ArkodeErk: return make_erkstep_integrator(problem, options, t0, y0);
+    case Method::ArkodeDirk:
+    case Method::ArkodeImex: return make_arkstep_integrator(problem, options, t0, y0);
+    case Method::Verlet: return make_verlet_integrator(problem, options, t0, y0);
+    }
+    throw Error("Integrator::create: unknown method");
+}
+
+}  // namespace mesotherm

@@ -1,0 +1,52 @@
+#pragma once
+/// @file jacobian_assembler.hpp
+/// @brief Fills a SUNDIALS dense or CSR sparse matrix from the problem's CSR Jacobian and
+///        keeps KLU's symbolic analysis in step with the problem's pattern version.
+
+#include <cstdint>
+#include <vector>
+
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+
+#include "mesotherm/ode_problem.hpp"
+#include "mesotherm/sparse.hpp"
+
+namespace mesotherm {
+
+/// Converts problem.jacobian() into the matrix SUNDIALS factorises.
+///
+/// For a sparse target the SUNDIALS pattern is the problem's pattern plus the diagonal
+/// (SUNMatScaleAddI would otherwise reallocate the matrix behind KLU's back). The merged
+/// pattern, and KLU's symbolic analysis, are redone only when problem.pattern_version()
+/// changes; otherwise only values are copied.
+class JacobianAssembler {
+public:
+    /// @p klu: the KLU solver to re-initialise on pattern changes (null for dense targets).
+    JacobianAssembler(OdeProblem& problem, RhsPart part, SUNLinearSolver klu);
+
+    /// Writes d f_part / dy at (t, y) into @p target (dense or CSR sparse, n x n).
+    void assemble(double t, const double* y, SUNMatrix target);
+    /// Number of KLU symbolic analyses requested so far.
+    std::int64_t symbolic_analyses() const { return symbolic_analyses_; }
+    /// Forgets counters (reset of the integrator); the pattern cache stays valid.
+    void reset_counters() { symbolic_analyses_ = 0; }
+
+private:
+    void assemble_dense(SUNMatrix target) const;
+    void assemble_sparse(SUNMatrix target);
+    void rebuild_merged_pattern();
+
+    OdeProblem& problem_;
+    RhsPart part_;
+    SUNLinearSolver klu_;
+    CsrMatrix jacobian_;                       ///< the problem writes here
+    std::int64_t merged_version_ = -1;         ///< pattern version the merged pattern reflects
+    bool merged_valid_ = false;
+    std::vector<sunindextype> merged_row_start_;
+    std::vector<sunindextype> merged_columns_;
+    std::vector<std::int64_t> merged_position_;  ///< problem entry k goes to merged entry position_[k]
+    std::int64_t symbolic_analyses_ = 0;
+};
+
+}  // namespace mesotherm
