@@ -110,7 +110,7 @@ double rms_difference(const Matrix& a, const Matrix& b) {
 }
 
 TEST(StiffViscousCase, ImplicitMethodsNeedAHundredTimesFewerStepsThanStableVerlet) {
-    const ModelOptions model = dissipative_options(4000.0);
+    const ModelOptions model = dissipative_options(4.0e5);
     const double t_end = 2.0;
     Model probe(small_crystal(0.3), model);
     const double rate = stiffest_rate(probe, probe.initial_state());

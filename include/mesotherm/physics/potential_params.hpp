@@ -30,7 +30,10 @@ struct PotentialParams {
     double V0 = 1.0;                          ///< well depth
     double r0 = 1.0;                          ///< equilibrium distance at T = 0
     PairForm pair = PairForm::LennardJones;
-    double pair_cutoff = 2.5;                 ///< pair range in units of r0; C2 switch on the last 20%
+    /// Pair range in units of r0, C2 switch on its last 20%. The default keeps only nearest
+    /// neighbours (hex and fcc): V* is built on the nearest-neighbour well, so only then is
+    /// the liquid's bulk modulus the solid's (a cutoff of 2.5 makes it 1.06 times it in 2D).
+    double pair_cutoff = 1.4;
     double kernel_radius = 2.0;               ///< density kernel support R0 in units of r0
     ManyBodyExponents exponents = ManyBodyExponents::Calibrated;
     MixingMode mixing = MixingMode::Constant;
