@@ -36,35 +36,36 @@ double smooth_step_derivative(double t) {
 namespace {
 
 /// Collects every neighbour within the support, with its displacement and weight.
+/// Arrays are sized for every listed pair first and trimmed once: no reallocation per entry.
 void collect_neighbours(const Box& box, const ConstMatrixRef& x, const NeighborList& list,
                         GradientStencil& st) {
     const int dim = st.dim;
     const int n = st.particles;
-    std::vector<int> js;
-    std::vector<Vec3> ds;
+    const auto listed = static_cast<Eigen::Index>(list.full_indices().size());
     st.offsets.assign(n + 1, 0);
+    st.neighbors.resize(listed);
+    st.displacement.resize(dim, listed);
+    st.weight.resize(listed);
+    st.weight_slope.resize(listed);
+    Eigen::Index entries = 0;
     for (int i = 0; i < n; ++i) {
         for (std::int64_t e = list.full_offsets()[i]; e < list.full_offsets()[i + 1]; ++e) {
             const int j = list.full_indices()[e];
             const Vec3 d = box.displacement(x.col(i).data(), x.col(j).data());
-            const double r = d.norm();
+            const double r = d.norm();  // entries past dim are zero
             if (r >= st.support || r <= 0.0) continue;
-            js.push_back(j);
-            ds.push_back(d);
+            st.neighbors[entries] = j;
+            for (int a = 0; a < dim; ++a) st.displacement(a, entries) = d[a];
+            st.weight[entries] = compact_bump(r, st.support);
+            st.weight_slope[entries] = compact_bump_derivative(r, st.support);
+            ++entries;
         }
-        st.offsets[i + 1] = static_cast<std::int64_t>(js.size());
+        st.offsets[i + 1] = entries;
     }
-    st.neighbors = js;
-    const auto entries = static_cast<Eigen::Index>(js.size());
-    st.displacement.resize(dim, entries);
-    st.weight.resize(entries);
-    st.weight_slope.resize(entries);
-    for (Eigen::Index e = 0; e < entries; ++e) {
-        st.displacement.col(e) = ds[e].head(dim);
-        const double r = ds[e].norm();
-        st.weight[e] = compact_bump(r, st.support);
-        st.weight_slope[e] = compact_bump_derivative(r, st.support);
-    }
+    st.neighbors.resize(entries);
+    st.displacement.conservativeResize(dim, entries);
+    st.weight.conservativeResize(entries);
+    st.weight_slope.conservativeResize(entries);
 }
 
 /// Moment, isotropy, confidence and coefficients of every particle, for a fixed dimension.
