@@ -136,7 +136,6 @@ TEST_P(EveryBackEnd, StepResetAndStatistics) {
     integrator->step();
     EXPECT_GT(integrator->time(), t1);
     integrator->advance_to(1.0);
-    const std::vector<double> first(integrator->state(), integrator->state() + y0.size());
     const IntegratorStats s = integrator->stats();
     EXPECT_GT(s.steps, 2);
     EXPECT_GE(s.rhs_evaluations, s.steps);
@@ -161,7 +160,20 @@ TEST_P(EveryBackEnd, StepResetAndStatistics) {
     auto fresh = Integrator::create(fresh_chain, options_for(GetParam(), 1e-6), 0.0, y0.data());
     fresh->advance_to(1.0);
     for (std::size_t i = 0; i < y0.size(); ++i) EXPECT_NEAR(integrator->state()[i], fresh->state()[i], 1e-12);
-    (void)first;
+}
+
+TEST_P(EveryBackEnd, StepLimitsAreHonoured) {
+    if (GetParam().method == Method::Verlet) GTEST_SKIP() << "verlet has a fixed step";
+    OscillatorChain chain(damped_chain());
+    const std::vector<double> y0 = chain.initial_state();
+    IntegratorOptions o = options_for(GetParam(), 1e-4);
+    o.max_step = 0.01;
+    o.initial_step = 1e-3;
+    auto integrator = Integrator::create(chain, o, 0.0, y0.data());
+    integrator->step();
+    EXPECT_NEAR(integrator->time(), 1e-3, 1e-12) << "the first step is initial_step";
+    integrator->advance_to(1.0);
+    EXPECT_GE(integrator->stats().steps, 100) << "steps of at most max_step = 0.01";
 }
 
 TEST_P(EveryBackEnd, TwoThreadsGetTheirSolitaryResults) {
@@ -230,7 +242,15 @@ TEST_P(EveryBackEnd, FailingRhsNamesTimeCauseAndReturnCode) {
         } catch (const std::exception& e) {
             if (!(verlet && kind == FailureKind::Fatal)) ADD_FAILURE() << "not a mesotherm::Error: " << e.what();
         }
+        // After the failure the integrator shows its last good step.
         EXPECT_GE(integrator->time(), 0.25);
+        EXPECT_LE(integrator->time(), 0.5);
+        for (std::size_t i = 0; i < y0.size(); ++i) ASSERT_TRUE(std::isfinite(integrator->state()[i]));
+        if (!verlet) {
+            const std::vector<double> good(integrator->state(), integrator->state() + y0.size());
+            const std::vector<double> exact = chain.exact_mechanics(integrator->time(), y0);
+            EXPECT_NEAR(good[0], exact[0], 1e-4) << "state() must belong to time()";
+        }
     }
 }
 

@@ -118,7 +118,8 @@ public:
 
     /// Integrates to @p t (>= time()); afterwards time() == t and state() is y(t): a step end
     /// when options.stop_at_output (stop time), else the solver's interpolant at t.
-    /// Throws mesotherm::Error naming time, cause and the solver's return code on failure.
+    /// Throws mesotherm::Error naming time, cause and the solver's return code on failure;
+    /// time() and state() are then the last successful step, from which one may reset().
     virtual void advance_to(double t) = 0;
     /// Takes one internal step from where the solver stands (after an interpolated output
     /// that may be ahead of time()); afterwards time() and state() are that step's end.

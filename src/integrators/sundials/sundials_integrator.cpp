@@ -115,13 +115,21 @@ void SundialsIntegrator::take_one_step(double t_out, double t_target) {
                                           "stopped at t = {} ({})",
                                           description_, options_.max_steps, t_target, solver_time(),
                                           flag_name(too_much_work_flag()));
+        time_ = reached_;  // the last successful step, which y_ holds
+        showing_output_ = false;
         // Steps that kept shrinking because a callback failed point at the real cause.
         if (!last_recovered_error_.empty()) message += "; last recovered failure: " + last_recovered_error_;
         throw Error(message);
     }
     double t_reached = reached_;
     const int flag = evolve_one_step(t_out, t_reached);
-    if (flag < 0) throw_failure(flag, t_target);
+    if (flag < 0) {
+        // SUNDIALS leaves the last successful step in y_ (ARKODE's current time may be a
+        // failed stage's): expose that step with its own time.
+        time_ = reached_;
+        showing_output_ = false;
+        throw_failure(flag, t_target);
+    }
     reached_ = t_reached;
     ++steps_this_call_;
     if (!callbacks_.callback_error.empty()) last_recovered_error_ = callbacks_.callback_error;
@@ -131,8 +139,9 @@ void SundialsIntegrator::take_one_step(double t_out, double t_target) {
 }
 
 void SundialsIntegrator::throw_failure(int flag, double t_out) const {
-    std::string message = fmt::format("{} failed at t = {} while advancing to t = {}: {} (return code {})",
-                                      description_, solver_time(), t_out, flag_name(flag), flag);
+    std::string message = fmt::format("{} failed at t = {} while advancing to t = {}: {} (return code {}); "
+                                      "last successful step at t = {}",
+                                      description_, solver_time(), t_out, flag_name(flag), flag, reached_);
     if (!callbacks_.solver_message.empty()) message += "; solver: " + callbacks_.solver_message;
     message += "; cause: " +
                (callbacks_.callback_error.empty() ? std::string("no callback reported an error")
