@@ -337,19 +337,30 @@ TEST_F(H5mdTest, ReaderCountsOnlyCommittedFrames) {
         H5Dclose(dataset);
         H5Fclose(file_id);
     };
-    // value and time of frame 3 written, step not yet: still 3 frames.
-    grow("/particles/all/position/value", 4, h5md_unwritten_step);
-    grow("/particles/all/position/time", 4, h5md_unwritten_step);
+    const std::vector<std::string> series{"position", "velocity", "temperature"};
+    // value and time of frame 3 grown in every series, no step yet: still 3 frames.
+    for (const auto& name : series) {
+        grow("/particles/all/" + name + "/value", 4, h5md_unwritten_step);
+        grow("/particles/all/" + name + "/time", 4, h5md_unwritten_step);
+    }
     EXPECT_EQ(H5mdReader(path).frame_count(), 3);
-    // step extended but holding its fill value (flush cut short): still 3.
-    grow("/particles/all/position/step", 4, h5md_unwritten_step);
+    // Every step extended too, but still holding the fill value (a flush cut short): still 3.
+    for (const auto& name : series) grow("/particles/all/" + name + "/step", 4, h5md_unwritten_step);
     EXPECT_EQ(H5mdReader(path).frame_count(), 3);
-    // position committed, velocity not: the frame is incomplete, still 3.
+    // position and velocity committed, temperature not: the frame is incomplete, still 3.
     grow("/particles/all/position/step", 4, 1000);
+    grow("/particles/all/velocity/step", 4, 1000);
     EXPECT_EQ(H5mdReader(path).frame_count(), 3);
+    EXPECT_EQ(H5mdReader(path).steps().size(), 3u);
+    EXPECT_THROW(H5mdReader(path).read_frame(3), Error);
+    // All committed: 4 frames. (The values were never written, so they read as the NaN fill
+    // value, which read_state refuses: this is why the writer commits steps last.)
+    grow("/particles/all/temperature/step", 4, 1000);
     const H5mdReader reader(path);
-    EXPECT_EQ(reader.steps().size(), 3u);
-    EXPECT_THROW(reader.read_frame(3), Error);
+    EXPECT_EQ(reader.frame_count(), 4);
+    EXPECT_EQ(reader.steps().back(), 1000);
+    EXPECT_TRUE(std::isnan(reader.read_frame(3).positions(0, 0)));
+    EXPECT_THROW(read_state(path, 3), Error);
 }
 
 TEST_F(H5mdTest, XdmfSidecarPointsAtExistingDatasetsWithTheRightShape) {

@@ -44,23 +44,28 @@ std::vector<std::int64_t> read_int64s(hid_t dataset, hsize_t count) {
     return values;
 }
 
-/// Reads entries [first, first + count) of @p dataset (first axis) as doubles.
-std::vector<double> read_entries(hid_t dataset, hsize_t first, hsize_t count) {
+/// Reads entries [first, first + count) of @p dataset (first axis) as doubles into @p out,
+/// which must hold count times the size of one entry.
+void read_entries_into(hid_t dataset, hsize_t first, hsize_t count, double* out) {
     std::vector<hsize_t> dims = hdf5::dataset_dims(dataset);
     std::vector<hsize_t> start(dims.size(), 0), counts = dims;
     start[0] = first;
     counts[0] = count;
-    hsize_t total = 1;
-    for (hsize_t extent : counts) total *= extent;
-    std::vector<double> values(static_cast<std::size_t>(total));
-    if (total == 0) return values;
+    if (count == 0) return;
     Handle file_space = hdf5::checked_space(H5Dget_space(dataset), "cannot get a dataset's space");
     hdf5::check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, counts.data(), nullptr),
                 "cannot select entries");
     Handle memory_space = hdf5::checked_space(
         H5Screate_simple(static_cast<int>(counts.size()), counts.data(), nullptr), "cannot create a memory space");
-    hdf5::check(H5Dread(dataset, H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, values.data()),
+    hdf5::check(H5Dread(dataset, H5T_NATIVE_DOUBLE, memory_space.get(), file_space.get(), H5P_DEFAULT, out),
                 "cannot read entries");
+}
+
+/// As read_entries_into, for entries that are scalars.
+std::vector<double> read_scalar_entries(hid_t dataset, hsize_t first, hsize_t count) {
+    if (hdf5::dataset_dims(dataset).size() != 1) throw Error("expected a one-dimensional series");
+    std::vector<double> values(static_cast<std::size_t>(count));
+    read_entries_into(dataset, first, count, values.data());
     return values;
 }
 
@@ -219,7 +224,7 @@ std::vector<std::int64_t> H5mdReader::steps() const {
 }
 
 std::vector<double> H5mdReader::times() const {
-    return impl_->guarded([&] { return read_entries(impl_->position.time.get(), 0, impl_->frames); });
+    return impl_->guarded([&] { return read_scalar_entries(impl_->position.time.get(), 0, impl_->frames); });
 }
 
 H5mdFrame H5mdReader::read_frame(std::int64_t index) const {
@@ -234,14 +239,15 @@ H5mdFrame H5mdReader::read_frame(std::int64_t index) const {
         const auto n = static_cast<Eigen::Index>(impl_->particle_count);
         H5mdFrame frame;
         frame.step = read_int64s(impl_->position.step.get(), first + 1).back();
-        frame.time = read_entries(impl_->position.time.get(), first, 1).front();
+        frame.time = read_scalar_entries(impl_->position.time.get(), first, 1).front();
         auto read_matrix = [&](const OpenSeries& series, Eigen::Index rows, const char* name) {
             const std::int64_t step = read_int64s(series.step.get(), first + 1).back();
             if (step != frame.step)
                 throw Error(std::string(name) + " of frame " + std::to_string(k) + " is at step " +
                             std::to_string(step) + ", position at " + std::to_string(frame.step));
-            const std::vector<double> values = read_entries(series.value.get(), first, 1);
-            return Matrix(Eigen::Map<const Matrix>(values.data(), rows, n));
+            Matrix values(rows, n);  // D x N column-major is exactly one [N][D] entry
+            read_entries_into(series.value.get(), first, 1, values.data());
+            return values;
         };
         frame.positions = read_matrix(impl_->position, d, "position");
         frame.velocities = read_matrix(impl_->velocity, d, "velocity");
@@ -265,8 +271,8 @@ H5mdObservable H5mdReader::observable(const std::string& name) const {
         const hsize_t entries = complete_entries(series);
         H5mdObservable result;
         result.steps = read_int64s(series.step.get(), entries);
-        result.times = read_entries(series.time.get(), 0, entries);
-        result.values = read_entries(series.value.get(), 0, entries);
+        result.times = read_scalar_entries(series.time.get(), 0, entries);
+        result.values = read_scalar_entries(series.value.get(), 0, entries);
         return result;
     });
 }

@@ -94,6 +94,14 @@ void commit_step(Series& series, std::int64_t step) {
     ++series.entries;
 }
 
+/// The dense storage of @p values: its own when densely stored, else @p copy filled with it
+/// (an Eigen::Ref may be a strided view such as a block of rows).
+const double* dense_data(const ConstMatrixRef& values, Matrix& copy) {
+    if (values.outerStride() == values.rows()) return values.data();
+    copy = values;
+    return copy.data();
+}
+
 std::string boundary_name(Boundary boundary) { return boundary == Boundary::Periodic ? "periodic" : "none"; }
 
 std::string file_stem_name(const std::string& path) {
@@ -279,13 +287,11 @@ void H5mdWriter::append_frame(std::int64_t step, double time, const ConstMatrixR
         if (first_frame && forces != nullptr)
             impl.force = create_series(impl.particles.get(), "force",
                                        {static_cast<hsize_t>(n), static_cast<hsize_t>(d)});
-        // Eigen arrays may be strided views: copy to contiguous storage (D x N column-major =
-        // the [N][D] row-major layout of one H5MD entry).
-        const Matrix positions = x, velocities = v;
-        const Vector temperatures = T;
-        write_value_and_time(impl.position, time, positions.data());
-        write_value_and_time(impl.velocity, time, velocities.data());
-        write_value_and_time(impl.temperature, time, temperatures.data());
+        // D x N column-major is exactly the [N][D] row-major layout of one H5MD entry.
+        Matrix x_copy, v_copy;
+        write_value_and_time(impl.position, time, dense_data(x, x_copy));
+        write_value_and_time(impl.velocity, time, dense_data(v, v_copy));
+        write_value_and_time(impl.temperature, time, T.data());  // a vector Ref is always dense
         if (impl.force) write_value_and_time(*impl.force, time, forces->data());
         impl.flush_file();
         commit_step(impl.position, step);
