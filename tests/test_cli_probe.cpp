@@ -197,3 +197,22 @@ TEST(CliProbe, DoublingV0DoublesEnergiesAndModuli) {
 }
 
 }  // namespace
+
+namespace {
+
+// THEORY.md section 2: with the calibrated kernel and a nearest-neighbour pair range (the
+// example's cutoff) the many-body "liquid" has the bulk modulus of the pair solid and no shear.
+TEST(CliProbe, LiquidHasTheSolidsBulkModulusAndNoShear) {
+    const std::vector<std::vector<std::string>> variants = {
+        {},
+        {"--set", "system.dimension=3", "--set", "system.lattice=fcc", "--set",
+         "system.cells=[3,3,3]", "--set", "system.boundary=[\"periodic\",\"periodic\",\"periodic\"]"}};
+    for (const auto& extra : variants) {
+        const auto values = probe_json(extra);
+        EXPECT_NEAR(values.at("bulk_many"), values.at("bulk_pair"), 1e-9 * values.at("bulk_pair"));
+        EXPECT_NEAR(values.at("shear_many"), 0.0, 1e-9 * values.at("shear_pair"));
+        EXPECT_GT(values.at("shear_pair"), 0.0);
+    }
+}
+
+}  // namespace
