@@ -144,6 +144,8 @@ TEST_P(EveryBackEnd, StepResetAndStatistics) {
     const bool implicit = GetParam().method == Method::CvodeBdf || GetParam().method == Method::ArkodeDirk ||
                           GetParam().method == Method::ArkodeImex;
     if (implicit) EXPECT_GT(s.newton_iterations, 0);
+    if (implicit) EXPECT_GT(s.linear_solve_seconds, 0.0);
+    if (implicit && GetParam().solver != LinearSolver::Gmres) EXPECT_GT(s.jacobian_seconds, 0.0);
     if (implicit && GetParam().solver != LinearSolver::Gmres) EXPECT_GT(s.jacobian_setups, 0);
     if (GetParam().solver == LinearSolver::Gmres) {
         EXPECT_GT(s.linear_iterations, 0);
@@ -470,6 +472,21 @@ TEST(Integrator, CreateRejectsBadInput) {
     integrator->advance_to(1.0);
     EXPECT_THROW(integrator->advance_to(0.5), Error);
     EXPECT_EQ(integrator->description(), "cvode-bdf + dense");
+}
+
+TEST(Integrator, AutomaticLinearSolverFollowsTheSize) {
+    ChainParameters p = damped_chain();
+    p.particles = 30;  // 150 unknowns: sparse pays off
+    OscillatorChain large(p);
+    const std::vector<double> y0 = large.initial_state();
+    IntegratorOptions o;
+    EXPECT_EQ(Integrator::create(large, o, 0.0, y0.data())->description(), "cvode-bdf + klu");
+    o.method = Method::ArkodeImex;
+    EXPECT_EQ(Integrator::create(large, o, 0.0, y0.data())->description(), "arkode-imex + klu");
+    o.method = Method::CvodeAdams;
+    EXPECT_EQ(Integrator::create(large, o, 0.0, y0.data())->description(), "cvode-adams + fixed-point");
+    o.linear_solver = LinearSolver::Gmres;
+    EXPECT_EQ(Integrator::create(large, o, 0.0, y0.data())->description(), "cvode-adams + gmres (preconditioned)");
 }
 
 }  // namespace
