@@ -292,7 +292,9 @@ TEST_P(DissipationJacobian, EveryBlockMatchesFiniteDifferences) {
     Scene s(c.dim, c.periodic, 21, p);
     int blending = 0;
     for (int i = 0; i < s.n(); ++i) blending += s.stencil.confidence[i] > 0 && s.stencil.confidence[i] < 1;
-    if (!c.periodic) ASSERT_GT(blending, 0);
+    if (!c.periodic) {
+        ASSERT_GT(blending, 0);
+    }
     const StateLayout layout{s.dim(), s.n()};
     const Vector y = state_of(s.sys);
     DenseSink sink(s.dim(), s.n());

@@ -19,7 +19,7 @@ struct Fit {
 };
 
 Fit fit(const Box& box, const Matrix& x, const DissipationParams& params = {}) {
-    Fit f{box, x};
+    Fit f{box, x, NeighborList(2.0, 0.3), GradientStencil{}};
     f.list.build(box, x);
     f.stencil = build_gradient_stencil(box, x, f.list, params, 1.0);
     return f;
