@@ -1,0 +1,84 @@
+#pragma once
+/// @file run.hpp
+/// @brief A whole run: advance a Simulation to t_end, writing H5MD frames, observables and
+///        checkpoints, with progress reports and a clean stop on request.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "mesotherm/io/checkpoint.hpp"
+#include "mesotherm/simulation.hpp"
+
+namespace mesotherm {
+
+/// The `[run]` section: how long, how often to write, and where.
+struct RunOptions {
+    double t_end = 1.0;                 ///< final time (> start time)
+    double output_interval = 0.1;       ///< time between frames (> 0); t_end always gets a frame
+    std::string output = "mesotherm.h5";///< H5MD file; an XDMF sidecar `<stem>.xmf` goes next to it
+    double checkpoint_interval = 0.0;   ///< time between checkpoints; 0: only at the end or on a stop
+    std::string checkpoint;             ///< checkpoint file; empty: `<output stem>.checkpoint.h5`
+    bool write_forces = false;          ///< add /particles/all/force to every frame
+    int progress_reports_per_frame = 4; ///< how often between frames hooks.on_progress is called
+
+    /// Throws mesotherm::Error naming the key (`run.t_end`, ...) when a value is out of range.
+    void validate() const;
+    /// The checkpoint path actually used.
+    std::string checkpoint_path() const;
+};
+
+/// What a progress report sees.
+struct RunProgress {
+    double start_time = 0.0;
+    double time = 0.0;
+    double t_end = 0.0;
+    std::int64_t steps = 0;          ///< internal steps so far (this run)
+    std::int64_t frames = 0;         ///< frames written so far
+    double wall_seconds = 0.0;       ///< since the run started
+    bool frame_written = false;      ///< this report follows a new frame
+    EnergyParts energy;              ///< only filled when frame_written
+};
+
+/// Optional callbacks and a stop flag (set it from a signal handler: the run then stops at
+/// the next progress point, writes a checkpoint, and returns with interrupted = true).
+struct RunHooks {
+    std::function<void(const RunProgress&)> on_progress;
+    const std::atomic<bool>* stop_requested = nullptr;
+};
+
+/// Where a run starts: its time is the Simulation's; these continue a restarted run's numbering.
+struct RunContinuation {
+    std::int64_t first_step = 0;     ///< H5MD step number of the starting state
+};
+
+/// How a run ended.
+struct RunResult {
+    bool interrupted = false;
+    double time = 0.0;
+    std::int64_t frames = 0;
+    std::int64_t total_steps = 0;    ///< H5MD step number of the last state
+    IntegratorStats stats;
+    EnergyParts initial_energy;
+    EnergyParts final_energy;
+    EnergyFlows flows;
+    std::string output;
+    std::string checkpoint;
+};
+
+/// Runs @p simulation from its current time to options.t_end. Writes a frame at the start,
+/// every output_interval and at the end (each flushed as written), the observables
+/// kinetic/potential/thermal/total/dissipated energy (and the boundary flows), the case text
+/// and solver statistics under /parameters, and checkpoints atomically. Throws
+/// mesotherm::Error (naming time and cause) if the solver fails; frames written so far stay valid.
+RunResult run_simulation(Simulation& simulation, const RunOptions& options, const std::string& case_text,
+                         const RunHooks& hooks = {}, const RunContinuation& continuation = {});
+
+/// The checkpoint of @p simulation now (state, flows, case text), ready for write_checkpoint.
+CheckpointData make_checkpoint(const Simulation& simulation, const std::string& case_text, std::int64_t step);
+
+/// Energy flows stored in (and restored from) a checkpoint's extra values.
+EnergyFlows flows_from_checkpoint(const CheckpointData& data);
+
+}  // namespace mesotherm

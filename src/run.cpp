@@ -1,0 +1,208 @@
+#include "mesotherm/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "mesotherm/error.hpp"
+#include "mesotherm/io/checkpoint.hpp"
+#include "mesotherm/io/h5md_writer.hpp"
+
+namespace mesotherm {
+namespace {
+
+std::string stem_of(const std::string& path) {
+    const std::string suffix = ".h5";
+    if (path.size() > suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        return path.substr(0, path.size() - suffix.size());
+    }
+    return path;
+}
+
+std::map<std::string, double> observables(const EnergyParts& e, const EnergyFlows& f) {
+    return {{"kinetic_energy", e.kinetic},     {"potential_energy", e.potential},
+            {"thermal_energy", e.thermal},     {"total_energy", e.total()},
+            {"dissipated_energy", f.dissipated}, {"reservoir_heat", f.reservoir_heat},
+            {"prescribed_work", f.prescribed_work}, {"external_work", f.external_work}};
+}
+
+SolverStatistics statistics_of(const IntegratorStats& s, const std::string& backend) {
+    (void)backend;
+    return {{"steps", s.steps},
+            {"failed_steps", s.failed_steps},
+            {"rhs_evaluations", s.rhs_evaluations},
+            {"jacobian_setups", s.jacobian_setups},
+            {"preconditioner_setups", s.preconditioner_setups},
+            {"preconditioner_solves", s.preconditioner_solves},
+            {"newton_iterations", s.newton_iterations},
+            {"linear_iterations", s.linear_iterations},
+            {"neighbor_rebuilds", s.neighbor_rebuilds},
+            {"klu_symbolic_analyses", s.klu_symbolic_analyses},
+            {"rhs_seconds", s.rhs_seconds},
+            {"jacobian_seconds", s.jacobian_seconds},
+            {"linear_solve_seconds", s.linear_solve_seconds},
+            {"total_seconds", s.total_seconds}};
+}
+
+/// Writes frames and checkpoints for one run.
+class RunRecorder {
+public:
+    RunRecorder(Simulation& sim, const RunOptions& options, const std::string& case_text, std::int64_t first_step)
+        : sim_(sim), options_(options), case_text_(case_text), first_step_(first_step),
+          writer_(options.output, sim.model().system().box(), sim.model().system().masses(), writer_options(case_text)) {}
+
+    std::int64_t step_number() const { return first_step_ + sim_.stats().steps; }
+
+    EnergyParts write_frame() {
+        const Matrix x = sim_.positions(), v = sim_.velocities();
+        const Vector T = sim_.temperatures();
+        Matrix forces;
+        if (options_.write_forces) forces = sim_.model().total_forces(sim_.state());
+        writer_.append_frame(step_number(), sim_.time(), x, v, T, options_.write_forces ? &forces : nullptr);
+        const EnergyParts energy = sim_.energy();
+        writer_.append_observables(step_number(), sim_.time(), observables(energy, sim_.flows()));
+        writer_.flush();
+        return energy;
+    }
+
+    void write_checkpoint_now() {
+        write_checkpoint(options_.checkpoint_path(), make_checkpoint(sim_, case_text_, step_number()));
+    }
+
+    void finish() {
+        writer_.write_parameters(case_text_, statistics_of(sim_.stats(), sim_.integrator().description()));
+        writer_.close();
+    }
+
+    std::int64_t frames() const { return writer_.frame_count(); }
+
+private:
+    static H5mdWriterOptions writer_options(const std::string& case_text) {
+        H5mdWriterOptions o;
+        o.case_text = case_text;
+        return o;
+    }
+
+    Simulation& sim_;
+    const RunOptions& options_;
+    const std::string& case_text_;
+    std::int64_t first_step_;
+    H5mdWriter writer_;
+};
+
+}  // namespace
+
+void RunOptions::validate() const {
+    require(std::isfinite(t_end), "run.t_end must be finite");
+    require(output_interval > 0.0 && std::isfinite(output_interval), "run.output_interval must be positive");
+    require(checkpoint_interval >= 0.0 && std::isfinite(checkpoint_interval),
+            "run.checkpoint_interval must be zero or positive");
+    require(!output.empty(), "run.output must name a file");
+    require(checkpoint_path() != output, "run.checkpoint must differ from run.output");
+    require(progress_reports_per_frame >= 1, "progress reports per frame must be at least 1");
+}
+
+std::string RunOptions::checkpoint_path() const {
+    return checkpoint.empty() ? stem_of(output) + ".checkpoint.h5" : checkpoint;
+}
+
+CheckpointData make_checkpoint(const Simulation& sim, const std::string& case_text, std::int64_t step) {
+    CheckpointData data;
+    data.time = sim.time();
+    data.step = step;
+    data.box = sim.model().system().box();
+    data.masses = sim.model().system().masses();
+    data.x = sim.positions();
+    data.v = sim.velocities();
+    data.T = sim.temperatures();
+    data.case_text = case_text;
+    const EnergyFlows& f = sim.flows();
+    data.extra = {{"dissipated", f.dissipated},          {"reservoir_heat", f.reservoir_heat},
+                  {"prescribed_work", f.prescribed_work}, {"external_work", f.external_work},
+                  {"closure_defect", f.closure_defect}};
+    return data;
+}
+
+EnergyFlows flows_from_checkpoint(const CheckpointData& data) {
+    auto value = [&](const char* key) {
+        const auto it = data.extra.find(key);
+        return it == data.extra.end() ? 0.0 : it->second;
+    };
+    EnergyFlows f;
+    f.dissipated = value("dissipated");
+    f.reservoir_heat = value("reservoir_heat");
+    f.prescribed_work = value("prescribed_work");
+    f.external_work = value("external_work");
+    f.closure_defect = value("closure_defect");
+    return f;
+}
+
+RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::string& case_text,
+                         const RunHooks& hooks, const RunContinuation& continuation) {
+    options.validate();
+    const double start = sim.time();
+    require(options.t_end > start, "run.t_end (" + std::to_string(options.t_end) +
+                                       ") must lie after the start time " + std::to_string(start));
+    const auto wall_start = std::chrono::steady_clock::now();
+    RunRecorder recorder(sim, options, case_text, continuation.first_step);
+
+    RunResult result;
+    result.output = options.output;
+    result.checkpoint = options.checkpoint_path();
+    result.initial_energy = recorder.write_frame();
+
+    RunProgress progress;
+    progress.start_time = start;
+    progress.t_end = options.t_end;
+    auto report = [&](bool frame, const EnergyParts& energy) {
+        if (!hooks.on_progress) return;
+        progress.time = sim.time();
+        progress.steps = sim.stats().steps;
+        progress.frames = recorder.frames();
+        progress.wall_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+        progress.frame_written = frame;
+        progress.energy = energy;
+        hooks.on_progress(progress);
+    };
+    report(true, result.initial_energy);
+
+    const auto frame_count = static_cast<std::int64_t>(std::ceil((options.t_end - start) / options.output_interval - 1e-9));
+    double next_checkpoint = options.checkpoint_interval > 0.0 ? start + options.checkpoint_interval : INFINITY;
+    auto stop_requested = [&] { return hooks.stop_requested && hooks.stop_requested->load(); };
+
+    for (std::int64_t k = 1; k <= frame_count && !result.interrupted; ++k) {
+        const double frame_time = std::min(options.t_end, start + double(k) * options.output_interval);
+        const double from = sim.time();
+        for (int part = 1; part <= options.progress_reports_per_frame; ++part) {
+            if (stop_requested()) {
+                result.interrupted = true;
+                break;
+            }
+            const double target = part == options.progress_reports_per_frame
+                                      ? frame_time
+                                      : from + (frame_time - from) * part / options.progress_reports_per_frame;
+            sim.advance_to(target);
+            if (part < options.progress_reports_per_frame) report(false, {});
+        }
+        if (result.interrupted) break;
+        const EnergyParts energy = recorder.write_frame();
+        if (sim.time() >= next_checkpoint) {
+            recorder.write_checkpoint_now();
+            while (next_checkpoint <= sim.time()) next_checkpoint += options.checkpoint_interval;
+        }
+        report(true, energy);
+    }
+
+    recorder.write_checkpoint_now();
+    recorder.finish();
+    result.time = sim.time();
+    result.frames = recorder.frames();
+    result.total_steps = recorder.step_number();
+    result.stats = sim.stats();
+    result.final_energy = sim.energy();
+    result.flows = sim.flows();
+    return result;
+}
+
+}  // namespace mesotherm
