@@ -445,6 +445,25 @@ TEST(Stiffness, ImplicitMethodsTakeFarFewerStepsThanStableVerlet) {
     }
 }
 
+TEST(ArkodeImex, LinearImplicitPartNeedsOneNewtonIterationPerStage) {
+    ChainParameters p;
+    p.conductance = 5.0;  // no damping: the implicit part (conduction) is linear in y
+    IntegratorOptions o;
+    o.method = Method::ArkodeImex;
+    o.rtol = 1e-8;
+    o.atol_position = o.atol_velocity = o.atol_temperature = 1e-10;
+    const RunResult nonlinear = run_chain(p, o);
+    o.implicit_is_linear = true;
+    const RunResult linear = run_chain(p, o);
+    std::printf("arkode-imex conduction only: newton iterations %lld (general) vs %lld (linear), steps %lld vs %lld\n",
+                static_cast<long long>(nonlinear.stats.newton_iterations),
+                static_cast<long long>(linear.stats.newton_iterations), static_cast<long long>(nonlinear.stats.steps),
+                static_cast<long long>(linear.stats.steps));
+    EXPECT_LT(linear.stats.newton_iterations, nonlinear.stats.newton_iterations);
+    EXPECT_LT(linear.max_state_error, 1e-6);
+    EXPECT_LT(linear.max_energy_drift, 1e-7);
+}
+
 TEST(ArkodeErk, FixedStepShowsFourthOrder) {
     ChainParameters p = damped_chain();
     auto error_at = [&](double dt) {
