@@ -3,7 +3,7 @@
 /// @brief Temperature dependence of the potential: the pair weight alpha(T) (beta = 1 - alpha).
 ///
 /// Every mode is twice continuously differentiable in T, so dE/dT and its derivative stay
-/// continuous for adaptive integrators (see docs/theory-potentials.md, "Mixing").
+/// continuous for adaptive integrators (see docs/theory.md, Part I, "Mixing").
 
 #include "mesotherm/physics/potential_params.hpp"
 
