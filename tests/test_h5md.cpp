@@ -247,7 +247,9 @@ TEST_F(H5mdTest, FramesObservablesAndParametersReadBackExactly) {
                 EXPECT_TRUE(same(frame.velocities, t.v[k])) << "frame " << k;
                 EXPECT_TRUE(same(frame.temperatures, t.T[k])) << "frame " << k;
                 ASSERT_EQ(frame.forces.has_value(), forces);
-                if (forces) EXPECT_TRUE(same(*frame.forces, t.f[k]));
+                if (forces) {
+                    EXPECT_TRUE(same(*frame.forces, t.f[k]));
+                }
             }
             EXPECT_TRUE(same(reader.read_frame(-1).positions, t.x.back()));
             EXPECT_EQ(reader.observable_names(), (std::vector<std::string>{"kinetic_energy", "total_energy"}));
@@ -445,7 +447,9 @@ TEST_F(H5mdTest, SidecarFollowsTheRunWhileItIsWritten) {
         // Up to date for the first 16 frames, then at most a sixteenth behind.
         EXPECT_LE(frames_in_sidecar(), written);
         EXPECT_GE(frames_in_sidecar(), written - std::max(0, written / 16 - 1)) << "after frame " << k;
-        if (written <= 16) EXPECT_EQ(frames_in_sidecar(), written);
+        if (written <= 16) {
+            EXPECT_EQ(frames_in_sidecar(), written);
+        }
     }
     writer.close();
     EXPECT_EQ(frames_in_sidecar(), 40);

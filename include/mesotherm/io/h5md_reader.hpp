@@ -56,7 +56,8 @@ public:
     const Vector& masses() const;           ///< N masses
     bool has_forces() const;                ///< true when a force series is stored
 
-    /// Number of completely written frames.
+    /// Number of completely written frames, as of opening (a file still being written is
+    /// not re-scanned; open a new reader to see later frames).
     std::int64_t frame_count() const;
     /// Step of every complete frame.
     std::vector<std::int64_t> steps() const;
