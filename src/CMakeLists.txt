@@ -16,6 +16,5 @@ target_link_libraries(mesotherm
           SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared
           SUNDIALS::sunnonlinsolnewton_shared
-          ${HDF5_C_LIBRARIES} toml11::toml11 fmt::fmt)
-target_include_directories(mesotherm PRIVATE ${HDF5_C_INCLUDE_DIRS})
+          HDF5::HDF5 toml11::toml11 fmt::fmt)
 target_compile_options(mesotherm PRIVATE -Wall -Wextra -Wpedantic)
