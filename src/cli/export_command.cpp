@@ -1,0 +1,91 @@
+// `mesotherm export lammps CASE.toml --potential F --data F`: the case's potential at uniform T
+// as an eam/alloy table and its crystal as a LAMMPS data file (docs/lammps.md).
+#include "export_command.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "mesotherm/io/lammps_export.hpp"
+#include "mesotherm/system.hpp"
+
+namespace mesotherm::cli {
+namespace {
+
+struct ExportOptions {
+    std::string case_path;
+    std::string potential_path;
+    std::string data_path;
+    double temperature = 0.0;
+    bool temperature_given = false;
+    std::vector<std::string> overrides;
+};
+
+int run_export_lammps(const ExportOptions& options) {
+    const Case exported = load_case_input(options.case_path, options.overrides);
+    double temperature = exported.system.temperature;
+    if (options.temperature_given) {
+        if (!std::isfinite(options.temperature) || options.temperature < 0.0)
+            throw InputError(fmt::format("--temperature: must be >= 0, got {}", options.temperature));
+        temperature = options.temperature;
+    }
+    System system = [&] {
+        try {
+            return System::from_lattice(exported.system.lattice);
+        } catch (const Error& error) {
+            throw InputError(error.what());
+        }
+    }();
+    system.set_uniform_mass(exported.system.mass);
+    system.set_uniform_temperature(temperature);
+
+    LammpsExportOptions export_options;
+    export_options.comment = exported.name + (exported.overrides.empty() ? "" : " (with --set overrides)") +
+                             fmt::format(", T = {}", temperature);
+    // A file that cannot be written is an input problem too (a bad path given on the command line).
+    try {
+        export_lammps(exported.potential, exported.system.dimension, temperature, system, options.potential_path,
+                      options.data_path, export_options);
+    } catch (const Error& error) {
+        throw InputError(error.what());
+    }
+    std::cout << fmt::format("wrote {} ({} atoms, boundary {}) and {} (T = {}); in LAMMPS: units lj, dimension {}, "
+                             "pair_style eam/alloy, pair_coeff * * {} {}\n",
+                             options.data_path, system.size(), lammps_boundary(system.box()), options.potential_path,
+                             temperature, exported.system.dimension, options.potential_path, export_options.element);
+    return exit_success;
+}
+
+}  // namespace
+
+Command add_export_command(CLI::App& program) {
+    auto options = std::make_shared<ExportOptions>();
+    CLI::App* exporter = program.add_subcommand("export", "Write a case in another program's formats");
+    exporter->require_subcommand(1);
+    CLI::App* lammps = exporter->add_subcommand(
+        "lammps", "The case's potential at uniform T as a LAMMPS eam/alloy (setfl) file and its [system] crystal "
+                  "as an atom_style atomic data file (units lj)");
+    lammps->add_option("case", options->case_path, "case file (TOML)")->required();
+    lammps->add_option("--potential", options->potential_path, "setfl file to write (FILE.eam.alloy)")->required();
+    lammps->add_option("--data", options->data_path, "LAMMPS data file to write (FILE.data)")->required();
+    lammps->add_option_function<double>(
+        "--temperature,-T",
+        [options](double value) {
+            options->temperature = value;
+            options->temperature_given = true;
+        },
+        "uniform temperature of the tables (default: the case's system.temperature)");
+    lammps->add_option("--set", options->overrides,
+                       "override a case-file key: section.key=value (value in TOML; repeatable)")
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    // main() runs the command whose parser was parsed: the outer `export` (the inner one is required).
+    return Command{exporter, [options] { return run_export_lammps(*options); }};
+}
+
+}  // namespace mesotherm::cli
