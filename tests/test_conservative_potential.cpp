@@ -189,6 +189,7 @@ INSTANTIATE_TEST_SUITE_P(AllForms, PotentialDerivatives, ::testing::ValuesIn(all
 TEST(ConservativePotential, ForcesOnAPerfectLatticeInteriorVanish) {
     for (int dim : {2, 3}) {
         PotentialParams p;
+        p.pair_cutoff = 2.5;  // the interior margin below is the cutoff: keep it wider than 2 R0 - R0
         p.pair = PairForm::Ostermeyer;
         p.mixing = MixingMode::Linear;
         const ConservativePotential potential(p, dim);

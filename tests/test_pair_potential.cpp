@@ -20,6 +20,7 @@ std::pair<double, double> central(const std::function<double(double)>& f, double
 
 PotentialParams ostermeyer() {
     PotentialParams p;
+    p.pair_cutoff = 2.5;  // the radii below are laid out for a 2.5 r0 cutoff
     p.pair = PairForm::Ostermeyer;
     p.Tc = 2.0;
     return p;
@@ -27,6 +28,7 @@ PotentialParams ostermeyer() {
 
 TEST(PairPotential, LennardJonesHasItsMinusV0MinimumAtR0) {
     PotentialParams p;
+    p.pair_cutoff = 2.5;  // the radii below are laid out for a 2.5 r0 cutoff
     p.V0 = 1.7;
     p.r0 = 1.3;
     const PairPotential pair(p);
@@ -42,6 +44,7 @@ TEST(PairPotential, LennardJonesHasItsMinusV0MinimumAtR0) {
 
 TEST(PairPotential, DerivativesMatchFiniteDifferencesIncludingTheSwitchZone) {
     PotentialParams p;
+    p.pair_cutoff = 2.5;  // the radii below are laid out for a 2.5 r0 cutoff
     const PairPotential pair(p);
     for (double r : {0.9, 1.0, 1.4, 2.05, 2.2, 2.4, 2.49}) {
         for (double s : {1.0, 0.3}) {
@@ -61,6 +64,7 @@ TEST(PairPotential, DerivativesMatchFiniteDifferencesIncludingTheSwitchZone) {
 
 TEST(PairPotential, EnergyIsTwiceContinuouslyDifferentiableAtTheCutoff) {
     PotentialParams p;
+    p.pair_cutoff = 2.5;  // the radii below are laid out for a 2.5 r0 cutoff
     const PairPotential pair(p);
     EXPECT_DOUBLE_EQ(pair.switch_start(), 2.0);
     const double eps = 1e-9;
@@ -142,6 +146,7 @@ class MixingDerivatives : public ::testing::TestWithParam<MixingCase> {};
 
 TEST_P(MixingDerivatives, MatchFiniteDifferences) {
     PotentialParams p;
+    p.pair_cutoff = 2.5;  // the radii below are laid out for a 2.5 r0 cutoff
     p.mixing = GetParam().mode;
     p.alpha = 0.4;
     p.Tc = 1.5;
@@ -168,6 +173,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(Mixing, LinearIsOneMinusTOverTcAwayFromTheRoundedCorner) {
     PotentialParams p;
+    p.pair_cutoff = 2.5;  // the radii below are laid out for a 2.5 r0 cutoff
     p.mixing = MixingMode::Linear;
     p.Tc = 2.0;
     for (double u : {0.0, 0.25, 0.5, 0.75, 0.98}) EXPECT_NEAR(pair_weight(p, u * p.Tc).value, 1.0 - u, 1e-15);
@@ -178,6 +184,7 @@ TEST(Mixing, LinearIsOneMinusTOverTcAwayFromTheRoundedCorner) {
 
 TEST(Mixing, FirstOrderStepIsExactOutsideItsWidthAndTendsToTheJump) {
     PotentialParams p;
+    p.pair_cutoff = 2.5;  // the radii below are laid out for a 2.5 r0 cutoff
     p.mixing = MixingMode::FirstOrder;
     p.Tm = 0.5;
     for (double width : {0.2, 0.02, 1e-4}) {
@@ -193,6 +200,7 @@ TEST(Mixing, FirstOrderStepIsExactOutsideItsWidthAndTendsToTheJump) {
 
 TEST(PotentialParams, ValidationNamesTheBadParameter) {
     PotentialParams p;
+    p.pair_cutoff = 2.5;  // the radii below are laid out for a 2.5 r0 cutoff
     EXPECT_NO_THROW(p.validate());
     p.pair_cutoff = 1.1;
     try {

@@ -48,12 +48,14 @@ TEST_P(ProbeByDimension, PaperExponentsScaleTheLiquidBulkModulusByPOverDSquared)
 }
 
 TEST_P(ProbeByDimension, LongerPairCutoffSoftensThePairSolidBelowTheLiquid) {
-    // With the default 2.5 r0 cutoff the attractive tails of farther shells lower the pair
+    // With a 2.5 r0 cutoff the attractive tails of farther shells lower the pair
     // bulk modulus, which V* (built on the nn well depth and curvature) does not carry: the
     // 1% equality holds only for the nn pair solid. Recorded here, not hidden.
     const int dim = GetParam();
-    const ProbeResult r = probe_potential(PotentialParams{}, dim, 0.0);
-    std::printf("dim %d default cutoff 2.5: bulk_many / bulk_pair = %.4f\n", dim, r.bulk_many / r.bulk_pair);
+    PotentialParams p;
+    p.pair_cutoff = 2.5;
+    const ProbeResult r = probe_potential(p, dim, 0.0);
+    std::printf("dim %d cutoff 2.5: bulk_many / bulk_pair = %.4f\n", dim, r.bulk_many / r.bulk_pair);
     EXPECT_GT(r.bulk_many / r.bulk_pair, 1.01);
     EXPECT_LT(std::abs(r.shear_many / r.shear_pair), 1e-8);
 }
