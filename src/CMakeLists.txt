@@ -18,3 +18,4 @@ target_link_libraries(mesotherm
           SUNDIALS::sunnonlinsolnewton_shared
           HDF5::HDF5 toml11::toml11 fmt::fmt)
 target_compile_options(mesotherm PRIVATE -Wall -Wextra -Wpedantic)
+target_compile_definitions(mesotherm PRIVATE MESOTHERM_VERSION="${PROJECT_VERSION}")

@@ -1,4 +1,5 @@
 #include "mesotherm/io/h5md_writer.hpp"
+#include "mesotherm/version.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +17,6 @@ namespace {
 
 using hdf5::Handle;
 
-constexpr const char* creator_version = "0.1.0";  // the project() version in CMakeLists.txt
 
 /// One H5MD time-dependent element: step, time and value grown together by one entry per frame.
 struct Series {
@@ -169,7 +169,7 @@ void H5mdWriter::Impl::write_fixed_parts(const Vector& masses) {
     hdf5::write_attribute(author.get(), "name", options.author);
     Handle creator = hdf5::create_group(h5md.get(), "creator");
     hdf5::write_attribute(creator.get(), "name", std::string("mesotherm"));
-    hdf5::write_attribute(creator.get(), "version", std::string(creator_version));
+    hdf5::write_attribute(creator.get(), "version", version());
 
     Handle particles_root = hdf5::create_group(file.get(), "particles");
     particles = hdf5::create_group(particles_root.get(), "all");
