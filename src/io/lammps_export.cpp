@@ -82,7 +82,9 @@ EamTables make_eam_tables(const PotentialParams& params, int dim, double tempera
     t.dr = t.cutoff / (options.r_points - 1 - kNodesPastCutoff);
 
     t.embedding.resize(static_cast<std::size_t>(options.rho_points));
-    for (int k = 0; k < options.rho_points; ++k) t.embedding[k] = beta * potential.many_body().evaluate(k * t.drho).value + 0.0;  // + 0: no "-0" when beta = 0
+    // "+ 0.0" turns -0 (beta = 0 times a negative V*) into 0 in the file.
+    for (int k = 0; k < options.rho_points; ++k)
+        t.embedding[k] = beta * potential.many_body().evaluate(k * t.drho).value + 0.0;
 
     const double core = options.core_radius * params.r0;
     t.density.resize(static_cast<std::size_t>(options.r_points));
