@@ -195,7 +195,8 @@ TEST(CaseFile, ErrorsInOverridesPointAtTheOverride) {
     const std::string unknown = parse_error("", {"system.spaceing=1"});
     EXPECT_NE(unknown.find("system.spaceing (from --set system.spaceing=1): unknown key"), std::string::npos)
         << unknown;
-    EXPECT_NE(parse_error("", {"heat.kappa=1"}).find("[heat]: section not supported"), std::string::npos);
+    EXPECT_NE(parse_error("", {"heat.kappa=1"}).find("heat.kappa (from --set heat.kappa=1): unknown key"),
+              std::string::npos);
     EXPECT_NE(parse_error("", {"system.lattice=cubic"}).find("unknown lattice 'cubic'"), std::string::npos);
 }
 

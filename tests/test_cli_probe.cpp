@@ -202,13 +202,23 @@ namespace {
 
 // THEORY.md section 2: with the calibrated kernel and a nearest-neighbour pair range (the
 // example's cutoff) the many-body "liquid" has the bulk modulus of the pair solid and no shear.
+// The example's [potential] section in a periodic fcc case (the example itself is 2D and its
+// groups have 2D vectors, so it cannot simply be switched to 3D with --set).
+std::string fcc_case_with_example_potential() {
+    const std::string text = slurp(example);
+    const std::size_t start = text.find("[potential]");
+    const std::size_t end = text.find("\n[", start + 1);
+    const fs::path path = fs::path(::testing::TempDir()) / ("mesotherm_probe_fcc_" + std::to_string(::getpid()) + ".toml");
+    std::ofstream file(path);
+    file << "[system]\nlattice = \"fcc\"\ncells = [3, 3, 3]\n\n" << text.substr(start, end - start) << "\n";
+    return path.string();
+}
+
 TEST(CliProbe, LiquidHasTheSolidsBulkModulusAndNoShear) {
-    const std::vector<std::vector<std::string>> variants = {
-        {},
-        {"--set", "system.dimension=3", "--set", "system.lattice=fcc", "--set",
-         "system.cells=[3,3,3]", "--set", "system.boundary=[\"periodic\",\"periodic\",\"periodic\"]"}};
-    for (const auto& extra : variants) {
-        const auto values = probe_json(extra);
+    for (const std::string& probed : {example, fcc_case_with_example_potential()}) {
+        const Outcome outcome = run_cli({"probe", probed, "--json"});
+        ASSERT_EQ(outcome.status, 0) << outcome.err;
+        const auto values = parse_flat_json(outcome.out);
         EXPECT_NEAR(values.at("bulk_many"), values.at("bulk_pair"), 1e-9 * values.at("bulk_pair"));
         EXPECT_NEAR(values.at("shear_many"), 0.0, 1e-9 * values.at("shear_pair"));
         EXPECT_GT(values.at("shear_pair"), 0.0);

@@ -2,9 +2,11 @@
 /// @file command.hpp
 /// @brief The shape every `mesotherm` subcommand shares, and the exit-code contract.
 ///
-/// Exit codes: 0 success; 1 a check or computation failed; 2 bad input (a bad case file,
+/// Exit codes: 0 success; 1 a check or computation failed; 130 a run stopped by a signal;
+/// 2 bad input (a bad case file,
 /// override or option), reported as one line "mesotherm: error: <message>" on stderr.
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/case_file.hpp"
+#include "mesotherm/simulation.hpp"
 
 namespace mesotherm::cli {
 
@@ -22,6 +25,8 @@ constexpr int exit_success = 0;
 constexpr int exit_failure = 1;
 /// Exit status for bad input: case file, overrides, options.
 constexpr int exit_bad_input = 2;
+/// Exit status of a run stopped by SIGINT or SIGTERM (128 + SIGINT, as shells report it).
+constexpr int exit_interrupted = 130;
 
 /// Bad input found by a command; main() reports it and exits with exit_bad_input.
 class InputError : public Error {
@@ -44,7 +49,34 @@ inline Case load_case_input(const std::string& path, const std::vector<std::stri
     }
 }
 
+/// The same, for a case's TOML text (e.g. from a checkpoint); @p name stands for the file.
+inline Case parse_case_input(const std::string& text, const std::string& name,
+                             const std::vector<std::string>& overrides) {
+    try {
+        return parse_case(text, name, overrides);
+    } catch (const Error& error) {
+        throw InputError(error.what());
+    }
+}
+
+/// @p value as a TOML string literal, for building `--set key="value"` overrides.
+std::string toml_string(const std::string& value);
+
+/// Runs @p simulation as @p run_case says (its run options, its run_text recorded in the
+/// output): creates the output directories, shows progress (unless @p quiet), stops cleanly
+/// on SIGINT/SIGTERM and prints the summary. Returns 0, 1 (solver failure) or 130 (stopped).
+/// Shared by `run` and `restart` (run_command.cpp).
+int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet);
+
 /// `mesotherm probe`: static properties of a case's potential (probe_command.cpp).
 Command add_probe_command(CLI::App& program);
+/// `mesotherm run`: integrate a case, writing H5MD frames and checkpoints (run_command.cpp).
+Command add_run_command(CLI::App& program);
+/// `mesotherm info`: what an H5MD output or checkpoint holds (info_command.cpp).
+Command add_info_command(CLI::App& program);
+/// `mesotherm restart`: continue a run from its checkpoint (restart_command.cpp).
+Command add_restart_command(CLI::App& program);
+/// `mesotherm check`: analytic Jacobian against finite differences (check_command.cpp).
+Command add_check_command(CLI::App& program);
 
 }  // namespace mesotherm::cli

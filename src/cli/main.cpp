@@ -31,6 +31,10 @@ int run_program(int argc, char** argv) {
     program.require_subcommand(1);
 
     std::vector<Command> commands;
+    commands.push_back(add_run_command(program));
+    commands.push_back(add_restart_command(program));
+    commands.push_back(add_info_command(program));
+    commands.push_back(add_check_command(program));
     commands.push_back(add_probe_command(program));
 
     try {

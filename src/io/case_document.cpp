@@ -1,5 +1,6 @@
 #include "io/case_document.hpp"
 
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -78,6 +79,18 @@ void CaseDocument::apply_override(const std::string& assignment) {
     if (!found->second.is_table()) bad("'" + section + "' is not a [section] table");
     found->second.as_table()[leaf] = value;
     override_of_key_[key] = assignment;
+}
+
+std::string CaseDocument::as_text() const {
+    // Full precision, so the text written to an output reproduces the run exactly.
+    return toml::format(root_, 100, std::numeric_limits<double>::max_digits10);
+}
+
+void CaseDocument::set(const std::string& section, const std::string& key, const TomlValue& value) {
+    auto& top = root_.as_table();
+    auto found = top.find(section);
+    if (found == top.end()) found = top.emplace(section, TomlValue::table_type{}).first;
+    found->second.as_table()[key] = value;
 }
 
 const TomlValue* CaseDocument::find_section(const std::string& section) const {

@@ -25,6 +25,12 @@ public:
     /// as a string). Throws mesotherm::Error on a malformed assignment.
     void apply_override(const std::string& assignment);
 
+    /// The document (overrides applied) as TOML text that parses back to the same values.
+    std::string as_text() const;
+    /// Sets `section.key` to @p value in place (section created when absent), without
+    /// recording it as an override; used to make paths in the as-run text absolute.
+    void set(const std::string& section, const std::string& key, const TomlValue& value);
+
     /// The name used for the file in messages.
     const std::string& name() const { return name_; }
     /// The top-level table.

@@ -1,6 +1,8 @@
 #include "mesotherm/io/case_file.hpp"
 
 #include <fstream>
+
+#include <fmt/format.h>
 #include <sstream>
 
 #include "io/case_document.hpp"
@@ -12,35 +14,36 @@ namespace mesotherm {
 namespace {
 
 /// A section this version reads, in reading order (later readers may use earlier results).
+/// Exactly one of read (a `[table]`) and read_array (`[[array of tables]]`) is set.
 struct SectionEntry {
     const char* name;
     void (*read)(SectionReader&, Case&);
+    void (*read_array)(const CaseDocument&, Case&);
 };
 
 constexpr SectionEntry known_sections[] = {
-    {"potential", read_potential_section},
-    {"system", read_system_section},
+    {"potential", read_potential_section, nullptr},
+    {"system", read_system_section, nullptr},
+    {"dissipation", read_dissipation_section, nullptr},
+    {"heat", read_heat_section, nullptr},
+    {"group", nullptr, read_group_array},
+    {"integrator", read_integrator_section, nullptr},
+    {"run", read_run_section, nullptr},
 };
-
-/// Sections of the full case-file format that this version does not read yet.
-constexpr const char* planned_sections[] = {"dissipation", "heat", "group", "integrator", "run"};
 
 std::string known_section_list() {
     std::string list;
-    for (const SectionEntry& entry : known_sections)
-        list += (list.empty() ? "[" : ", [") + std::string(entry.name) + "]";
+    for (const SectionEntry& entry : known_sections) {
+        const std::string shown = entry.read_array ? "[[" + std::string(entry.name) + "]]"
+                                                   : "[" + std::string(entry.name) + "]";
+        list += (list.empty() ? "" : ", ") + shown;
+    }
     return list;
 }
 
 bool is_known(const std::string& name) {
     for (const SectionEntry& entry : known_sections)
         if (name == entry.name) return true;
-    return false;
-}
-
-bool is_planned(const std::string& name) {
-    for (const char* planned : planned_sections)
-        if (name == planned) return true;
     return false;
 }
 
@@ -56,12 +59,37 @@ void reject_unknown_sections(const CaseDocument& document) {
             document.fail(name, &value,
                           "top-level keys are not allowed; put it in a section such as " +
                               known_section_list());
-        if (is_planned(name))
-            document.fail(shown, &value,
-                          "section not supported by this version of mesotherm yet (it reads " +
-                              known_section_list() + ")");
         document.fail(shown, &value, "unknown section (known: " + known_section_list() + ")");
     }
+}
+
+// Checks that need several sections, then builds the initial System once so that every
+// problem with the particles is found before a command writes anything.
+void check_relations(CaseDocument& document, Case& result) {
+    ModelOptions& model = result.model;
+    model.potential = result.potential;
+    model.conditions.clear();
+    for (const GroupSpec& group : result.groups) model.conditions.push_back(group.condition);
+    try {
+        model.validate();
+    } catch (const Error& error) {
+        document.fail("case", nullptr, error.what());
+    }
+    if (result.system.initial_state.empty()) {
+        // Kernels are in units of r0 and must reach the nearest neighbours of the crystal.
+        const double spacing = result.system.lattice.spacing / result.potential.r0;
+        const auto reach = [&](const char* key, double radius) {
+            if (radius <= spacing)
+                document.fail(key, nullptr,
+                              fmt::format("radius {} r0 does not reach the nearest neighbours at "
+                                          "system.spacing = {} r0",
+                                          radius, spacing));
+        };
+        reach("potential.kernel_radius", result.potential.kernel_radius);
+        if (model.dissipation_enabled) reach("dissipation.radius", model.dissipation.radius);
+        if (model.heat.conductivity > 0.0) reach("heat.radius", model.heat.radius);
+    }
+    build_system(result);
 }
 
 }  // namespace
@@ -87,9 +115,19 @@ Case parse_case(const std::string& toml_text, const std::string& name,
     result.source_text = toml_text;
     result.overrides = overrides;
     for (const SectionEntry& entry : known_sections) {
+        if (entry.read_array) {
+            entry.read_array(document, result);
+            continue;
+        }
         SectionReader section(document, entry.name);
         entry.read(section, result);
     }
+    check_relations(document, result);
+    if (!result.system.initial_state.empty())
+        document.set("system", "initial_state", TomlValue(result.system.initial_state));
+    // The resolved default output, so the text means the same whatever it is later called.
+    document.set("run", "output", TomlValue(result.run.output));
+    result.run_text = document.as_text();
     return result;
 }
 

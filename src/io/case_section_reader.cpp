@@ -70,6 +70,48 @@ SectionReader::SectionReader(const CaseDocument& document, std::string section)
         document_.fail(section_, table_, "expected a [" + section_ + "] table, got " + show(*table_));
 }
 
+SectionReader::SectionReader(const CaseDocument& document, std::string section, const TomlValue* table)
+    : document_(document), section_(std::move(section)), table_(table) {
+    if (table_ != nullptr && !table_->is_table())
+        document_.fail(section_, table_, "expected a table, got " + show(*table_));
+}
+
+SectionReader SectionReader::table(const std::string& key) {
+    const TomlValue* value = lookup(key);
+    if (value != nullptr && !value->is_table())
+        fail(key, "expected a table such as {key = value, ...}, got " + show(*value));
+    return SectionReader(document_, dotted(key), value);
+}
+
+bool SectionReader::boolean(const std::string& key, bool fallback) {
+    const TomlValue* value = lookup(key);
+    if (value == nullptr) return fallback;
+    if (!value->is_boolean()) fail(key, "expected true or false, got " + show(*value));
+    return value->as_boolean();
+}
+
+std::vector<double> SectionReader::reals(const std::string& key, const std::vector<double>& fallback,
+                                         bool allow_infinite) {
+    const TomlValue* value = lookup(key);
+    if (value == nullptr) return fallback;
+    if (!value->is_array()) fail(key, "expected an array of numbers, got " + show(*value));
+    std::vector<double> numbers;
+    for (const TomlValue& entry : value->as_array()) {
+        double number = 0.0;
+        if (entry.is_floating()) {
+            number = entry.as_floating();
+        } else if (entry.is_integer()) {
+            number = static_cast<double>(entry.as_integer());
+        } else {
+            fail(key, "expected an array of numbers, but an entry is " + show(entry));
+        }
+        if (std::isnan(number) || (!allow_infinite && std::isinf(number)))
+            fail(key, "every entry must be a finite number, got " + format_number(number));
+        numbers.push_back(number);
+    }
+    return numbers;
+}
+
 const TomlValue* SectionReader::lookup(const std::string& key) {
     known_keys_.insert(key);
     if (table_ == nullptr) return nullptr;

@@ -47,9 +47,21 @@ class SectionReader {
 public:
     /// Reader for top-level table @p section of @p document (absent: every key defaults).
     SectionReader(const CaseDocument& document, std::string section);
+    /// Reader for @p table (may be null: every key defaults), named @p section in messages;
+    /// used for entries of `[[group]]` and inline tables such as `system.thermal_velocity`.
+    SectionReader(const CaseDocument& document, std::string section, const TomlValue* table);
+
+    /// A reader of the inline table at @p key (named "section.key"); absent: every key defaults.
+    SectionReader table(const std::string& key);
+    /// The raw value at @p key (recorded as known), or nullptr when absent.
+    const TomlValue* raw(const std::string& key) { return lookup(key); }
 
     /// The section name, e.g. "system".
     const std::string& section() const { return section_; }
+    /// True when the section (or inline table) is in the case at all.
+    bool present() const { return table_ != nullptr; }
+    /// The case document being read.
+    const CaseDocument& document() const { return document_; }
     /// True when the case sets @p key (it is recorded as known).
     bool has(const std::string& key);
 
@@ -57,6 +69,11 @@ public:
     double real(const std::string& key, double fallback, const Range& range = Range::any());
     /// An integer inside @p range.
     int integer(const std::string& key, int fallback, const Range& range = Range::any());
+    /// A boolean.
+    bool boolean(const std::string& key, bool fallback);
+    /// An array of finite numbers (integers accepted); with @p allow_infinite, +-inf too.
+    std::vector<double> reals(const std::string& key, const std::vector<double>& fallback,
+                              bool allow_infinite = false);
     /// A string.
     std::string text(const std::string& key, const std::string& fallback);
     /// An array of integers, each inside @p range.

@@ -14,5 +14,15 @@ namespace mesotherm {
 void read_potential_section(SectionReader& section, Case& result);
 /// `[system]` into Case::system; the default spacing is potential.r0, so read it second.
 void read_system_section(SectionReader& section, Case& result);
+/// `[dissipation]` into Case::model (present: enabled unless `enabled = false`).
+void read_dissipation_section(SectionReader& section, Case& result);
+/// `[heat]` into Case::model.heat.
+void read_heat_section(SectionReader& section, Case& result);
+/// Every `[[group]]` into Case::groups (needs the dimension from `[system]`).
+void read_group_array(const CaseDocument& document, Case& result);
+/// `[integrator]` into Case::integrator, then IntegratorOptions::validate().
+void read_integrator_section(SectionReader& section, Case& result);
+/// `[run]` into Case::run (output defaults to results/<case stem>.h5), then validate().
+void read_run_section(SectionReader& section, Case& result);
 
 }  // namespace mesotherm

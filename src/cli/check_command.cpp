@@ -1,0 +1,125 @@
+// `mesotherm check CASE.toml`: the model's analytic Jacobian against central finite
+// differences at the case's initial state (optionally perturbed), block by block.
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "command.hpp"
+#include "mesotherm/jacobian_check.hpp"
+#include "mesotherm/model.hpp"
+
+namespace mesotherm::cli {
+namespace {
+
+/// Largest relative error a correct Jacobian shows against central differences.
+constexpr double tolerance = 1e-5;
+
+struct CheckOptions {
+    std::string case_path;
+    double perturb = 0.0;
+    unsigned seed = 1;
+    bool json = false;
+    std::vector<std::string> overrides;
+};
+
+// Moves every position by a uniform random amount in [-S, S] * spacing per axis, so the check
+// also sees a disordered configuration (the perfect crystal hides many terms by symmetry).
+void perturb_positions(Vector& y, const StateLayout& layout, double amount, unsigned seed) {
+    std::mt19937 generator(seed);
+    std::uniform_real_distribution<double> uniform(-amount, amount);
+    auto x = layout.positions(y.data());
+    for (int i = 0; i < layout.particles; ++i)
+        for (int a = 0; a < layout.dim; ++a) x(a, i) += uniform(generator);
+}
+
+std::string part_name(RhsPart part) {
+    switch (part) {
+        case RhsPart::Explicit: return "explicit";
+        case RhsPart::Implicit: return "implicit";
+        default: return "full";
+    }
+}
+
+int run_check(const CheckOptions& options) {
+    if (!std::isfinite(options.perturb) || options.perturb < 0.0 || options.perturb > 0.2)
+        throw InputError(fmt::format("--perturb: must be in [0, 0.2] (times the spacing), got {}", options.perturb));
+    const Case checked = load_case_input(options.case_path, options.overrides);
+    std::unique_ptr<Model> model;
+    try {
+        model = std::make_unique<Model>(build_system(checked), checked.model);
+    } catch (const Error& error) {
+        throw InputError(checked.name + ": " + error.what());
+    }
+    Vector y = model->initial_state();
+    const double spacing =
+        checked.system.initial_state.empty() ? checked.system.lattice.spacing : checked.potential.r0;
+    if (options.perturb > 0.0) perturb_positions(y, model->layout(), options.perturb * spacing, options.seed);
+
+    std::vector<RhsPart> parts = {RhsPart::Full};
+    if (checked.integrator.method == Method::ArkodeImex) {
+        parts.push_back(RhsPart::Explicit);
+        parts.push_back(RhsPart::Implicit);
+    }
+    // Block errors keyed "x_v" for the full part, "explicit.x_v" for the others.
+    std::map<std::string, double> blocks;
+    double max_error = 0.0;
+    std::string worst;
+    for (RhsPart part : parts) {
+        JacobianCheckOptions check;
+        check.part = part;
+        const JacobianCheckResult result = check_jacobian(*model, 0.0, y.data(), check);
+        const std::string prefix = part == RhsPart::Full ? "" : part_name(part) + ".";
+        for (const auto& [block, error] : result.block_error) blocks[prefix + block] = error;
+        if (result.max_error > max_error || worst.empty()) {
+            max_error = result.max_error;
+            worst = prefix + result.worst_block;
+        }
+    }
+
+    if (options.json) {
+        std::string text = "{\"blocks\": {";
+        bool first = true;
+        for (const auto& [block, error] : blocks) {
+            text += fmt::format("{}\"{}\": {}", first ? "" : ", ", block, std::isfinite(error) ? fmt::format("{}", error) : "null");
+            first = false;
+        }
+        text += fmt::format("}}, \"max\": {}}}\n", std::isfinite(max_error) ? fmt::format("{}", max_error) : "null");
+        std::cout << text;
+    } else {
+        std::string text = fmt::format("mesotherm check: {} ({} particles, perturbation {} x spacing)\n",
+                                       checked.name, model->layout().particles, options.perturb);
+        text += fmt::format("  {:<20}{:>14}\n", "block", "rel. error");
+        for (const auto& [block, error] : blocks) text += fmt::format("  {:<20}{:>14.3e}\n", block, error);
+        text += fmt::format("  largest: {:.3e} in {} ({} the tolerance {:.0e})\n", max_error, worst,
+                            max_error <= tolerance ? "within" : "ABOVE", tolerance);
+        std::cout << text;
+    }
+    return std::isfinite(max_error) && max_error <= tolerance ? exit_success : exit_failure;
+}
+
+}  // namespace
+
+Command add_check_command(CLI::App& program) {
+    auto options = std::make_shared<CheckOptions>();
+    CLI::App* check = program.add_subcommand(
+        "check", "Compare the model's analytic Jacobian with finite differences at the case's initial state");
+    check->add_option("case", options->case_path, "case file (TOML)")->required();
+    check->add_option("--perturb", options->perturb,
+                      "displace positions at random by up to this times the spacing (default 0)");
+    check->add_option("--seed", options->seed, "seed of the random displacement (default 1)");
+    check->add_flag("--json", options->json, "print {\"blocks\": {...}, \"max\": e}");
+    check->add_option("--set", options->overrides,
+                      "override a case-file key: section.key=value (value in TOML; repeatable)")
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    return Command{check, [options] { return run_check(*options); }};
+}
+
+}  // namespace mesotherm::cli

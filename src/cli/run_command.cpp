@@ -1,0 +1,213 @@
+// `mesotherm run CASE.toml`: integrates a case to run.t_end, writing H5MD frames, observables
+// and checkpoints, with a progress display, a clean stop on Ctrl-C and an energy summary.
+// execute_run is shared with `mesotherm restart`.
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "command.hpp"
+#include "mesotherm/run.hpp"
+
+namespace mesotherm::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A signal handler can only reach the run's stop flag through a variable of static storage;
+// it holds a pointer to the flag the running command owns, and is cleared when it returns.
+std::atomic<std::atomic<bool>*> stop_flag_of_running_command{nullptr};
+
+extern "C" void request_stop(int) {
+    std::atomic<bool>* flag = stop_flag_of_running_command.load();
+    if (flag != nullptr) flag->store(true);
+}
+
+/// Installs SIGINT/SIGTERM handlers that set @p flag, and restores the old ones on exit.
+class StopOnSignal {
+public:
+    explicit StopOnSignal(std::atomic<bool>& flag) {
+        stop_flag_of_running_command.store(&flag);
+        struct sigaction action {};
+        action.sa_handler = request_stop;
+        sigemptyset(&action.sa_mask);
+        sigaction(SIGINT, &action, &old_int_);
+        sigaction(SIGTERM, &action, &old_term_);
+    }
+    ~StopOnSignal() {
+        sigaction(SIGINT, &old_int_, nullptr);
+        sigaction(SIGTERM, &old_term_, nullptr);
+        stop_flag_of_running_command.store(nullptr);
+    }
+    StopOnSignal(const StopOnSignal&) = delete;
+    StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+private:
+    struct sigaction old_int_ {};
+    struct sigaction old_term_ {};
+};
+
+std::string clock_text(double seconds) {
+    if (!std::isfinite(seconds) || seconds < 0) return "--:--";
+    const auto total = static_cast<long long>(seconds + 0.5);
+    if (total >= 3600) return fmt::format("{}:{:02}:{:02}", total / 3600, total / 60 % 60, total % 60);
+    return fmt::format("{}:{:02}", total / 60, total % 60);
+}
+
+// On a terminal: one line redrawn with \r; otherwise (a log file): one line per frame.
+void show_progress(const RunProgress& p, bool terminal) {
+    const double span = p.t_end - p.start_time;
+    const double done = span > 0 ? std::clamp((p.time - p.start_time) / span, 0.0, 1.0) : 1.0;
+    const double eta = done > 0 ? p.wall_seconds * (1.0 - done) / done : -1.0;
+    if (terminal) {
+        constexpr int width = 30;
+        const int filled = static_cast<int>(done * width);
+        std::cerr << fmt::format("\r[{}{}] {:3.0f}%  t = {:.4g} / {:.4g}  steps {}  frames {}  ETA {}   ",
+                                 std::string(filled, '#'), std::string(width - filled, '.'), 100 * done, p.time,
+                                 p.t_end, p.steps, p.frames, clock_text(eta))
+                  << std::flush;
+    } else if (p.frame_written) {
+        std::cerr << fmt::format("t = {:.6g} / {:.6g}  steps {}  frames {}  H = {:.10g}  wall {:.1f} s  ETA {}\n",
+                                 p.time, p.t_end, p.steps, p.frames, p.energy.total(), p.wall_seconds,
+                                 clock_text(eta));
+    }
+}
+
+std::string summary(const RunResult& r, const EnergyFlows& flows_at_start, const std::string& backend) {
+    const EnergyParts& e = r.final_energy;
+    const EnergyFlows& f = r.flows;
+    const double supplied = f.supplied() - flows_at_start.supplied();
+    const double change = e.total() - r.initial_energy.total();
+    std::string text = fmt::format("mesotherm run: {} at t = {}: {} frames in {}\n",
+                                   r.interrupted ? "stopped" : "finished", r.time, r.frames, r.output);
+    text += fmt::format("  checkpoint {}\n", r.checkpoint);
+    text += fmt::format("\nsolver ({})\n", backend);
+    std::string stats = to_string(r.stats);
+    std::size_t start = 0;
+    while (start < stats.size()) {
+        const std::size_t end = stats.find('\n', start);
+        text += "  " + stats.substr(start, end - start) + "\n";
+        if (end == std::string::npos) break;
+        start = end + 1;
+    }
+    text += "\nenergy budget\n";
+    const auto row = [&](const char* name, double value) { text += fmt::format("  {:<34}{:>18.10g}\n", name, value); };
+    row("kinetic", e.kinetic);
+    row("potential", e.potential);
+    row("thermal", e.thermal);
+    row("total H(t)", e.total());
+    row("dissipated (into heat)", f.dissipated);
+    row("reservoir heat", f.reservoir_heat);
+    row("prescribed work", f.prescribed_work);
+    row("external work", f.external_work);
+    const double defect = f.closure_defect - flows_at_start.closure_defect;
+    row("closure defect (paper closure)", defect);
+    row("H(t) - H(start)", change);
+    row("supplied since start", supplied);
+    row("H change - supplied - defect", change - supplied - defect);
+    return text;
+}
+
+void create_parent_directory(const std::string& path) {
+    const fs::path parent = fs::path(path).parent_path();
+    if (parent.empty()) return;
+    std::error_code error;
+    fs::create_directories(parent, error);
+    if (error) throw InputError(path + ": cannot create directory " + parent.string() + ": " + error.message());
+}
+
+struct RunCommandOptions {
+    std::string case_path;
+    std::string output;
+    std::vector<std::string> overrides;
+    bool quiet = false;
+};
+
+int run_case(const RunCommandOptions& options) {
+    std::vector<std::string> overrides = options.overrides;
+    if (!options.output.empty()) overrides.push_back("run.output=" + toml_string(options.output));
+    const Case run_case = load_case_input(options.case_path, overrides);
+    std::unique_ptr<Simulation> simulation;
+    try {
+        simulation = std::make_unique<Simulation>(build_system(run_case), run_case.model, run_case.integrator);
+    } catch (const Error& error) {
+        throw InputError(run_case.name + ": " + error.what());
+    }
+    return execute_run(*simulation, run_case, 0, options.quiet);
+}
+
+}  // namespace
+
+std::string toml_string(const std::string& value) {
+    std::string text = "\"";
+    for (char c : value) {
+        if (c == '"' || c == '\\') text += '\\';
+        text += c;
+    }
+    return text + "\"";
+}
+
+int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet) {
+    const RunOptions& options = run_case.run;
+    if (!(options.t_end > simulation.time()))
+        throw InputError(fmt::format("{}: run.t_end = {} must lie after the start time {}", run_case.name,
+                                     options.t_end, simulation.time()));
+    create_parent_directory(options.output);
+    create_parent_directory(options.checkpoint_path());
+
+    std::atomic<bool> stop_requested{false};
+    StopOnSignal stop_on_signal(stop_requested);
+    const bool terminal = ::isatty(2) == 1;
+    RunHooks hooks;
+    hooks.stop_requested = &stop_requested;
+    if (!quiet) hooks.on_progress = [terminal](const RunProgress& p) { show_progress(p, terminal); };
+
+    const EnergyFlows flows_at_start = simulation.flows();
+    RunContinuation continuation;
+    continuation.first_step = first_step;
+    RunResult result;
+    try {
+        result = run_simulation(simulation, options, run_case.run_text, hooks, continuation);
+    } catch (const Error& error) {
+        if (!quiet && terminal) std::cerr << '\n';
+        std::string line = error.what();
+        for (char& c : line)
+            if (c == '\n') c = ' ';
+        std::cerr << "mesotherm: error: run failed: " << line << " (frames written so far are kept in "
+                  << options.output << ")\n";
+        return exit_failure;
+    }
+    if (!quiet && terminal) std::cerr << '\n';
+    std::cout << summary(result, flows_at_start, simulation.integrator().description());
+    if (result.interrupted) {
+        std::cerr << "mesotherm: stopped by a signal at t = " << result.time << "; continue with: mesotherm restart "
+                  << result.checkpoint << "\n";
+        return exit_interrupted;
+    }
+    return exit_success;
+}
+
+Command add_run_command(CLI::App& program) {
+    auto options = std::make_shared<RunCommandOptions>();
+    CLI::App* run = program.add_subcommand(
+        "run", "Integrate a case to run.t_end, writing H5MD frames, observables and checkpoints");
+    run->add_option("case", options->case_path, "case file (TOML)")->required();
+    run->add_option("--output,-o", options->output, "H5MD output file (default: the case's run.output)");
+    run->add_option("--set", options->overrides,
+                    "override a case-file key: section.key=value (value in TOML; repeatable)")
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    run->add_flag("--quiet,-q", options->quiet, "no progress display");
+    return Command{run, [options] { return run_case(*options); }};
+}
+
+}  // namespace mesotherm::cli
