@@ -1,6 +1,7 @@
 // Case-file reading: good cases fill the structs; every bad case in tests/data/cases gives
 // one mesotherm::Error naming the file, the key and the problem (its "# expect:" line).
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -135,6 +136,159 @@ width = 0.02
     EXPECT_DOUBLE_EQ(c.potential.Tc, 1.4);
     EXPECT_DOUBLE_EQ(c.potential.Tm, 0.6);
     EXPECT_DOUBLE_EQ(c.potential.width, 0.02);
+}
+
+const char* const full_run_case = R"(
+[system]
+cells = [6, 4]
+boundary = ["periodic", "free"]
+temperature = 0.2
+thermal_velocity = {temperature = 0.05, seed = 11}
+
+[dissipation]
+eta = 3.5
+zeta = 0.25
+radius = 2.5
+weight = "unit"
+
+[heat]
+capacity = 2.0
+conductivity = 0.7
+radius = 1.8
+heating = "paper"
+closure = "consistent"
+
+[[group]]
+name = "floor"
+region = {hi = [inf, 0.5]}
+velocity = [0.0, 0.0]
+temperature = 0.9
+
+[[group]]
+name = "top"
+region = {lo = [-inf, 5.0]}
+force = [0.5, -0.25]
+
+[integrator]
+method = "arkode-imex"
+linear_solver = "gmres"
+rtol = 1e-7
+atol = {position = 1e-9, velocity = 2e-9, temperature = 3e-9}
+max_steps = 500
+initial_step = 1e-4
+max_step = 0.5
+
+[run]
+t_end = 3.5
+output_interval = 0.25
+output = "out/run.h5"
+checkpoint_interval = 1.0
+checkpoint = "out/ck.h5"
+forces = true
+)";
+
+TEST(CaseFile, ReadsEveryKeyOfTheRunSections) {
+    const Case c = parse(full_run_case);
+    EXPECT_TRUE(c.model.dissipation_enabled);
+    EXPECT_DOUBLE_EQ(c.model.dissipation.eta, 3.5);
+    EXPECT_DOUBLE_EQ(c.model.dissipation.zeta, 0.25);
+    EXPECT_DOUBLE_EQ(c.model.dissipation.radius, 2.5);
+    EXPECT_EQ(c.model.dissipation.weight, DissipationWeight::Unit);
+    EXPECT_DOUBLE_EQ(c.model.heat.capacity, 2.0);
+    EXPECT_DOUBLE_EQ(c.model.heat.conductivity, 0.7);
+    EXPECT_DOUBLE_EQ(c.model.heat.radius, 1.8);
+    EXPECT_EQ(c.model.heat.heating, HeatingMode::Paper);
+    EXPECT_EQ(c.model.heat.closure, HeatClosure::Consistent);
+    ASSERT_EQ(c.groups.size(), 2u);
+    ASSERT_EQ(c.model.conditions.size(), 2u);
+    const GroupCondition& floor = c.model.conditions[0];
+    EXPECT_EQ(floor.group, "floor");
+    EXPECT_TRUE(floor.hold_velocity);
+    EXPECT_TRUE(floor.hold_temperature);
+    EXPECT_DOUBLE_EQ(floor.temperature, 0.9);
+    EXPECT_DOUBLE_EQ(c.groups[0].region.hi[1], 0.5);
+    EXPECT_LT(c.groups[0].region.lo[0], -1e299);
+    const GroupCondition& top = c.model.conditions[1];
+    EXPECT_FALSE(top.hold_velocity);
+    EXPECT_FALSE(top.hold_temperature);
+    EXPECT_DOUBLE_EQ(top.force[0], 0.5);
+    EXPECT_DOUBLE_EQ(top.force[1], -0.25);
+    EXPECT_EQ(c.integrator.method, Method::ArkodeImex);
+    EXPECT_EQ(c.integrator.linear_solver, LinearSolver::Gmres);
+    EXPECT_DOUBLE_EQ(c.integrator.rtol, 1e-7);
+    EXPECT_DOUBLE_EQ(c.integrator.atol_position, 1e-9);
+    EXPECT_DOUBLE_EQ(c.integrator.atol_velocity, 2e-9);
+    EXPECT_DOUBLE_EQ(c.integrator.atol_temperature, 3e-9);
+    EXPECT_EQ(c.integrator.max_steps, 500);
+    EXPECT_DOUBLE_EQ(c.integrator.initial_step, 1e-4);
+    EXPECT_DOUBLE_EQ(c.integrator.max_step, 0.5);
+    EXPECT_DOUBLE_EQ(c.run.t_end, 3.5);
+    EXPECT_DOUBLE_EQ(c.run.output_interval, 0.25);
+    EXPECT_EQ(c.run.output, "out/run.h5");
+    EXPECT_DOUBLE_EQ(c.run.checkpoint_interval, 1.0);
+    EXPECT_EQ(c.run.checkpoint, "out/ck.h5");
+    EXPECT_TRUE(c.run.write_forces);
+}
+
+TEST(CaseFile, DefaultsOfTheRunSections) {
+    const Case c = parse("");
+    EXPECT_FALSE(c.model.dissipation_enabled);
+    EXPECT_EQ(c.model.heat.conductivity, 0.0);
+    EXPECT_TRUE(c.groups.empty());
+    EXPECT_EQ(c.integrator.method, Method::CvodeBdf);
+    EXPECT_EQ(c.run.output, "results/test.h5");
+    EXPECT_TRUE(parse("[dissipation]\n").model.dissipation_enabled);
+    EXPECT_FALSE(parse("[dissipation]\nenabled = false\n").model.dissipation_enabled);
+    const Case one_atol = parse("[integrator]\natol = 1e-6\n");
+    EXPECT_EQ(one_atol.integrator.atol_velocity, 1e-6);
+    EXPECT_EQ(one_atol.integrator.atol_temperature, 1e-6);
+}
+
+// The as-run text reproduces the case, overrides included, and records the resolved output.
+TEST(CaseFile, RunTextParsesBackToTheSameCase) {
+    const Case c = parse(full_run_case, {"dissipation.eta=7.25", "run.t_end=0.1"});
+    EXPECT_DOUBLE_EQ(c.model.dissipation.eta, 7.25);
+    const Case again = parse(c.run_text);
+    EXPECT_DOUBLE_EQ(again.model.dissipation.eta, 7.25);
+    EXPECT_DOUBLE_EQ(again.run.t_end, 0.1);
+    EXPECT_EQ(again.run_text, c.run_text);
+    EXPECT_EQ(again.groups.size(), 2u);
+    EXPECT_EQ(again.integrator.method, Method::ArkodeImex);
+    const System a = build_system(c), b = build_system(again);
+    EXPECT_EQ(a.positions(), b.positions());
+    EXPECT_EQ(a.velocities(), b.velocities());
+    // A defaulted output is written into the text, so re-reading under another name keeps it.
+    EXPECT_NE(parse("").run_text.find("results/test.h5"), std::string::npos);
+}
+
+TEST(CaseFile, BuildSystemAppliesTemperatureThermalVelocitiesAndGroups) {
+    const Case c = parse(full_run_case);
+    const System system = build_system(c);
+    ASSERT_EQ(system.size(), 48);
+    EXPECT_TRUE((system.temperatures().array() == 0.2).all());
+    // Zero total momentum, kinetic temperature (1/N) sum m v^2 = D T.
+    const Vector momentum = system.velocities() * system.masses();
+    EXPECT_LT(momentum.norm(), 1e-12);
+    const double twice_kinetic = (system.velocities().colwise().squaredNorm().transpose().cwiseProduct(system.masses())).mean();
+    EXPECT_NEAR(twice_kinetic, 2 * 0.05, 1e-12);
+    // Hex rows at y = 0, 0.866, ...: the floor is the bottom row of 6 particles, the top the
+    // rows above y = 5 (y = 5.196 and 6.062).
+    EXPECT_EQ(system.group("floor").members.size(), 6u);
+    EXPECT_EQ(system.group("top").members.size(), 12u);
+    for (int i : system.group("top").members) EXPECT_GE(system.positions()(1, i), 5.0);
+    // A different seed, different velocities; the same seed, the same.
+    const System same = build_system(parse(full_run_case));
+    EXPECT_EQ(same.velocities(), system.velocities());
+    const System other = build_system(parse(full_run_case, {"system.thermal_velocity={temperature = 0.05, seed = 12}"}));
+    EXPECT_GT((other.velocities() - system.velocities()).norm(), 0.1);
+    // By speed: RMS speed as asked.
+    const System by_speed = build_system(parse(full_run_case, {"system.thermal_velocity={speed = 0.3}"}));
+    EXPECT_NEAR(std::sqrt(by_speed.velocities().colwise().squaredNorm().mean()), 0.3, 1e-12);
+}
+
+TEST(CaseFile, OverlapErrorNamesBothParticlesAndTheFile) {
+    const std::string message = parse_error("[system]\nspacing = 0.3\n");
+    EXPECT_NE(message.find("test.toml: system: particles 0 and 1 overlap"), std::string::npos) << message;
 }
 
 TEST(CaseFile, DimensionAndLatticeDefaultFromEachOther) {

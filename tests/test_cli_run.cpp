@@ -419,6 +419,22 @@ TEST(CliRun, RestartRejectsAnEndBeforeTheCheckpoint) {
     expect_bad_input(run_cli({"restart", (dir / "missing.h5").string()}, dir), "missing.h5");
 }
 
+TEST(CliRun, SolverFailureIsOneLineWithExitOneAndKeepsTheFrames) {
+    const fs::path dir = scratch("solver_failure");
+    // Two internal steps per progress point are far too few at this tolerance.
+    const fs::path case_path =
+        write_text(dir / "c.toml", "[system]\ncells = [3, 2]\nboundary = [\"free\", \"free\"]\n"
+                                   "thermal_velocity = {temperature = 0.2}\n\n"
+                                   "[integrator]\nrtol = 1e-10\nmax_steps = 2\n\n[run]\nt_end = 5\noutput_interval = 1\n");
+    const fs::path output = dir / "o.h5";
+    const Outcome outcome = run_cli({"run", case_path.string(), "--output", output.string(), "--quiet"}, dir);
+    EXPECT_EQ(outcome.status, 1) << outcome.err;
+    EXPECT_EQ(outcome.err.rfind("mesotherm: error: run failed: ", 0), 0u) << outcome.err;
+    EXPECT_EQ(std::count(outcome.err.begin(), outcome.err.end(), '\n'), 1) << outcome.err;
+    EXPECT_NE(outcome.err.find("t ="), std::string::npos) << "names the time: " << outcome.err;
+    EXPECT_GE(H5mdReader(output.string()).frame_count(), 1);
+}
+
 // ---- check ---------------------------------------------------------------------------------
 
 TEST(CliCheck, JsonHasEveryBlockAndAMaximumWithinTolerance) {
