@@ -419,6 +419,30 @@ TEST(CliRun, RestartRejectsAnEndBeforeTheCheckpoint) {
     expect_bad_input(run_cli({"restart", (dir / "missing.h5").string()}, dir), "missing.h5");
 }
 
+TEST(CliRun, RestartDefaultsToTheOriginalStemAndContinuesTheBudget) {
+    const fs::path dir = scratch("restart_default");
+    const fs::path case_path = write_text(dir / "c.toml", small_case("[run]\nt_end = 0.2\noutput_interval = 0.1\n"));
+    ASSERT_EQ(run_cli({"run", case_path.string(), "--output", (dir / "o.h5").string(), "--quiet"}, dir).status, 0);
+    const CheckpointData saved = read_checkpoint((dir / "o.checkpoint.h5").string());
+    EXPECT_NEAR(saved.time, 0.2, 1e-12);
+    const Outcome restart = run_cli({"restart", (dir / "o.checkpoint.h5").string(), "--t-end", "0.4", "--quiet"}, dir);
+    ASSERT_EQ(restart.status, 0) << restart.err;
+    const H5mdReader reader((dir / "o-restart.h5").string());
+    EXPECT_EQ(reader.frame_count(), 3);
+    EXPECT_NEAR(reader.times().front(), 0.2, 1e-12);
+    EXPECT_NEAR(reader.times().back(), 0.4, 1e-12);
+    EXPECT_TRUE(fs::exists(dir / "o-restart.checkpoint.h5"));
+    // The dissipated energy continues from the checkpoint's instead of restarting at 0.
+    const H5mdObservable dissipated = reader.observable("dissipated_energy");
+    EXPECT_NEAR(dissipated.values.front(), saved.extra.at("dissipated"), 1e-12);
+    EXPECT_GT(dissipated.values.back(), dissipated.values.front());
+    // info reads checkpoints too.
+    const Outcome info = run_cli({"info", (dir / "o.checkpoint.h5").string()}, dir);
+    ASSERT_EQ(info.status, 0) << info.err;
+    EXPECT_NE(info.out.find("frames        1"), std::string::npos) << info.out;
+    expect_bad_input(run_cli({"info", (dir / "nothing.h5").string()}, dir), "nothing.h5");
+}
+
 TEST(CliRun, SolverFailureIsOneLineWithExitOneAndKeepsTheFrames) {
     const fs::path dir = scratch("solver_failure");
     // Two internal steps per progress point are far too few at this tolerance.
