@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command.hpp"
+#include "export_command.hpp"
 
 #ifndef MESOTHERM_VERSION
 #define MESOTHERM_VERSION "0.1.0"  // the project() version in CMakeLists.txt
@@ -36,6 +37,7 @@ int run_program(int argc, char** argv) {
     commands.push_back(add_info_command(program));
     commands.push_back(add_check_command(program));
     commands.push_back(add_probe_command(program));
+    commands.push_back(add_export_command(program));
 
     try {
         program.parse(argc, argv);
