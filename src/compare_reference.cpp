@@ -169,14 +169,20 @@ bool read_cache(const std::string& path, const std::string& key, ReferenceState&
     std::uint64_t stored_key = 0;
     std::memcpy(&stored_key, &stored->second, sizeof stored_key);
     if (stored_key != key_value(key)) return false;
+    const auto entry = [&](const auto& map, const std::string& name) {
+        const auto found = map.find(name);
+        require(found != map.end(), "compare: reference cache '" + path + "' lacks '" + name +
+                                        "' (delete it to recompute)");
+        return found->second;
+    };
     ref.x = data.x;
     ref.v = data.v;
     ref.T = data.T;
-    ref.energy_initial = data.extra.at("energy_initial");
-    ref.energy_final = data.extra.at("energy_final");
-    ref.supplied = data.extra.at("supplied");
-    ref.wall_seconds = data.extra.at("wall_seconds");
-    ref.steps = data.counters.at("steps");
+    ref.energy_initial = entry(data.extra, "energy_initial");
+    ref.energy_final = entry(data.extra, "energy_final");
+    ref.supplied = entry(data.extra, "supplied");
+    ref.wall_seconds = entry(data.extra, "wall_seconds");
+    ref.steps = entry(data.counters, "steps");
     return true;
 }
 

@@ -135,6 +135,29 @@ TEST(Compare, ErrorsShrinkAsToleranceTightensAndTheReferenceMatchesItself) {
     EXPECT_LT(result.runs[2].energy_error, result.runs[0].energy_error);
 }
 
+TEST(Compare, EnergyErrorCountsTheHeatAReservoirSupplies) {
+    System system = small_crystal();
+    Region left;
+    left.hi.x() = 1.2;
+    system.add_group("heater", left);
+    ModelOptions model = dissipative_model();
+    GroupCondition heater;
+    heater.group = "heater";
+    heater.hold_temperature = true;
+    heater.temperature = 1.0;  // five times the crystal's: heat flows in
+    model.conditions.push_back(heater);
+    const ComparisonResult result =
+        compare_integrators(system, model, base_options(), kEnd, {"cvode-bdf"}, {1e-4, 1e-8});
+    const double supplied = result.reference.supplied;
+    std::printf("supplied %.4g, energy errors %.3e %.3e\n", supplied, result.runs[0].energy_error,
+                result.runs[1].energy_error);
+    EXPECT_GT(supplied, 1e-2);
+    EXPECT_NEAR(result.reference.energy_final - result.reference.energy_initial, supplied, 1e-6 * supplied);
+    ASSERT_TRUE(result.runs[1].ok) << result.runs[1].message;
+    EXPECT_LT(result.runs[1].energy_error, 1e-5 * supplied);  // without subtracting it: ~supplied
+    EXPECT_LT(result.runs[1].energy_error, result.runs[0].energy_error);
+}
+
 TEST(Compare, FixedStepRunsOnceAndVerletErrorFallsWithTheSquareOfTheStep) {
     const ComparisonResult result =
         compare_integrators(small_crystal(), dissipative_model(), base_options(), kEnd,
