@@ -5,6 +5,7 @@
 /// Finer-grained headers (physics terms, neighbour lists, state layout) can be included on
 /// their own; see docs/library.md.
 
+#include "mesotherm/compare.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/integrator.hpp"
 #include "mesotherm/io/case_file.hpp"

@@ -8,4 +8,5 @@ set_target_properties(mesotherm_cli PROPERTIES OUTPUT_NAME mesotherm
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(mesotherm_cli PRIVATE mesotherm CLI11::CLI11 fmt::fmt toml11::toml11)
 target_compile_options(mesotherm_cli PRIVATE -Wall -Wextra -Wpedantic)
-target_compile_definitions(mesotherm_cli PRIVATE MESOTHERM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(mesotherm_cli PRIVATE MESOTHERM_VERSION="${PROJECT_VERSION}"
+  MESOTHERM_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
