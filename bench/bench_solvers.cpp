@@ -185,7 +185,8 @@ void register_all() {
             ->Iterations(1)
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond);
-    for (double n : {1e3, 3e3, 1e4})
+    // 1e4 takes 95 s (preconditioner LU), so the default run stops at 3e3.
+    for (double n : {1e3, 3e3})
         benchmark::RegisterBenchmark(("cvode_bdf_gmres_5_steps/2d/" + std::to_string(int(n))).c_str(), bdf_steps,
                                      LinearSolver::Gmres, n, 5)
             ->Iterations(1)
