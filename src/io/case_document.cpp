@@ -1,8 +1,11 @@
 #include "io/case_document.hpp"
 
-#include <limits>
+#include <algorithm>
+#include <cmath>
 #include <regex>
 #include <sstream>
+
+#include <fmt/format.h>
 
 #include "mesotherm/error.hpp"
 
@@ -81,9 +84,87 @@ void CaseDocument::apply_override(const std::string& assignment) {
     override_of_key_[key] = assignment;
 }
 
+namespace {
+
+// Shortest text that reads back to the same double, kept a TOML float ("1.0", not "1").
+std::string float_text(double value) {
+    if (std::isnan(value)) return "nan";
+    if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+    std::string text = fmt::format("{}", value);
+    if (text.find_first_of(".eE") == std::string::npos) text += ".0";
+    return text;
+}
+
+std::string quoted(const std::string& text) {
+    std::string out = "\"";
+    for (const char c : text) {
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += c;
+        } else if (static_cast<unsigned char>(c) < 0x20) {
+            out += fmt::format("\\u{:04X}", static_cast<int>(c));
+        } else {
+            out += c;
+        }
+    }
+    return out + "\"";
+}
+
+std::string key_text(const std::string& key) { return is_key_part(key) ? key : quoted(key); }
+
+// One value on one line: arrays and tables inline.
+std::string inline_text(const TomlValue& value) {
+    switch (value.type()) {
+        case toml::value_t::boolean: return value.as_boolean() ? "true" : "false";
+        case toml::value_t::integer: return std::to_string(value.as_integer());
+        case toml::value_t::floating: return float_text(value.as_floating());
+        case toml::value_t::string: return quoted(value.as_string().str);
+        case toml::value_t::array: {
+            std::string text = "[";
+            for (const TomlValue& entry : value.as_array())
+                text += (text.size() > 1 ? ", " : "") + inline_text(entry);
+            return text + "]";
+        }
+        case toml::value_t::table: {
+            std::string text;
+            for (const auto& [key, entry] : value.as_table())
+                text += (text.empty() ? "" : ", ") + key_text(key) + " = " + inline_text(entry);
+            return "{" + text + "}";
+        }
+        default: return toml::format(value);
+    }
+}
+
+std::string table_body(const TomlValue& table) {
+    std::string text;
+    for (const auto& [key, entry] : table.as_table()) text += key_text(key) + " = " + inline_text(entry) + "\n";
+    return text;
+}
+
+bool is_array_of_tables(const TomlValue& value) {
+    return value.is_array() && !value.as_array().empty() &&
+           std::all_of(value.as_array().begin(), value.as_array().end(),
+                       [](const TomlValue& entry) { return entry.is_table(); });
+}
+
+}  // namespace
+
 std::string CaseDocument::as_text() const {
-    // Full precision, so the text written to an output reproduces the run exactly.
-    return toml::format(root_, 100, std::numeric_limits<double>::max_digits10);
+    // Sections as [name] / [[name]] blocks, values inline, numbers at full (shortest
+    // round-trip) precision, so the text written to an output reproduces the run exactly.
+    std::string text;
+    for (const auto& [name, value] : root_.as_table()) {
+        if (!text.empty()) text += "\n";
+        if (value.is_table()) {
+            text += "[" + key_text(name) + "]\n" + table_body(value);
+        } else if (is_array_of_tables(value)) {
+            for (std::size_t k = 0; k < value.as_array().size(); ++k)
+                text += (k == 0 ? "" : "\n") + ("[[" + key_text(name) + "]]\n") + table_body(value.as_array()[k]);
+        } else {
+            text += key_text(name) + " = " + inline_text(value) + "\n";
+        }
+    }
+    return text;
 }
 
 void CaseDocument::set(const std::string& section, const std::string& key, const TomlValue& value) {
