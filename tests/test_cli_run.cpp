@@ -53,9 +53,20 @@ std::string slurp(const fs::path& path) {
     return text.str();
 }
 
+fs::path scratch_root() { return fs::path(::testing::TempDir()) / ("mesotherm_run_" + std::to_string(::getpid())); }
+
+// Removes this process's scratch files once all tests ran (kept when one failed, to look at).
+class ScratchCleanup : public ::testing::Environment {
+public:
+    void TearDown() override {
+        if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(scratch_root());
+    }
+};
+const auto* const scratch_cleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
 // A fresh directory per test.
 fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::path(::testing::TempDir()) / ("mesotherm_run_" + std::to_string(::getpid())) / name;
+    const fs::path dir = scratch_root() / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
