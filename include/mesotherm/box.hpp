@@ -17,6 +17,7 @@ struct Box {
     int dim = 2;                                               ///< 2 or 3
     Vec3 lo = Vec3::Zero();                                    ///< lower corner
     Vec3 hi = Vec3::Ones();                                    ///< upper corner
+    /// Boundary kind of each axis; entries past dim are unused.
     std::array<Boundary, 3> boundary{Boundary::Free, Boundary::Free, Boundary::Free};
 
     /// Edge length along @p axis.

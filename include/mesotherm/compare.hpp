@@ -58,10 +58,10 @@ struct RunRecord {
     double wall_seconds = 0.0;       ///< wall time of advance_to(t_end) (smallest over repeats)
     std::int64_t steps = 0;          ///< accepted steps
     std::int64_t failed_steps = 0;   ///< error-test plus convergence failures
-    std::int64_t rhs_evaluations = 0;
-    std::int64_t jacobian_setups = 0;
-    std::int64_t newton_iterations = 0;
-    std::int64_t linear_iterations = 0;
+    std::int64_t rhs_evaluations = 0;    ///< evaluations of f (IntegratorStats::rhs_evaluations)
+    std::int64_t jacobian_setups = 0;    ///< Jacobian evaluations (IntegratorStats::jacobian_setups)
+    std::int64_t newton_iterations = 0;  ///< nonlinear iterations (IntegratorStats::newton_iterations)
+    std::int64_t linear_iterations = 0;  ///< Krylov iterations (IntegratorStats::linear_iterations)
     /// Errors at t_end against the reference: RMS over particles of |difference| divided by
     /// the RMS of the reference's values (absolute when that RMS is below 1e-12). NaN when failed.
     double position_error = 0.0;

@@ -11,6 +11,7 @@ namespace mesotherm {
 /// The message names the cause (and, where known, the file, key, time or return code).
 class Error : public std::runtime_error {
 public:
+    /// An error whose what() is @p message.
     explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 

@@ -18,7 +18,7 @@ struct JacobianCheckResult {
 
 /// Options of the finite-difference comparison.
 struct JacobianCheckOptions {
-    RhsPart part = RhsPart::Full;
+    RhsPart part = RhsPart::Full;  ///< which part of the RHS (and its Jacobian) to compare
     double relative_step = 1e-6;  ///< central-difference step, times max(|y_k|, scale of its block)
 };
 

@@ -26,16 +26,17 @@ LatticeKind reference_lattice(int dim);
 
 /// A lattice request: kind, conventional cells per axis and nearest-neighbour spacing.
 struct LatticeSpec {
-    LatticeKind kind = LatticeKind::Hex;
+    LatticeKind kind = LatticeKind::Hex;                       ///< crystal structure; fixes D
     std::array<int, 3> cells{10, 10, 1};                       ///< cells along x, y, z (z ignored in 2D)
     double spacing = 1.0;                                      ///< nearest-neighbour distance
+    /// Boundary kind of each axis of the built box.
     std::array<Boundary, 3> boundary{Boundary::Periodic, Boundary::Periodic, Boundary::Periodic};
 };
 
 /// A built crystal: positions (D x N) and the box around them.
 struct Lattice {
-    Box box;
-    Matrix positions;
+    Box box;           ///< the box around the crystal (see make_lattice)
+    Matrix positions;  ///< D x N lattice sites
 };
 
 /// Builds the crystal. Conventional cells: hex uses the rectangular 2-atom cell

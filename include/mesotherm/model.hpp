@@ -13,10 +13,11 @@ namespace mesotherm {
 
 /// The parts of the total energy H = kinetic + potential + thermal at one state.
 struct EnergyParts {
-    double kinetic = 0.0;
-    double potential = 0.0;
+    double kinetic = 0.0;            ///< sum_i m_i |v_i|^2 / 2
+    double potential = 0.0;          ///< conservative energy E(x, T): pair plus many-body, mixed
     double thermal = 0.0;            ///< sum_i c_i T_i
     double dissipation_rate = 0.0;   ///< D (the mechanical power lost is 2 D)
+    /// H = kinetic + potential + thermal.
     double total() const { return kinetic + potential + thermal; }
 };
 
@@ -30,6 +31,8 @@ struct EnergyFlows {
     /// Energy the paper closure creates with a temperature-dependent potential: the integral of
     /// sum_i (dE/dT_i) dT_i/dt (zero with the consistent closure; THEORY.md 5).
     double closure_defect = 0.0;
+    /// Energy put in through the boundaries: reservoir heat + prescribed work + external work
+    /// (H(t) - H(0) should equal it).
     double supplied() const { return reservoir_heat + prescribed_work + external_work; }
 };
 
@@ -52,6 +55,7 @@ public:
     Vector initial_state() const;
     /// The system this model was built from (positions etc. as given, not as integrated).
     const System& system() const;
+    /// The options this model was built with.
     const ModelOptions& options() const;
 
     StateLayout layout() const override;

@@ -20,20 +20,20 @@ namespace mesotherm {
 /// on every free particle of the group (on prescribed particles it is taken up by the holder).
 struct GroupCondition {
     std::string group;                   ///< name of a System group
-    bool hold_velocity = false;
-    Vec3 velocity = Vec3::Zero();
-    bool hold_temperature = false;
-    double temperature = 0.0;
+    bool hold_velocity = false;          ///< true: the group's velocities are prescribed
+    Vec3 velocity = Vec3::Zero();        ///< the prescribed velocity (used when hold_velocity)
+    bool hold_temperature = false;       ///< true: the group is a heat reservoir
+    double temperature = 0.0;            ///< the reservoir temperature (>= 0, used when hold_temperature)
     Vec3 force = Vec3::Zero();           ///< external force per particle
 };
 
 /// Everything the model needs besides the System itself.
 struct ModelOptions {
-    PotentialParams potential;
+    PotentialParams potential;           ///< the conservative energy E(x, T)
     bool dissipation_enabled = false;    ///< off: no dissipative force and no heating
-    DissipationParams dissipation;
+    DissipationParams dissipation;       ///< the dissipation function (used when dissipation_enabled)
     HeatParams heat;                     ///< heat.conductivity = 0 switches conduction off
-    std::vector<GroupCondition> conditions;
+    std::vector<GroupCondition> conditions;  ///< held velocities, reservoirs and external forces, per group
     double skin = 0.3;                   ///< Verlet skin of the neighbour list, in units of r0
     /// IMEX split: true puts the kinematics x' = v into the implicit part with the dissipation
     /// (the fast damped [x, v] subsystem is then solved implicitly as a whole); false keeps it

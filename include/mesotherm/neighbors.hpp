@@ -12,8 +12,8 @@ namespace mesotherm {
 
 /// One unordered pair of particles, i < j, found within cutoff + skin when the list was built.
 struct NeighborPair {
-    int i;
-    int j;
+    int i;  ///< first particle index (the smaller)
+    int j;  ///< second particle index (> i)
 };
 
 /// A Verlet list built from cell lists in O(N). Pairs are stored once (i < j) and also as a
@@ -34,10 +34,13 @@ public:
     /// True when update() would rebuild.
     bool needs_rebuild(const Box& box, const ConstMatrixRef& positions) const;
 
-    double cutoff() const { return cutoff_; }
-    double skin() const { return skin_; }
+    double cutoff() const { return cutoff_; }  ///< largest interaction range, as constructed
+    double skin() const { return skin_; }      ///< extra shell beyond cutoff, as constructed
+    /// Every pair once (i < j) within cutoff + skin at the last build.
     const std::vector<NeighborPair>& pairs() const { return pairs_; }
+    /// N + 1 offsets into full_indices().
     const std::vector<std::int64_t>& full_offsets() const { return full_offsets_; }
+    /// Neighbours of every particle, each pair in both directions.
     const std::vector<int>& full_indices() const { return full_indices_; }
     /// How many times the list has been built; the sparsity pattern changes only then.
     std::int64_t build_count() const { return build_count_; }

@@ -31,9 +31,9 @@ struct RunOptions {
 
 /// What a progress report sees.
 struct RunProgress {
-    double start_time = 0.0;
-    double time = 0.0;
-    double t_end = 0.0;
+    double start_time = 0.0;         ///< time the run started at
+    double time = 0.0;               ///< current time
+    double t_end = 0.0;              ///< time the run ends at (RunOptions::t_end)
     std::int64_t steps = 0;          ///< internal steps so far (this run)
     std::int64_t frames = 0;         ///< frames written so far
     double wall_seconds = 0.0;       ///< since the run started
@@ -44,8 +44,8 @@ struct RunProgress {
 /// Optional callbacks and a stop flag (set it from a signal handler: the run then stops at
 /// the next progress point, writes a checkpoint, and returns with interrupted = true).
 struct RunHooks {
-    std::function<void(const RunProgress&)> on_progress;
-    const std::atomic<bool>* stop_requested = nullptr;
+    std::function<void(const RunProgress&)> on_progress;  ///< called at every progress point; may be empty
+    const std::atomic<bool>* stop_requested = nullptr;    ///< checked before each advance; null: never stop
 };
 
 /// Where a run starts: its time is the Simulation's; these continue a restarted run's numbering.
@@ -55,16 +55,16 @@ struct RunContinuation {
 
 /// How a run ended.
 struct RunResult {
-    bool interrupted = false;
-    double time = 0.0;
-    std::int64_t frames = 0;
+    bool interrupted = false;        ///< true: stopped early by hooks.stop_requested
+    double time = 0.0;               ///< time reached (t_end unless interrupted)
+    std::int64_t frames = 0;         ///< frames written to the output file
     std::int64_t total_steps = 0;    ///< H5MD step number of the last state
-    IntegratorStats stats;
-    EnergyParts initial_energy;
-    EnergyParts final_energy;
-    EnergyFlows flows;
-    std::string output;
-    std::string checkpoint;
+    IntegratorStats stats;           ///< solver work counters at the end
+    EnergyParts initial_energy;      ///< energy at the start of the run
+    EnergyParts final_energy;        ///< energy at the end of the run
+    EnergyFlows flows;               ///< boundary flows accumulated up to the end
+    std::string output;              ///< H5MD file written
+    std::string checkpoint;          ///< checkpoint file written (RunOptions::checkpoint_path())
 };
 
 /// Runs @p simulation from its current time to options.t_end. Writes a frame at the start,

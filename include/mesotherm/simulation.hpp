@@ -24,7 +24,9 @@ public:
     /// Throws mesotherm::Error naming the first invalid input.
     Simulation(const System& system, const ModelOptions& model, const IntegratorOptions& integrator, double t0 = 0.0);
     ~Simulation();
+    /// Takes over the model and integrator of @p other (left empty: only destroy or assign it).
     Simulation(Simulation&&) noexcept;
+    /// Takes over the model and integrator of the right-hand side, releasing this one's.
     Simulation& operator=(Simulation&&) noexcept;
 
     /// Integrates to time @p t (exact value there). Throws mesotherm::Error on solver failure.
@@ -36,11 +38,12 @@ public:
     double time() const;
     /// Current state y = [x, v, T] (layout() tells the blocks).
     const double* state() const;
+    /// Where x, v and T sit in state().
     StateLayout layout() const;
     /// Positions, velocities (D x N) and temperatures (N) of the current state.
     Matrix positions() const;
-    Matrix velocities() const;
-    Vector temperatures() const;
+    Matrix velocities() const;     ///< D x N velocities of the current state
+    Vector temperatures() const;   ///< N temperatures of the current state
 
     /// Kinetic, potential and thermal energy now.
     EnergyParts energy();
@@ -53,10 +56,10 @@ public:
     /// @p flows continues the energy accounting of an earlier run.
     void restart(double t, const double* y, const EnergyFlows& flows = {});
 
-    Model& model();
-    const Model& model() const;
-    Integrator& integrator();
-    const IntegratorOptions& integrator_options() const;
+    Model& model();                                      ///< the physics (owned)
+    const Model& model() const;                          ///< the physics (owned)
+    Integrator& integrator();                            ///< the time integrator (owned)
+    const IntegratorOptions& integrator_options() const; ///< the options the integrator was built with
 
 private:
     struct Impl;

@@ -44,7 +44,9 @@ public:
     /// velocity, temperature).
     explicit H5mdReader(const std::string& path);
     ~H5mdReader();
+    /// Takes over the open file of @p other (left empty: only destroy or assign it).
     H5mdReader(H5mdReader&&) noexcept;
+    /// Closes this file and takes over the right-hand side's.
     H5mdReader& operator=(H5mdReader&&) noexcept;
     H5mdReader(const H5mdReader&) = delete;
     H5mdReader& operator=(const H5mdReader&) = delete;

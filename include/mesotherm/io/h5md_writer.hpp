@@ -71,7 +71,10 @@ public:
     H5mdWriter(const std::string& path, const Box& box, const Vector& masses,
                const H5mdWriterOptions& options = {});
     ~H5mdWriter();
+    /// Takes over the open file of @p other (left empty: only destroy or assign it).
     H5mdWriter(H5mdWriter&&) noexcept;
+    /// Takes over the right-hand side's file. This writer's own file is released without
+    /// the final steps of close() (e.g. the last XDMF update): close() it first.
     H5mdWriter& operator=(H5mdWriter&&) noexcept;
     H5mdWriter(const H5mdWriter&) = delete;
     H5mdWriter& operator=(const H5mdWriter&) = delete;

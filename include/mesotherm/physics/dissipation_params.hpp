@@ -18,7 +18,7 @@ struct DissipationParams {
     double eta = 1.0;                ///< shear time (>= 0)
     double zeta = 1.0;               ///< bulk time (>= 0)
     double radius = 2.0;             ///< support of the least-squares weight Phi, in units of r0
-    DissipationWeight weight = DissipationWeight::PotentialShare;
+    DissipationWeight weight = DissipationWeight::PotentialShare;  ///< what w_i is
     /// Isotropy rho_i = det A_i / (tr A_i / D)^D of the neighbourhood moment, in [0, 1].
     /// Below isotropy_floor the gradient is not resolved and particle i does not dissipate
     /// (chi_i = 0); above isotropy_full chi_i = 1; in between a C2 quintic step.

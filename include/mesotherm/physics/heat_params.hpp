@@ -23,8 +23,8 @@ struct HeatParams {
     double capacity = 1.0;       ///< heat capacity c of every particle (> 0)
     double conductivity = 0.0;   ///< kappa: conductance of a bond of length r0 (>= 0)
     double radius = 1.5;         ///< support of the conduction kernel Psi, in units of r0 (> 1)
-    HeatingMode heating = HeatingMode::Local;
-    HeatClosure closure = HeatClosure::Paper;
+    HeatingMode heating = HeatingMode::Local;   ///< which particle receives the dissipated heat
+    HeatClosure closure = HeatClosure::Paper;   ///< how heat rates become temperature rates
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.
     void validate() const;

@@ -23,6 +23,7 @@ enum class Output {
 class JacobianSink {
 public:
     virtual ~JacobianSink() = default;
+    /// Adds @p block = d out_i / d var_j (rows(out) x cols(var), column major) to the Jacobian.
     virtual void add(Output out, Block var, int i, int j, const double* block) = 0;
 };
 

@@ -24,6 +24,15 @@ struct PairTerms {
     double second(double s) const { return dd_repulsion - s * dd_attraction; }
 };
 
+/// @var mesotherm::PairTerms::repulsion
+/// R(r), the switched repulsion (energy).
+/// @var mesotherm::PairTerms::d_repulsion
+/// R'(r) = dR/dr.
+/// @var mesotherm::PairTerms::attraction
+/// A(r), the switched attraction before the scale s (energy).
+/// @var mesotherm::PairTerms::d_attraction
+/// A'(r) = dA/dr.
+
 /// Fraction of the Ostermeyer attraction scale s(T) near Tc that is regularised: s is exact
 /// for T <= (1 - 0.1) Tc, a quintic reaching 0 with zero slope and curvature at Tc above.
 inline constexpr double kAttractionScaleBlend = 0.1;

@@ -29,14 +29,14 @@ enum class MixingMode {
 struct PotentialParams {
     double V0 = 1.0;                          ///< well depth
     double r0 = 1.0;                          ///< equilibrium distance at T = 0
-    PairForm pair = PairForm::LennardJones;
+    PairForm pair = PairForm::LennardJones;   ///< pair potential form
     /// Pair range in units of r0, C2 switch on its last 20%. The default keeps only nearest
     /// neighbours (hex and fcc): V* is built on the nearest-neighbour well, so only then is
     /// the liquid's bulk modulus the solid's (a cutoff of 2.5 makes it 1.06 times it in 2D).
     double pair_cutoff = 1.4;
     double kernel_radius = 2.0;               ///< density kernel support R0 in units of r0
-    ManyBodyExponents exponents = ManyBodyExponents::Calibrated;
-    MixingMode mixing = MixingMode::Constant;
+    ManyBodyExponents exponents = ManyBodyExponents::Calibrated;  ///< exponents (a, b) of V*(n)
+    MixingMode mixing = MixingMode::Constant; ///< how alpha(T) depends on temperature
     double alpha = 1.0;                       ///< pair weight for MixingMode::Constant
     double Tc = 1.0;                          ///< critical temperature (linear mixing, Ostermeyer s(T))
     double Tm = 0.5;                          ///< melting temperature (first-order mixing)
