@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command.hpp"
+#include "compare_command.hpp"
 #include "export_command.hpp"
 
 #ifndef MESOTHERM_VERSION
@@ -37,6 +38,7 @@ int run_program(int argc, char** argv) {
     commands.push_back(add_info_command(program));
     commands.push_back(add_check_command(program));
     commands.push_back(add_probe_command(program));
+    commands.push_back(add_compare_command(program));
     commands.push_back(add_export_command(program));
 
     try {
