@@ -29,11 +29,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
+fs::path scratch_root() { return fs::path(::testing::TempDir()) / ("mesotherm_lammps_" + std::to_string(::getpid())); }
+
 fs::path scratch_dir(const std::string& name) {
-    const fs::path dir = fs::path(::testing::TempDir()) / ("mesotherm_lammps_" + std::to_string(::getpid())) / name;
+    const fs::path dir = scratch_root() / name;
     fs::create_directories(dir);
     return dir;
 }
+
+// The exported tables are 1.5 MB each: remove this run's files when every test passed.
+class ScratchCleanup : public ::testing::Environment {
+public:
+    void TearDown() override {
+        if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(scratch_root());
+    }
+};
+const auto* const cleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
 
 std::string slurp(const fs::path& path) {
     std::ifstream file(path);
