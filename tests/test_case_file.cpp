@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_files.hpp"
+
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/case_file.hpp"
 
@@ -19,13 +21,7 @@ namespace fs = std::filesystem;
 
 const fs::path bad_cases_dir = fs::path(MESOTHERM_SOURCE_DIR) / "tests" / "data" / "cases";
 
-std::vector<std::string> bad_case_names() {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(bad_cases_dir))
-        if (entry.path().extension() == ".toml") names.push_back(entry.path().stem().string());
-    std::sort(names.begin(), names.end());
-    return names;
-}
+std::vector<std::string> bad_case_names() { return mesotherm::testing::toml_stems(bad_cases_dir); }
 
 // The fragment after "# expect: " on the file's first line.
 std::string expected_fragment(const fs::path& path) {

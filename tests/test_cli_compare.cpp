@@ -12,15 +12,13 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_files.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string quoted(const std::string& word) {
-    std::string text = "'";
-    for (char c : word) text += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return text + "'";
-}
+std::string quoted(const std::string& word) { return mesotherm::testing::shell_quoted(word); }
 
 struct Outcome {
     int status = -1;

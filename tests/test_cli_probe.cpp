@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_files.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -29,18 +31,9 @@ struct Outcome {
     std::string err;
 };
 
-std::string slurp(const fs::path& path) {
-    std::ifstream file(path);
-    std::ostringstream text;
-    text << file.rdbuf();
-    return text.str();
-}
+using mesotherm::testing::slurp;
 
-std::string quoted(const std::string& word) {
-    std::string text = "'";
-    for (char c : word) text += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return text + "'";
-}
+std::string quoted(const std::string& word) { return mesotherm::testing::shell_quoted(word); }
 
 // Runs the built CLI with @p args, capturing stdout and stderr separately.
 Outcome run_cli(const std::vector<std::string>& args) {
@@ -90,13 +83,7 @@ std::map<std::string, double> probe_json(const std::vector<std::string>& extra) 
     return parse_flat_json(outcome.out);
 }
 
-std::vector<std::string> bad_case_names() {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(bad_cases_dir))
-        if (entry.path().extension() == ".toml") names.push_back(entry.path().stem().string());
-    std::sort(names.begin(), names.end());
-    return names;
-}
+std::vector<std::string> bad_case_names() { return mesotherm::testing::toml_stems(bad_cases_dir); }
 
 void expect_bad_input(const Outcome& outcome, const std::string& fragment) {
     EXPECT_EQ(outcome.status, 2);

@@ -27,6 +27,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_files.hpp"
+
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_reader.hpp"
 #include "mesotherm/io/h5md_writer.hpp"
@@ -46,12 +48,7 @@ struct Outcome {
     std::string err;
 };
 
-std::string slurp(const fs::path& path) {
-    std::ifstream file(path);
-    std::ostringstream text;
-    text << file.rdbuf();
-    return text.str();
-}
+using mesotherm::testing::slurp;
 
 fs::path scratch_root() { return fs::path(::testing::TempDir()) / ("mesotherm_run_" + std::to_string(::getpid())); }
 
@@ -115,13 +112,7 @@ Outcome finish(pid_t pid, const fs::path& dir) {
 
 Outcome run_cli(const std::vector<std::string>& args, const fs::path& dir) { return finish(spawn_cli(args, dir), dir); }
 
-std::vector<std::string> bad_case_names() {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(bad_cases_dir))
-        if (entry.path().extension() == ".toml") names.push_back(entry.path().stem().string());
-    std::sort(names.begin(), names.end());
-    return names;
-}
+std::vector<std::string> bad_case_names() { return mesotherm::testing::toml_stems(bad_cases_dir); }
 
 void expect_bad_input(const Outcome& outcome, const std::string& fragment) {
     EXPECT_EQ(outcome.status, 2) << outcome.err;

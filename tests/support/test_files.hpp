@@ -1,0 +1,19 @@
+#pragma once
+// File and shell helpers shared by the tests that run the `mesotherm` program or read case files.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace mesotherm::testing {
+
+/// The whole content of @p path ("" when it cannot be read).
+std::string slurp(const std::filesystem::path& path);
+
+/// @p word in single quotes for /bin/sh, embedded quotes escaped.
+std::string shell_quoted(const std::string& word);
+
+/// Stems of the *.toml files in @p dir, sorted (the bad-input cases of tests/data/cases).
+std::vector<std::string> toml_stems(const std::filesystem::path& dir);
+
+}  // namespace mesotherm::testing
