@@ -519,8 +519,10 @@ TEST_F(H5mdTest, ErrorsNameTheFileAndTheCause) {
 }
 
 TEST_F(H5mdTest, H5pyOpensTheFile) {
-    if (std::system("python3 -c 'import h5py' > /dev/null 2>&1") != 0)
-        GTEST_SKIP() << "python3-h5py is not installed; skipping the h5py cross-check";
+    // Debian's python3 carries python3-h5py (scripts/install-deps); a pyenv python3 first on
+    // PATH usually does not.
+    if (std::system("/usr/bin/python3 -c 'import h5py' > /dev/null 2>&1") != 0)
+        GTEST_SKIP() << "python3-h5py is not installed for /usr/bin/python3; skipping the h5py cross-check";
     const std::string path = file("h5py.h5");
     write_trajectory(path, make_box(3), random_trajectory(3, 5, 3, 4), false);
     const std::string script =
@@ -531,7 +533,7 @@ TEST_F(H5mdTest, H5pyOpensTheFile) {
         "assert f['particles/all/temperature/value'].shape == (3, 5)\n";
     const std::string script_path = file("check.py");
     std::ofstream(script_path) << script;
-    EXPECT_EQ(std::system(("python3 " + script_path + " " + path).c_str()), 0);
+    EXPECT_EQ(std::system(("/usr/bin/python3 " + script_path + " " + path).c_str()), 0);
 }
 
 }  // namespace
