@@ -66,21 +66,11 @@ private:
         CVodeGetCurrentTime(solver_memory_, &t);
         return t;
     }
-    std::string flag_name(int flag) const override {
-        char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
-        std::string result = name ? name : "unknown flag";
-        std::free(name);
-        return result;
-    }
+    std::string flag_name(int flag) const override { return take_sundials_string(CVodeGetReturnFlagName(flag)); }
     int too_much_work_flag() const override { return CV_TOO_MUCH_WORK; }
 
     void collect_solver_stats(IntegratorStats& s) const override {
-        long value = 0;
-        auto get = [&](int (*fn)(void*, long*)) {
-            value = 0;
-            fn(solver_memory_, &value);
-            return static_cast<std::int64_t>(value);
-        };
+        auto get = [this](int (*fn)(void*, long*)) { return sundials_counter(solver_memory_, fn); };
         s.steps = get(CVodeGetNumSteps);
         s.failed_steps = get(CVodeGetNumErrTestFails) + get(CVodeGetNumNonlinSolvConvFails);
         s.rhs_evaluations = get(CVodeGetNumRhsEvals);

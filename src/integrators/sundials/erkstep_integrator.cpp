@@ -47,24 +47,13 @@ private:
         ERKStepGetCurrentTime(solver_memory_, &t);
         return t;
     }
-    std::string flag_name(int flag) const override {
-        char* name = ERKStepGetReturnFlagName(flag);  // malloc'ed by SUNDIALS
-        std::string result = name ? name : "unknown flag";
-        std::free(name);
-        return result;
-    }
+    std::string flag_name(int flag) const override { return take_sundials_string(ERKStepGetReturnFlagName(flag)); }
     int too_much_work_flag() const override { return ARK_TOO_MUCH_WORK; }
 
     void collect_solver_stats(IntegratorStats& s) const override {
-        long value = 0;
-        ERKStepGetNumSteps(solver_memory_, &value);
-        s.steps = value;
-        value = 0;
-        ERKStepGetNumErrTestFails(solver_memory_, &value);
-        s.failed_steps = value;
-        value = 0;
-        ERKStepGetNumRhsEvals(solver_memory_, &value);
-        s.rhs_evaluations = value;
+        s.steps = sundials_counter(solver_memory_, ERKStepGetNumSteps);
+        s.failed_steps = sundials_counter(solver_memory_, ERKStepGetNumErrTestFails);
+        s.rhs_evaluations = sundials_counter(solver_memory_, ERKStepGetNumRhsEvals);
     }
 };
 

@@ -1,5 +1,7 @@
 #include "integrators/sundials/sundials_integrator.hpp"
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,6 +19,18 @@
 #include "mesotherm/error.hpp"
 
 namespace mesotherm {
+
+std::string take_sundials_string(char* text) {
+    std::string result = text ? text : "unknown flag";
+    std::free(text);
+    return result;
+}
+
+std::int64_t sundials_counter(void* memory, int (*get)(void*, long*)) {
+    long value = 0;
+    get(memory, &value);
+    return static_cast<std::int64_t>(value);
+}
 
 SundialsIntegrator::SundialsIntegrator(OdeProblem& problem, const IntegratorOptions& options, double t0,
                                        const double* y0)

@@ -4,6 +4,7 @@
 ///        tolerances, linear solvers, the one-step loop with step_accepted(), error reports
 ///        and statistics. Derived classes supply the package-specific calls.
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,12 @@
 #include "mesotherm/integrator.hpp"
 
 namespace mesotherm {
+
+/// A string SUNDIALS malloc'ed (e.g. a return-flag name), copied and freed.
+std::string take_sundials_string(char* text);
+
+/// One `long` counter of solver memory @p memory read with getter @p get (0 if it fails).
+std::int64_t sundials_counter(void* memory, int (*get)(void*, long*));
 
 /// Base of the SUNDIALS back ends.
 ///
