@@ -25,6 +25,8 @@ find_package(SUNDIALS 6.4 REQUIRED CONFIG)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(toml11 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
+# Threads: owner-computes loops over particles (GCC's libgomp); OMP_NUM_THREADS sets the count.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_subdirectory(src)
 if(MESOTHERM_INSTALL)

@@ -111,6 +111,7 @@ std::string to_string(const IntegratorStats& s) {
         "newton iterations      {}\n"
         "linear iterations      {}\n"
         "neighbor rebuilds      {}\n"
+        "model evaluations      {}\n"
         "klu symbolic analyses  {}\n"
         "time rhs               {:.6f} s\n"
         "time jacobian          {:.6f} s\n"
@@ -118,7 +119,7 @@ std::string to_string(const IntegratorStats& s) {
         "time total             {:.6f} s\n",
         s.steps, s.failed_steps, s.rhs_evaluations, s.jacobian_setups, s.preconditioner_setups,
         s.preconditioner_solves, s.newton_iterations, s.linear_iterations, s.neighbor_rebuilds,
-        s.klu_symbolic_analyses, s.rhs_seconds, s.jacobian_seconds, s.linear_solve_seconds,
+        s.model_evaluations, s.klu_symbolic_analyses, s.rhs_seconds, s.jacobian_seconds, s.linear_solve_seconds,
         s.total_seconds);
 }
 

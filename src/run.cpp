@@ -37,6 +37,7 @@ SolverStatistics statistics_of(const IntegratorStats& s, const std::string& back
             {"newton_iterations", s.newton_iterations},
             {"linear_iterations", s.linear_iterations},
             {"neighbor_rebuilds", s.neighbor_rebuilds},
+            {"model_evaluations", s.model_evaluations},
             {"klu_symbolic_analyses", s.klu_symbolic_analyses},
             {"rhs_seconds", s.rhs_seconds},
             {"jacobian_seconds", s.jacobian_seconds},

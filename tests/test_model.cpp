@@ -97,6 +97,32 @@ TEST_P(ModelJacobian, EveryBlockMatchesFiniteDifferences) {
     }
 }
 
+TEST_P(ModelJacobian, MatrixFreeProductIsTheJacobianTimesTheVector) {
+    // Every term's own directional derivative, with no assembled matrix, against the assembled
+    // Jacobian times v and against central differences of the RHS along v.
+    const ModelCase c = GetParam();
+    Model model(system_for(c), options_for(c));
+    const Vector y = model.initial_state();
+    Vector v(y.size());
+    for (Eigen::Index k = 0; k < v.size(); ++k) v[k] = std::sin(0.7 * double(k) + 0.3);
+    for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
+        Vector product(y.size()), assembled(y.size());
+        model.jacobian_times_vector(0.0, y.data(), v.data(), product.data(), part);
+        CsrMatrix jac;
+        model.jacobian(0.0, y.data(), part, jac);
+        jac.multiply(v.data(), assembled.data());
+        const double scale = assembled.cwiseAbs().maxCoeff() + 1e-300;
+        EXPECT_LT((product - assembled).cwiseAbs().maxCoeff(), 1e-11 * scale) << "part " << int(part);
+        const double h = 1e-6;
+        const Vector yp = y + h * v, ym = y - h * v;
+        Vector fp(y.size()), fm(y.size());
+        model.rhs(0.0, yp.data(), fp.data(), part);
+        model.rhs(0.0, ym.data(), fm.data(), part);
+        const Vector difference = (fp - fm) / (2.0 * h);
+        EXPECT_LT((product - difference).cwiseAbs().maxCoeff(), 1e-6 * scale) << "part " << int(part);
+    }
+}
+
 TEST_P(ModelJacobian, ExplicitPlusImplicitIsTheFullRhs) {
     const ModelCase c = GetParam();
     Model model(system_for(c), options_for(c));
@@ -182,6 +208,45 @@ TEST(Model, NonFiniteStateIsAnError) {
     y[y.size() - 1] = std::nan("");
     Vector f(y.size());
     EXPECT_THROW(model.rhs(0.0, y.data(), f.data(), RhsPart::Full), Error);
+}
+
+TEST(Model, ParticleFieldsAddUpToTheModelsTotals) {
+    const ModelCase c{2, true, MixingMode::Linear, PairForm::Ostermeyer, HeatClosure::Paper, HeatingMode::Local, false};
+    Model model(system_for(c), options_for(c));
+    const Vector y = model.initial_state();
+    const ParticleFields fields = model.particle_fields(y.data());
+    const EnergyParts parts = model.energy_parts(y.data());
+    const int n = model.layout().particles;
+    ASSERT_EQ(fields.pair_weight.size(), n);
+    EXPECT_NEAR(fields.potential_energy.sum(), parts.potential, 1e-12 * std::abs(parts.potential));
+    // Conduction moves heat around; only dissipative heating (2 D in total) remains in the sum.
+    EXPECT_NEAR(fields.heating_power.sum(), 2.0 * parts.dissipation_rate, 1e-10 * parts.dissipation_rate);
+    const ConstVectorMap T = model.layout().temperatures(y.data());
+    for (int i = 0; i < n; ++i) {
+        EXPECT_NEAR(fields.pair_weight[i], 1.0 - T[i] / options_for(c).potential.Tc, 1e-12);  // T < 0.98 Tc here
+        EXPECT_GT(fields.density[i], 0.0);
+    }
+}
+
+TEST(Model, StrainRateFieldOfASimpleShearIsItsRate) {
+    // v_x = g y on a periodic-free strip: S = [[0, g/2], [g/2, 0]], |S| = g / sqrt(2) everywhere inside.
+    const ModelCase c{2, false, MixingMode::Constant, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Local, false};
+    System s = testing::disordered_crystal(testing::small_spec(2, 6, true), 0.0, 1);
+    const double g = 0.3;
+    for (int i = 0; i < s.size(); ++i) s.velocities().col(i) << g * s.positions()(1, i), 0.0;
+    // Velocities are not periodic across y, so look only at particles well inside in y.
+    Model model(s, options_for(c));
+    const Vector y = model.initial_state();
+    const ParticleFields fields = model.particle_fields(y.data());
+    const double lo = s.box().lo[1] + 2.0, hi = s.box().hi[1] - 2.0;
+    int inside = 0;
+    for (int i = 0; i < s.size(); ++i) {
+        const double py = s.positions()(1, i);
+        if (py < lo || py > hi) continue;
+        ++inside;
+        EXPECT_NEAR(fields.strain_rate[i], g / std::sqrt(2.0), 1e-10) << "particle " << i;
+    }
+    EXPECT_GT(inside, 5);
 }
 
 TEST(Model, PreconditionerSolvesItsOwnBlockSystem) {

@@ -3,6 +3,7 @@
 /// @brief The simulation box: bounds and per-axis boundary kind, with minimum-image displacements.
 
 #include <array>
+#include <cmath>
 
 #include "mesotherm/types.hpp"
 
@@ -33,5 +34,21 @@ struct Box {
     /// Throws mesotherm::Error unless dim is 2 or 3 and every edge is positive.
     void validate() const;
 };
+
+// Defined here: every pair loop calls them.
+inline void Box::minimum_image(double* d) const {
+    for (int a = 0; a < dim; ++a) {
+        if (!periodic(a)) continue;
+        const double edge = length(a);
+        if (std::abs(d[a]) > 0.5 * edge) d[a] -= edge * std::nearbyint(d[a] / edge);
+    }
+}
+
+inline Vec3 Box::displacement(const double* x_i, const double* x_j) const {
+    Vec3 d = Vec3::Zero();
+    for (int a = 0; a < dim; ++a) d[a] = x_j[a] - x_i[a];
+    minimum_image(d.data());
+    return d;
+}
 
 }  // namespace mesotherm

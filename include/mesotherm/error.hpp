@@ -16,9 +16,23 @@ public:
 };
 
 /// Throws mesotherm::Error with @p message when @p condition is false.
-/// Always on, unlike assert: these guard user input and physical validity.
+/// Always on, unlike assert: these guard user input and physical validity. This overload
+/// builds nothing unless the check fails, so it is the one for hot paths.
+inline void require(bool condition, const char* message) {
+    if (!condition) throw Error(message);
+}
+
+/// Same, for a message built by the caller (it is built before the test: keep it off hot paths,
+/// or use require_that).
 inline void require(bool condition, const std::string& message) {
     if (!condition) throw Error(message);
+}
+
+/// Throws mesotherm::Error with the message @p make_message() returns, calling it only when
+/// @p condition is false: formatting costs nothing while the check passes.
+template <class MakeMessage>
+void require_that(bool condition, MakeMessage&& make_message) {
+    if (!condition) throw Error(make_message());
 }
 
 }  // namespace mesotherm

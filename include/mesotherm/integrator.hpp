@@ -90,6 +90,9 @@ struct IntegratorStats {
     std::int64_t newton_iterations = 0;      ///< nonlinear (Newton or fixed-point) iterations
     std::int64_t linear_iterations = 0;      ///< Krylov iterations (GMRES)
     std::int64_t neighbor_rebuilds = 0;      ///< reported by the problem
+    /// Evaluations the problem made for its own bookkeeping (energy flows at accepted steps),
+    /// beyond the integrator's rhs_evaluations.
+    std::int64_t model_evaluations = 0;
     std::int64_t klu_symbolic_analyses = 0;  ///< KLU symbolic factorisations (pattern changes)
     double rhs_seconds = 0.0;                ///< wall time in f
     double jacobian_seconds = 0.0;           ///< wall time in Jacobian and preconditioner setups

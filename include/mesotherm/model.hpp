@@ -8,6 +8,7 @@
 #include "mesotherm/model_options.hpp"
 #include "mesotherm/ode_problem.hpp"
 #include "mesotherm/system.hpp"
+#include "mesotherm/term.hpp"
 
 namespace mesotherm {
 
@@ -36,13 +37,38 @@ struct EnergyFlows {
     double supplied() const { return reservoir_heat + prescribed_work + external_work; }
 };
 
-/// The model of THEORY.md: conservative forces, dissipation, heating and conduction over one
-/// System, with group conditions. It owns a neighbour list (rebuilt when a particle moved more
-/// than half the skin, at which point pattern_version() increments) and the Jacobian pattern.
+/// Work the model did, counted over its lifetime (every evaluation, the model's own included).
+struct ModelCounters {
+    std::int64_t rhs_calls = 0;        ///< rhs() calls (a repeated point is served from the last evaluation)
+    std::int64_t evaluations = 0;      ///< evaluations of the terms actually done, for any purpose
+    std::int64_t own_evaluations = 0;  ///< of which for the model's bookkeeping (energy flows at accepted steps)
+    std::int64_t jacobians = 0;        ///< Jacobian assemblies
+    std::int64_t products = 0;         ///< Jacobian-vector products
+    std::int64_t skin_violations = 0;  ///< trial states refused for moving a particle beyond half the skin
+};
+
+/// Per-particle fields at one state, for output and analysis (each of length N).
+struct ParticleFields {
+    Vector pair_weight;        ///< alpha(T_i): 1 solid-like, 0 liquid-like (the phase)
+    Vector potential_energy;   ///< e_i, particle i's share of E (sums to the potential energy)
+    Vector density;            ///< n_i, the many-body local density
+    Vector heating_power;      ///< heat into particle i: dissipative heating q_i plus conduction Q_i
+    Vector strain_rate;        ///< |S_i| (Frobenius norm of the local strain-rate tensor; 0 without dissipation)
+};
+
+/// The model of THEORY.md: a sum of Terms (conservative forces, dissipation with its heating,
+/// conduction, loads, kinematics, and any a host adds) over one System, with group conditions.
 ///
-/// Split: explicit = the conservative and external forces; implicit = dissipative forces,
-/// heating and conduction (and, with the consistent closure, the effective capacity); the
-/// kinematics x' = v goes with the implicit part unless options.implicit_kinematics is false.
+/// Split (each term states its own, see TermParts): explicit = the conservative and external
+/// forces; implicit = dissipative forces, heating and conduction (and, with the consistent
+/// closure, the effective capacity); the kinematics x' = v goes with the implicit part unless
+/// options.implicit_kinematics is false.
+///
+/// Evaluation is pure: rhs, jacobian, jacobian_times_vector and energy depend on (t, y) alone.
+/// The neighbour list (and with it the Jacobian pattern, pattern_version()) changes only
+/// between steps, in step_accepted(); a trial state that moved a particle more than half the
+/// skin since the list was built is refused with a recoverable Error, so adaptive integrators
+/// retry a smaller step (docs/theory.md, "Neighbour lists and pure evaluation").
 class Model final : public OdeProblem {
 public:
     /// Takes a copy of @p system; validates everything (groups named in conditions must exist).
@@ -50,6 +76,10 @@ public:
     ~Model() override;
     Model(const Model&) = delete;
     Model& operator=(const Model&) = delete;
+
+    /// Adds a host's own term after the built-in ones (before the first step; the neighbour
+    /// list grows to the term's range). Its results enter rhs, Jacobian, products and energy.
+    void add_term(std::unique_ptr<Term> term);
 
     /// The starting state built from the system, with held velocities and temperatures applied.
     Vector initial_state() const;
@@ -68,7 +98,11 @@ public:
     void step_accepted(double t, const double* y) override;
     double energy(double t, const double* y) override;
     std::int64_t neighbor_rebuilds() const override;
+    std::int64_t model_evaluations() const override;
+    bool conservative_dynamics() const override;
 
+    /// Work counters (every evaluation, the model's own included).
+    const ModelCounters& counters() const;
     /// Kinetic, potential and thermal energy and the dissipation rate at @p y.
     EnergyParts energy_parts(const double* y);
     /// Boundary flows accumulated over the accepted steps so far.
@@ -77,6 +111,8 @@ public:
     void reset_flows(double t, const double* y);
     /// Continues the accounting of an earlier run (restart from a checkpoint).
     void restore_flows(const EnergyFlows& flows);
+    /// Phase, potential energy, density, heating power and strain-rate magnitude of every particle at @p y.
+    ParticleFields particle_fields(const double* y);
     /// Forces (conservative + dissipative + external) on every particle at @p y, D x N.
     Matrix total_forces(const double* y);
 

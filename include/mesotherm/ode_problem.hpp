@@ -59,6 +59,11 @@ public:
 
     /// Work counters that the model keeps (copied into the integrator statistics).
     virtual std::int64_t neighbor_rebuilds() const { return 0; }
+    /// Evaluations the problem made for its own bookkeeping (e.g. energy flows in step_accepted).
+    virtual std::int64_t model_evaluations() const { return 0; }
+    /// True when the velocity rows of f depend on positions (and constant temperatures) alone
+    /// and the temperature rows vanish: velocity Verlet then needs one evaluation per step.
+    virtual bool conservative_dynamics() const { return false; }
 };
 
 }  // namespace mesotherm

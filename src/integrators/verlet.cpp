@@ -69,6 +69,7 @@ public:
         s.steps = steps_;
         s.rhs_evaluations = rhs_evaluations_;
         s.neighbor_rebuilds = problem_.neighbor_rebuilds();
+        s.model_evaluations = problem_.model_evaluations();
         s.rhs_seconds = rhs_seconds_;
         s.total_seconds = total_seconds_;
         return s;
@@ -123,7 +124,13 @@ private:
         for (std::size_t i = 0; i < dof; ++i)
             trial_[v0 + i] = y_[v0 + i] + 0.5 * h * (f_[v0 + i] + f_trial_[v0 + i]);
         for (std::size_t i = T0; i < n; ++i) trial_[i] = y_[i] + 0.5 * h * (f_[i] + f_trial_[i]);
-        evaluate(t_new, trial_, f_trial_);
+        if (conservative_) {
+            // Accelerations depend on x alone and T' = 0: f at the corrected state only differs in
+            // x' = v, which the next step does not read. Classic velocity Verlet: one force call.
+            for (std::size_t i = 0; i < dof; ++i) f_trial_[i] = trial_[v0 + i];
+        } else {
+            evaluate(t_new, trial_, f_trial_);
+        }
         y_.swap(trial_);
         f_.swap(f_trial_);
         t_ = t_new;
@@ -132,6 +139,7 @@ private:
     }
 
     OdeProblem& problem_;
+    bool conservative_ = problem_.conservative_dynamics();
     IntegratorOptions options_;
     StateLayout layout_;
     double t_;

@@ -2,21 +2,44 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "mesotherm/error.hpp"
+#include "mesotherm/physics/mixing.hpp"
+#include "mesotherm/physics/velocity_gradient.hpp"
 #include "model/model_impl.hpp"
+#include "physics/terms/conduction_term.hpp"
+#include "physics/terms/kinematics_term.hpp"
 
 namespace mesotherm {
 namespace {
 
-double interaction_range(const ModelOptions& o, const ConservativePotential& potential) {
-    double range = potential.cutoff();
+int index_of(RhsPart part) { return static_cast<int>(part); }
+
+/// The largest range of the built-in terms (the list must exist before any term is added).
+double builtin_range(const ModelOptions& o) {
+    double range = std::max(o.potential.pair_cutoff, o.potential.kernel_radius) * o.potential.r0;
     if (o.dissipation_enabled) range = std::max(range, o.dissipation.radius * o.potential.r0);
     if (o.heat.conductivity > 0.0) range = std::max(range, o.heat.radius * o.potential.r0);
     return range;
 }
 
 }  // namespace
+
+void OutputBuffers::reset(int dim, int particles) {
+    if (force.rows() != dim || force.cols() != particles) {
+        force.resize(dim, particles);
+        position_rate.resize(dim, particles);
+        heat.resize(particles);
+        gradient.resize(particles);
+    }
+    force.setZero();
+    position_rate.setZero();
+    heat.setZero();
+    gradient.setZero();
+    potential_energy = 0.0;
+    dissipation_rate = 0.0;
+}
 
 void ModelOptions::validate() const {
     potential.validate();
@@ -36,26 +59,23 @@ Model::Impl::Impl(const System& sys, const ModelOptions& opts)
     : system(sys),
       options((opts.validate(), opts)),
       layout{sys.dim(), sys.size()},
-      potential(opts.potential, sys.dim()),
-      neighbors(interaction_range(opts, potential), opts.skin * opts.potential.r0),
-      dissipation_on(opts.dissipation_enabled && (opts.dissipation.eta > 0.0 || opts.dissipation.zeta > 0.0)),
-      conduction_on(opts.heat.conductivity > 0.0) {
+      neighbors(builtin_range(opts), opts.skin * opts.potential.r0) {
     system.validate(0.5 * options.potential.r0);
     const int n = system.size(), dim = system.dim();
-    held_velocity.assign(n, false);
-    held_temperature.assign(n, false);
+    held_velocity.assign(n, 0);
+    held_temperature.assign(n, 0);
     held_velocity_value = Matrix::Zero(dim, n);
     held_temperature_value = Vector::Zero(n);
-    external_force = Matrix::Zero(dim, n);
+    Matrix external_force = Matrix::Zero(dim, n);
     capacity = Vector::Constant(n, options.heat.capacity);
     for (const GroupCondition& c : options.conditions) {
         for (int i : system.group(c.group).members) {
             if (c.hold_velocity) {
-                held_velocity[i] = true;
+                held_velocity[i] = 1;
                 held_velocity_value.col(i) = c.velocity.head(dim);
             }
             if (c.hold_temperature) {
-                held_temperature[i] = true;
+                held_temperature[i] = 1;
                 held_temperature_value[i] = c.temperature;
             }
             external_force.col(i) += c.force.head(dim);
@@ -64,39 +84,170 @@ Model::Impl::Impl(const System& sys, const ModelOptions& opts)
     for (int i = 0; i < n; ++i) {
         if (held_velocity[i]) external_force.col(i).setZero();
     }
+
+    // The built-in terms, one registration line each; evaluation follows this order.
+    auto conservative_term = std::make_unique<ConservativeTerm>(options.potential, dim);
+    conservative = conservative_term.get();
+    register_term(std::move(conservative_term));
+    const bool dissipative = options.dissipation_enabled && (options.dissipation.eta > 0.0 || options.dissipation.zeta > 0.0);
+    if (dissipative) {
+        auto term = std::make_unique<DissipationTerm>(options.dissipation, options.heat.heating, options.potential.r0,
+                                                      options.potential.V0, *conservative);
+        dissipation = term.get();
+        register_term(std::move(term));
+    }
+    if (options.heat.conductivity > 0.0)
+        register_term(std::make_unique<ConductionTerm>(options.heat, options.potential.r0));
+    if (!external_force.isZero(0.0)) {
+        auto term = std::make_unique<LoadTerm>(std::move(external_force));
+        loads = term.get();
+        register_term(std::move(term));
+    }
+    register_term(std::make_unique<KinematicsTerm>(options.implicit_kinematics ? SplitPart::Implicit : SplitPart::Explicit));
     neighbors.build(system.box(), system.positions());
+    plan_evaluation();
 }
 
-void Model::Impl::refresh_neighbors(const ConstMatrixRef& x) {
-    require(x.allFinite(), "model: a position is not finite");
-    neighbors.update(system.box(), x);
+void Model::Impl::register_term(std::unique_ptr<Term> term) {
+    require(term != nullptr, "model: add_term needs a term");
+    const double needed = term->range();
+    require(std::isfinite(needed) && needed >= 0.0, "model: a term's range must be finite and non-negative");
+    terms.push_back(std::move(term));
+    range = std::max(range, needed);
 }
 
-void Model::Impl::evaluate(const double* y, bool implicit) {
+void Model::Impl::add_term(std::unique_ptr<Term> term) {
+    register_term(std::move(term));
+    if (range > neighbors.cutoff()) neighbors = NeighborList(range, options.skin * options.potential.r0);
+    neighbors.build(system.box(), system.positions());
+    displacement_at_last_step = 0.0;
+    evaluated_part = -1;
+    jacobian_part = -1;
+    plan_evaluation();
+}
+
+void Model::Impl::plan_evaluation() {
+    const bool consistent = options.heat.closure == HeatClosure::Consistent;
+    velocity_feeds_only_kinematics = true;
+    for (const auto& term : terms) {
+        if (!term->depends_on_velocity()) continue;
+        const TermParts p = term->parts();
+        const bool only_position_rate =
+            p.force == SplitPart::None && p.heat == SplitPart::None && !p.temperature_gradient;
+        velocity_feeds_only_kinematics = velocity_feeds_only_kinematics && only_position_rate;
+    }
+    for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
+        bool heat = false;
+        for (const auto& term : terms) heat = heat || belongs_to(term->parts().heat, part);
+        heat_in_part[index_of(part)] = heat;
+        std::vector<char>& needed = evaluated_for[index_of(part)];
+        needed.assign(terms.size(), 0);
+        for (std::size_t k = terms.size(); k-- > 0;) {
+            const TermParts p = terms[k]->parts();
+            needed[k] = needed[k] || part == RhsPart::Full || belongs_to(p.force, part) || belongs_to(p.heat, part) ||
+                        belongs_to(p.position_rate, part) || (consistent && heat && p.temperature_gradient);
+            if (!needed[k]) continue;
+            for (std::size_t m = 0; m < k; ++m)
+                if (terms[k]->reads(*terms[m])) needed[m] = 1;
+        }
+    }
+}
+
+TermState Model::Impl::state_at(double t, const double* y) const {
+    return TermState{t,
+                     system.box(),
+                     layout.positions(y),
+                     layout.velocities(y),
+                     layout.temperatures(y),
+                     neighbors,
+                     geometry.view()};
+}
+
+TermOutputs Model::Impl::outputs_for(const Term& term, RhsPart part, OutputBuffers& target) {
+    const TermParts p = term.parts();
+    auto pick = [&](SplitPart output) -> OutputBuffers& { return belongs_to(output, part) ? target : discard; };
+    OutputBuffers& force = pick(p.force);
+    OutputBuffers& heat = pick(p.heat);
+    OutputBuffers& position = pick(p.position_rate);
+    return TermOutputs{MatrixMap(force.force.data(), layout.dim, layout.particles),
+                       VectorMap(heat.heat.data(), layout.particles),
+                       VectorMap(target.gradient.data(), layout.particles),
+                       MatrixMap(position.position_rate.data(), layout.dim, layout.particles)};
+}
+
+bool Model::Impl::same_block(const double* y, Block block) const {
+    const std::int64_t offset = layout.offset(block);
+    return std::memcmp(evaluated_state.data() + offset, y + offset, sizeof(double) * layout.block_size(block)) == 0;
+}
+
+void Model::Impl::evaluate(double t, const double* y, RhsPart part) {
+    const std::size_t size = static_cast<std::size_t>(layout.size());
+    const bool same_point = evaluated_part == index_of(part) && evaluated_time == t &&
+                            evaluated_build == neighbors.build_count() && same_block(y, Block::Position) &&
+                            same_block(y, Block::Temperature);
+    if (same_point && same_block(y, Block::Velocity)) return;
+    if (same_point && velocity_feeds_only_kinematics) {
+        // Only x' = v changed (velocity Verlet asks for the flows at its corrected velocities).
+        refresh_velocity_terms(t, y, part);
+        return;
+    }
+    evaluated_part = -1;  // until this evaluation completes
     const ConstMatrixMap x = layout.positions(y);
-    const ConstMatrixMap v = layout.velocities(y);
-    const ConstVectorMap T = layout.temperatures(y);
-    require(v.allFinite() && T.allFinite(), "model: a velocity or temperature is not finite");
-    refresh_neighbors(x);
-    potential.evaluate(system.box(), neighbors, x, T, terms.potential);
-    terms.has_implicit = implicit;
-    if (!implicit) return;
-    const int n = layout.particles;
-    terms.heat_power = Vector::Zero(n);
-    if (dissipation_on) {
-        terms.weights = dissipation_weights(options.dissipation.weight, terms.potential.particle_energy,
-                                            options.potential.V0);
-        terms.stencil = build_gradient_stencil(system.box(), x, neighbors, options.dissipation, options.potential.r0);
-        terms.dissipation = evaluate_dissipation(options.dissipation, options.heat.heating, terms.stencil, v,
-                                                 terms.weights);
-        terms.heat_power += terms.dissipation.heating;
+    require(Eigen::Map<const Vector>(y, layout.size()).allFinite(), "model: a position, velocity or temperature is not finite");
+    const double moved = neighbors.max_displacement(system.box(), x);
+    if (!(moved <= 0.5 * neighbors.skin())) {
+        ++counters.skin_violations;
+        throw Error("model: the trial state moved a particle " + std::to_string(moved) +
+                    " since the neighbour list was built, more than half the skin (" +
+                    std::to_string(0.5 * neighbors.skin()) + "): the step must be smaller");
     }
-    terms.conduction = Vector::Zero(n);
-    if (conduction_on) {
-        terms.conduction = conduct(options.heat, options.potential.r0, system.box(), x, T, neighbors, held_temperature).heat;
-        terms.heat_power += terms.conduction;
+    geometry.build(system.box(), neighbors, x, range);
+    outputs.reset(layout.dim, layout.particles);
+    discard.reset(layout.dim, layout.particles);
+    const TermState state = state_at(t, y);
+    const std::vector<char>& needed = evaluated_for[index_of(part)];
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+        if (!needed[k]) continue;
+        TermOutputs out = outputs_for(*terms[k], part, outputs);
+        terms[k]->evaluate(state, out);
+        outputs.potential_energy += out.potential_energy;
+        outputs.dissipation_rate += out.dissipation_rate;
     }
-    terms.capacity = effective_capacities(options.heat.closure, capacity, terms.potential.energy_gradient_T);
+    update_capacities();
+    ++counters.evaluations;
+    evaluated_state.assign(y, y + size);
+    evaluated_time = t;
+    evaluated_build = neighbors.build_count();
+    evaluated_part = index_of(part);
+}
+
+void Model::Impl::refresh_velocity_terms(double t, const double* y, RhsPart part) {
+    evaluated_part = -1;
+    outputs.position_rate.setZero();
+    discard.position_rate.setZero();
+    const TermState state = state_at(t, y);
+    const std::vector<char>& needed = evaluated_for[index_of(part)];
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+        if (!needed[k] || !terms[k]->depends_on_velocity()) continue;
+        TermOutputs out = outputs_for(*terms[k], part, outputs);
+        terms[k]->evaluate(state, out);
+    }
+    const std::int64_t v0 = layout.offset(Block::Velocity);
+    std::copy(y + v0, y + v0 + layout.block_size(Block::Velocity), evaluated_state.begin() + v0);
+    evaluated_part = index_of(part);
+}
+
+void Model::Impl::update_capacities() {
+    if (effective_capacity.size() != layout.particles) effective_capacity.resize(layout.particles);
+    const bool consistent = options.heat.closure == HeatClosure::Consistent;
+    for (int i = 0; i < layout.particles; ++i) {
+        const double c = consistent ? capacity[i] + outputs.gradient[i] : capacity[i];
+        if (!(std::isfinite(c) && c > 0.0)) {
+            throw Error("heat closure: effective heat capacity of particle " + std::to_string(i) + " is " +
+                        std::to_string(c) + " (must be positive; c + dE/dT under the consistent closure)");
+        }
+        effective_capacity[i] = c;
+    }
 }
 
 Model::Model(const System& system, const ModelOptions& options) : impl_(std::make_unique<Impl>(system, options)) {
@@ -105,6 +256,12 @@ Model::Model(const System& system, const ModelOptions& options) : impl_(std::mak
 }
 
 Model::~Model() = default;
+
+void Model::add_term(std::unique_ptr<Term> term) {
+    impl_->add_term(std::move(term));
+    Vector y = initial_state();
+    reset_flows(0.0, y.data());
+}
 
 Vector Model::initial_state() const {
     const Impl& m = *impl_;
@@ -124,29 +281,31 @@ const ModelOptions& Model::options() const { return impl_->options; }
 StateLayout Model::layout() const { return impl_->layout; }
 std::int64_t Model::pattern_version() const { return impl_->neighbors.build_count(); }
 std::int64_t Model::neighbor_rebuilds() const { return impl_->neighbors.build_count() - 1; }
+std::int64_t Model::model_evaluations() const { return impl_->counters.own_evaluations; }
+const ModelCounters& Model::counters() const { return impl_->counters; }
+
+bool Model::conservative_dynamics() const {
+    // Only x' = v reads the velocities, and nothing heats: v' depends on x (and a constant T).
+    return impl_->velocity_feeds_only_kinematics && !impl_->heat_in_part[index_of(RhsPart::Full)];
+}
 
 void Model::rhs(double t, const double* y, double* ydot, RhsPart part) {
     Impl& m = *impl_;
-    const bool explicit_terms = part != RhsPart::Implicit;
-    const bool implicit_terms = part != RhsPart::Explicit;
-    m.evaluate(y, implicit_terms);
+    ++m.counters.rhs_calls;
+    m.evaluate(t, y, part);
     const StateLayout& L = m.layout;
     MatrixMap xdot = L.positions(ydot);
     MatrixMap vdot = L.velocities(ydot);
     VectorMap Tdot = L.temperatures(ydot);
-    xdot.setZero();
-    vdot.setZero();
-    Tdot.setZero();
-    const bool kinematics = m.options.implicit_kinematics ? implicit_terms : explicit_terms;
-    if (kinematics) xdot = L.velocities(y);
-    if (explicit_terms) vdot = m.terms.potential.forces + m.external_force;
-    if (implicit_terms) {
-        if (m.dissipation_on) vdot += m.terms.dissipation.forces;
-        Tdot = m.terms.heat_power.cwiseQuotient(m.terms.capacity);
-    }
+    xdot = m.outputs.position_rate;
+    const bool heat = m.heat_in_part[index_of(part)];
+    const Vector& masses = m.system.masses();
     for (int i = 0; i < L.particles; ++i) {
-        vdot.col(i) = m.held_velocity[i] ? Eigen::VectorXd::Zero(L.dim) : Eigen::VectorXd(vdot.col(i) / m.system.masses()[i]);
-        if (m.held_temperature[i]) Tdot[i] = 0.0;
+        if (m.held_velocity[i])
+            vdot.col(i).setZero();
+        else
+            vdot.col(i) = m.outputs.force.col(i) / masses[i];
+        Tdot[i] = (heat && !m.held_temperature[i]) ? m.outputs.heat[i] / m.effective_capacity[i] : 0.0;
     }
     if (!Eigen::Map<const Eigen::VectorXd>(ydot, L.size()).allFinite()) {
         throw Error("model: the right-hand side is not finite at t = " + std::to_string(t));
@@ -155,13 +314,13 @@ void Model::rhs(double t, const double* y, double* ydot, RhsPart part) {
 
 EnergyParts Model::energy_parts(const double* y) {
     Impl& m = *impl_;
-    m.evaluate(y, m.dissipation_on);
+    m.evaluate(0.0, y, RhsPart::Full);
     EnergyParts parts;
     const ConstMatrixMap v = m.layout.velocities(y);
     parts.kinetic = 0.5 * (v.colwise().squaredNorm().transpose().cwiseProduct(m.system.masses())).sum();
-    parts.potential = m.terms.potential.energy;
+    parts.potential = m.outputs.potential_energy;
     parts.thermal = m.capacity.dot(m.layout.temperatures(y));
-    parts.dissipation_rate = m.dissipation_on ? m.terms.dissipation.total : 0.0;
+    parts.dissipation_rate = m.outputs.dissipation_rate;
     return parts;
 }
 
@@ -169,34 +328,66 @@ double Model::energy(double, const double* y) { return energy_parts(y).total(); 
 
 Matrix Model::total_forces(const double* y) {
     Impl& m = *impl_;
-    m.evaluate(y, m.dissipation_on);
-    Matrix f = m.terms.potential.forces + m.external_force;
-    if (m.dissipation_on) f += m.terms.dissipation.forces;
-    return f;
+    m.evaluate(0.0, y, RhsPart::Full);
+    return m.outputs.force;
 }
 
-FlowRates Model::Impl::flow_rates(const double* y) {
-    evaluate(y, true);
+ParticleFields Model::particle_fields(const double* y) {
+    Impl& m = *impl_;
+    m.evaluate(0.0, y, RhsPart::Full);
+    const int n = m.layout.particles;
+    const ConservativeWorkspace& work = m.conservative->workspace();
+    ParticleFields fields;
+    fields.pair_weight.resize(n);
+    for (int i = 0; i < n; ++i) fields.pair_weight[i] = work.alpha[i].value;
+    fields.potential_energy = Eigen::Map<const Vector>(work.particle_energy.data(), n);
+    fields.density = Eigen::Map<const Vector>(work.density.data(), n);
+    fields.heating_power = m.outputs.heat;
+    fields.strain_rate = Vector::Zero(n);
+    if (m.dissipation) {
+        const Matrix S =
+            strain_rates(velocity_gradients(m.dissipation->stencil(), m.layout.velocities(y)), m.layout.dim);
+        fields.strain_rate = S.colwise().norm().transpose();
+    }
+    return fields;
+}
+
+FlowRates Model::Impl::flow_rates(double t, const double* y) {
+    const std::int64_t before = counters.evaluations;
+    evaluate(t, y, RhsPart::Full);
+    counters.own_evaluations += counters.evaluations - before;
     const ConstMatrixMap v = layout.velocities(y);
     FlowRates rates;
-    Matrix forces = terms.potential.forces;
-    if (dissipation_on) {
-        forces += terms.dissipation.forces;
-        rates.dissipated = 2.0 * terms.dissipation.total;
-    }
-    const Vector T_rate = terms.heat_power.cwiseQuotient(terms.capacity);
+    rates.dissipated = 2.0 * outputs.dissipation_rate;
+    const bool paper = options.heat.closure == HeatClosure::Paper;
     for (int i = 0; i < layout.particles; ++i) {
-        if (held_velocity[i]) rates.prescribed -= forces.col(i).dot(v.col(i));
-        else rates.external += external_force.col(i).dot(v.col(i));
-        if (held_temperature[i]) rates.reservoir -= terms.heat_power[i];
-        else if (options.heat.closure == HeatClosure::Paper) rates.closure += terms.potential.energy_gradient_T[i] * T_rate[i];
+        if (held_velocity[i]) rates.prescribed -= outputs.force.col(i).dot(v.col(i));
+        else if (loads) rates.external += loads->forces().col(i).dot(v.col(i));
+        if (held_temperature[i]) rates.reservoir -= outputs.heat[i];
+        else if (paper) rates.closure += outputs.gradient[i] * outputs.heat[i] / effective_capacity[i];
     }
     return rates;
 }
 
+void Model::Impl::update_neighbors_between_steps(const double* y) {
+    // Rebuild now when the next step, moving as far as the last one did (twice, for margin),
+    // could carry a particle past half the skin: its trial states then stay valid.
+    const ConstMatrixMap x = layout.positions(y);
+    const double moved = neighbors.max_displacement(system.box(), x);
+    const double last_step = std::max(0.0, moved - displacement_at_last_step);
+    if (moved + 2.0 * last_step > 0.5 * neighbors.skin()) {
+        require(x.allFinite(), "model: a position is not finite");
+        neighbors.build(system.box(), x);
+        displacement_at_last_step = 0.0;
+    } else {
+        displacement_at_last_step = moved;
+    }
+}
+
 void Model::step_accepted(double t, const double* y) {
     Impl& m = *impl_;
-    const FlowRates now = m.flow_rates(y);
+    m.update_neighbors_between_steps(y);
+    const FlowRates now = m.flow_rates(t, y);
     const double half_dt = 0.5 * (t - m.last_flow_time);
     m.flows.dissipated += half_dt * (now.dissipated + m.last_rates.dissipated);
     m.flows.reservoir_heat += half_dt * (now.reservoir + m.last_rates.reservoir);
@@ -212,9 +403,13 @@ const EnergyFlows& Model::flows() const { return impl_->flows; }
 void Model::restore_flows(const EnergyFlows& flows) { impl_->flows = flows; }
 
 void Model::reset_flows(double t, const double* y) {
-    impl_->flows = EnergyFlows{};
-    impl_->last_rates = impl_->flow_rates(y);
-    impl_->last_flow_time = t;
+    Impl& m = *impl_;
+    // A (re)start may jump anywhere: the list must hold for y itself.
+    m.neighbors.update(m.system.box(), m.layout.positions(y));
+    m.displacement_at_last_step = 0.0;
+    m.flows = EnergyFlows{};
+    m.last_rates = m.flow_rates(t, y);
+    m.last_flow_time = t;
 }
 
 }  // namespace mesotherm

@@ -3,32 +3,35 @@
 
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
+#include <array>
+#include <memory>
 #include <vector>
 
 #include "mesotherm/model.hpp"
 #include "mesotherm/neighbors.hpp"
-#include "mesotherm/physics/conduction.hpp"
-#include "mesotherm/physics/conservative_potential.hpp"
-#include "mesotherm/physics/dissipation.hpp"
-#include "mesotherm/physics/velocity_gradient.hpp"
+#include "mesotherm/pair_geometry.hpp"
+#include "mesotherm/term.hpp"
+#include "physics/terms/conservative_term.hpp"
+#include "physics/terms/dissipation_term.hpp"
+#include "physics/terms/load_term.hpp"
 
 namespace mesotherm {
-
-/// Every physics quantity at one state, computed once and shared by rhs, Jacobian and flows.
-struct TermValues {
-    PotentialEvaluation potential;
-    Vector weights;                 ///< dissipation weights w_i
-    GradientStencil stencil;
-    DissipationEvaluation dissipation;
-    Vector conduction;              ///< Q_i
-    Vector capacity;                ///< effective capacities
-    Vector heat_power;              ///< P_i = q_i + Q_i
-    bool has_implicit = false;      ///< dissipation/heat fields are filled
-};
 
 /// Rates of the boundary flows at one state (see EnergyFlows).
 struct FlowRates {
     double dissipated = 0.0, reservoir = 0.0, prescribed = 0.0, external = 0.0, closure = 0.0;
+};
+
+/// The outputs every term adds to, for one state (or, for products, one direction).
+struct OutputBuffers {
+    Matrix force;           // D x N
+    Matrix position_rate;   // D x N
+    Vector heat;            // N
+    Vector gradient;        // N: dE/dT
+    double potential_energy = 0.0;
+    double dissipation_rate = 0.0;
+
+    void reset(int dim, int particles);
 };
 
 using SparseColumnMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, std::int64_t>;
@@ -39,27 +42,50 @@ struct Model::Impl {
     System system;
     ModelOptions options;
     StateLayout layout;
-    ConservativePotential potential;
-    NeighborList neighbors;
-    bool dissipation_on = false;
-    bool conduction_on = false;
 
-    std::vector<bool> held_velocity;      // per particle
-    std::vector<bool> held_temperature;   // per particle
+    // Terms, in evaluation order, and which of them each part evaluates.
+    std::vector<std::unique_ptr<Term>> terms;
+    ConservativeTerm* conservative = nullptr;
+    DissipationTerm* dissipation = nullptr;
+    LoadTerm* loads = nullptr;
+    std::array<std::vector<char>, 3> evaluated_for;   // indexed by RhsPart
+    std::array<bool, 3> heat_in_part{};               // some term's heat belongs to the part
+    bool velocity_feeds_only_kinematics = true;       // velocities reach no output but x'
+
+
+    NeighborList neighbors;
+    PairGeometryBuffer geometry;
+    double range = 0.0;                     // largest interaction range of the terms
+    double displacement_at_last_step = 0.0; // max displacement since the build, at the last accepted step
+
+    // Group conditions: rows the boundary holds.
+    std::vector<char> held_velocity;      // per particle
+    std::vector<char> held_temperature;   // per particle
     Matrix held_velocity_value;           // D x N
     Vector held_temperature_value;        // N
-    Matrix external_force;                // D x N (zero on held-velocity particles)
     Vector capacity;                      // c_i
+    Vector effective_capacity;            // c_i, or c_i + dE/dT_i (consistent closure), at the evaluated state
 
-    TermValues terms;
+    // The last evaluation: its key and outputs. Evaluation is a pure function of the key.
+    OutputBuffers outputs;
+    OutputBuffers discard;                // outputs of a part other than the one evaluated
+    std::vector<double> evaluated_state;
+    double evaluated_time = 0.0;
+    int evaluated_part = -1;              // RhsPart, -1: nothing evaluated
+    std::int64_t evaluated_build = -1;    // neighbour build the evaluation used
+    OutputBuffers products;               // directional derivatives
 
+    ModelCounters counters;
+
+    // Jacobian.
     CsrMatrix pattern;
     std::int64_t pattern_built_at = -1;   // neighbour build count the pattern belongs to
     CsrMatrix cached_jacobian;
-    std::vector<double> cached_state;
-    double cached_time = 0.0;
-    RhsPart cached_part = RhsPart::Full;
-    bool cache_valid = false;
+    Vector force_scale, heat_scale, gradient_scale;   // row scales of the last assembly
+    std::vector<double> jacobian_state;
+    double jacobian_time = 0.0;
+    int jacobian_part = -1;
+    std::int64_t jacobian_build = -1;
 
     Eigen::SparseLU<SparseColumnMatrix> velocity_solver;
     Eigen::SparseLU<SparseColumnMatrix> temperature_solver;
@@ -69,12 +95,30 @@ struct Model::Impl {
     FlowRates last_rates;
     double last_flow_time = 0.0;
 
-    /// Updates the neighbour list for positions @p x (rebuilding when needed).
-    void refresh_neighbors(const ConstMatrixRef& x);
-    /// Fills terms at state y; the implicit fields only when @p implicit.
-    void evaluate(const double* y, bool implicit);
+    /// Appends @p term (the constructor builds the list and the plan once afterwards).
+    void register_term(std::unique_ptr<Term> term);
+    /// Appends a host's @p term: grows the neighbour range, rebuilds the list and the plan.
+    void add_term(std::unique_ptr<Term> term);
+    /// Which terms each part evaluates (after adding terms).
+    void plan_evaluation();
+    /// The terms' view of state @p y (after evaluate() at y).
+    TermState state_at(double t, const double* y) const;
+    /// Evaluates every term @p part needs at (t, y) into outputs, unless that is the last
+    /// evaluation already. Throws mesotherm::Error for a non-finite state or one that moved
+    /// beyond the neighbour list's skin.
+    void evaluate(double t, const double* y, RhsPart part);
+    /// True when block @p block of @p y equals that of the last evaluation.
+    bool same_block(const double* y, Block block) const;
+    /// Re-evaluates only the velocity-dependent terms (they feed x' alone) for new velocities.
+    void refresh_velocity_terms(double t, const double* y, RhsPart part);
+    /// TermOutputs of term @p k for @p part: its outputs in the part go to @p target, the rest to discard.
+    TermOutputs outputs_for(const Term& term, RhsPart part, OutputBuffers& target);
+    /// Effective capacities for the evaluated gradient (throws naming a non-positive one).
+    void update_capacities();
     /// Boundary flow rates at state y (evaluates the terms).
-    FlowRates flow_rates(const double* y);
+    FlowRates flow_rates(double t, const double* y);
+    /// Rebuilds the neighbour list when the next step could carry a particle beyond half the skin.
+    void update_neighbors_between_steps(const double* y);
     /// Builds the two-hop Jacobian pattern for the current neighbour list.
     void rebuild_pattern();
     /// The Jacobian of f_part at (t, y) into the cache (reused when the same point is asked again).

@@ -31,20 +31,44 @@ std::vector<std::vector<int>> two_hop_neighbourhoods(const NeighborList& list, i
 }
 
 /// Scales physics blocks into rows of d y'/d y: Force rows by 1/m_i into v_i, Heat rows by
-/// 1/c_i into T_i, TemperatureGradient rows (consistent closure) by -P_i/c_i^2 into T_i.
-/// A zero scale drops the row (held particles, or an output the requested part excludes).
+/// 1/c_i into T_i, TemperatureGradient rows (consistent closure) by -P_i/c_i^2 into T_i,
+/// PositionRate rows unscaled into x_i. A zero scale drops the row (held particles), and a
+/// channel switched off drops the block (an output the requested part excludes).
 class ScatterSink final : public JacobianSink {
 public:
     ScatterSink(const StateLayout& layout, CsrMatrix& jac) : layout_(layout), jac_(jac) {}
 
-    Vector force_scale, heat_scale, gradient_scale;
+    const Vector* force_scale = nullptr;
+    const Vector* heat_scale = nullptr;
+    const Vector* gradient_scale = nullptr;
+    bool force_on = false, heat_on = false, gradient_on = false, position_on = false;
 
     void add(Output out, Block var, int i, int j, const double* block) override {
-        const Vector& scale = out == Output::Force ? force_scale : out == Output::Heat ? heat_scale : gradient_scale;
-        if (scale.size() == 0 || scale[i] == 0.0) return;
-        const int rows = out == Output::Force ? layout_.dim : 1;
+        double scale = 1.0;
+        switch (out) {
+        case Output::Force:
+            if (!force_on) return;
+            scale = (*force_scale)[i];
+            break;
+        case Output::Heat:
+            if (!heat_on) return;
+            scale = (*heat_scale)[i];
+            break;
+        case Output::TemperatureGradient:
+            if (!gradient_on) return;
+            scale = (*gradient_scale)[i];
+            break;
+        case Output::PositionRate:
+            if (!position_on) return;
+            break;
+        }
+        if (scale == 0.0) return;
+        const bool vector_rows = out == Output::Force || out == Output::PositionRate;
+        const int rows = vector_rows ? layout_.dim : 1;
         const int cols = var == Block::Temperature ? 1 : layout_.dim;
-        const Block row_block = out == Output::Force ? Block::Velocity : Block::Temperature;
+        const Block row_block = out == Output::Force          ? Block::Velocity
+                                : out == Output::PositionRate ? Block::Position
+                                                              : Block::Temperature;
         for (int c = 0; c < cols; ++c) {
             const std::int64_t col = layout_.index(var, j, c);
             for (int r = 0; r < rows; ++r) {
@@ -56,7 +80,7 @@ public:
                     throw Error("model: Jacobian entry (" + std::to_string(row) + ", " + std::to_string(col) +
                                 ") lies outside the two-hop pattern");
                 }
-                jac_.values[k] += scale[i] * value;
+                jac_.values[k] += scale * value;
             }
         }
     }
@@ -97,78 +121,51 @@ void Model::Impl::rebuild_pattern() {
 }
 
 const CsrMatrix& Model::Impl::assemble(double t, const double* y, RhsPart part) {
-    const std::int64_t size = layout.size();
-    if (cache_valid && cached_part == part && cached_time == t && neighbors.build_count() == pattern_built_at &&
-        std::memcmp(cached_state.data(), y, sizeof(double) * size) == 0) {
+    const std::size_t size = static_cast<std::size_t>(layout.size());
+    if (jacobian_part == static_cast<int>(part) && jacobian_time == t && jacobian_build == neighbors.build_count() &&
+        std::memcmp(jacobian_state.data(), y, sizeof(double) * size) == 0) {
         return cached_jacobian;
     }
-    const bool explicit_terms = part != RhsPart::Implicit;
-    const bool implicit_terms = part != RhsPart::Explicit;
-    evaluate(y, true);
+    jacobian_part = -1;
+    evaluate(t, y, part);
+    ++counters.jacobians;
     if (pattern_built_at != neighbors.build_count()) rebuild_pattern();
     CsrMatrix& jac = cached_jacobian;
     if (jac.row_start != pattern.row_start || jac.col_index != pattern.col_index) jac = pattern;
     std::fill(jac.values.begin(), jac.values.end(), 0.0);
 
     const int n = layout.particles;
-    if (options.implicit_kinematics ? implicit_terms : explicit_terms) {
-        for (std::int64_t r = 0; r < layout.block_size(Block::Position); ++r) jac.values[jac.row_start[r]] = 1.0;
-    }
-    const ConstMatrixMap x = layout.positions(y);
-    const ConstMatrixMap v = layout.velocities(y);
-    const ConstVectorMap T = layout.temperatures(y);
-    ScatterSink sink(layout, jac);
-    sink.force_scale = Vector::Zero(n);
-    sink.heat_scale = Vector::Zero(n);
-    sink.gradient_scale = Vector::Zero(n);
+    const bool consistent = options.heat.closure == HeatClosure::Consistent;
+    const bool heat = heat_in_part[static_cast<int>(part)];
+    force_scale.resize(n);
+    heat_scale.resize(n);
+    gradient_scale.resize(n);
     for (int i = 0; i < n; ++i) {
-        const double c = terms.capacity[i];
-        if (!held_velocity[i]) sink.force_scale[i] = 1.0 / system.masses()[i];
-        if (!held_temperature[i]) {
-            sink.heat_scale[i] = 1.0 / c;
-            if (options.heat.closure == HeatClosure::Consistent) sink.gradient_scale[i] = -terms.heat_power[i] / (c * c);
-        }
+        const double c = effective_capacity[i];
+        force_scale[i] = held_velocity[i] ? 0.0 : 1.0 / system.masses()[i];
+        heat_scale[i] = held_temperature[i] ? 0.0 : 1.0 / c;
+        gradient_scale[i] = held_temperature[i] ? 0.0 : -outputs.heat[i] / (c * c);
+    }
+    ScatterSink sink(layout, jac);
+    sink.force_scale = &force_scale;
+    sink.heat_scale = &heat_scale;
+    sink.gradient_scale = &gradient_scale;
+    const TermState state = state_at(t, y);
+    const std::vector<char>& needed = evaluated_for[static_cast<int>(part)];
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+        if (!needed[k]) continue;
+        const TermParts p = terms[k]->parts();
+        sink.force_on = belongs_to(p.force, part);
+        sink.heat_on = heat && belongs_to(p.heat, part);
+        sink.gradient_on = consistent && heat && p.temperature_gradient;
+        sink.position_on = belongs_to(p.position_rate, part);
+        if (sink.force_on || sink.heat_on || sink.gradient_on || sink.position_on) terms[k]->add_jacobian(state, sink);
     }
 
-    // Conservative part: forces are explicit, dE/dT (through the closure) implicit.
-    const Vector force_scale = sink.force_scale;
-    if (!explicit_terms) sink.force_scale.setZero();
-    if (!implicit_terms) sink.gradient_scale.setZero();
-    if (explicit_terms || options.heat.closure == HeatClosure::Consistent) {
-        potential.add_jacobian(system.box(), neighbors, x, T, sink);
-    }
-    sink.force_scale = force_scale;
-    sink.gradient_scale.setZero();
-
-    if (implicit_terms && dissipation_on) {
-        add_dissipation_jacobian(options.dissipation, options.heat.heating, terms.stencil, v, terms.weights, sink);
-        if (options.dissipation.weight == DissipationWeight::PotentialShare) {
-            const ParticleEnergyJacobian de = particle_energy_jacobian(potential, system.box(), neighbors, x, T, terms.potential);
-            for (int i = 0; i < n; ++i) {
-                const double e = terms.potential.particle_energy[i];
-                const double sign = e > 0.0 ? 1.0 : (e < 0.0 ? -1.0 : 0.0);
-                if (sign == 0.0) continue;
-                for (std::int64_t k = de.offsets[i]; k < de.offsets[i + 1]; ++k) {
-                    const int m = de.particle[k];
-                    Vec3 dwx = Vec3::Zero();
-                    dwx.head(layout.dim) = sign * de.d_position.col(k);
-                    const double dwT = sign * de.d_temperature[k];
-                    add_weight_chain_rule(options.heat.heating, terms.stencil, terms.dissipation, v, i, Block::Position, m,
-                                          dwx.data(), sink);
-                    add_weight_chain_rule(options.heat.heating, terms.stencil, terms.dissipation, v, i,
-                                          Block::Temperature, m, &dwT, sink);
-                }
-            }
-        }
-    }
-    if (implicit_terms && conduction_on) {
-        add_conduction_jacobian(options.heat, options.potential.r0, system.box(), x, T, neighbors, sink);
-    }
-
-    cached_state.assign(y, y + size);
-    cached_time = t;
-    cached_part = part;
-    cache_valid = true;
+    jacobian_state.assign(y, y + size);
+    jacobian_time = t;
+    jacobian_part = static_cast<int>(part);
+    jacobian_build = neighbors.build_count();
     return jac;
 }
 
@@ -182,7 +179,44 @@ void Model::jacobian(double t, const double* y, RhsPart part, CsrMatrix& jac) {
 }
 
 void Model::jacobian_times_vector(double t, const double* y, const double* v, double* jv, RhsPart part) {
-    impl_->assemble(t, y, part).multiply(v, jv);
+    Impl& m = *impl_;
+    m.evaluate(t, y, part);
+    ++m.counters.products;
+    const StateLayout& L = m.layout;
+    const TermDirection direction{L.positions(v), L.velocities(v), L.temperatures(v)};
+    const TermState state = m.state_at(t, y);
+    m.products.reset(L.dim, L.particles);
+    m.discard.reset(L.dim, L.particles);
+    const std::vector<char>& needed = m.evaluated_for[static_cast<int>(part)];
+    const bool consistent = m.options.heat.closure == HeatClosure::Consistent;
+    const bool heat = m.heat_in_part[static_cast<int>(part)];
+    for (std::size_t k = 0; k < m.terms.size(); ++k) {
+        if (!needed[k]) continue;
+        const TermParts p = m.terms[k]->parts();
+        const bool used = belongs_to(p.force, part) || (heat && belongs_to(p.heat, part)) ||
+                          (consistent && heat && p.temperature_gradient) || belongs_to(p.position_rate, part);
+        if (!used) continue;
+        TermOutputs d = m.outputs_for(*m.terms[k], part, m.products);
+        m.terms[k]->apply_jacobian(state, direction, d);
+    }
+    MatrixMap jx = L.positions(jv);
+    MatrixMap jvv = L.velocities(jv);
+    VectorMap jT = L.temperatures(jv);
+    jx = m.products.position_rate;
+    const Vector& masses = m.system.masses();
+    for (int i = 0; i < L.particles; ++i) {
+        if (m.held_velocity[i])
+            jvv.col(i).setZero();
+        else
+            jvv.col(i) = m.products.force.col(i) / masses[i];
+        double dT = 0.0;
+        if (heat && !m.held_temperature[i]) {
+            const double c = m.effective_capacity[i];
+            dT = m.products.heat[i] / c;
+            if (consistent) dT -= m.outputs.heat[i] * m.products.gradient[i] / (c * c);
+        }
+        jT[i] = dT;
+    }
 }
 
 }  // namespace mesotherm

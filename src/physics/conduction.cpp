@@ -4,6 +4,7 @@
 #include <string>
 
 #include "mesotherm/error.hpp"
+#include "mesotherm/pair_geometry.hpp"
 #include "mesotherm/physics/velocity_gradient.hpp"
 
 namespace mesotherm {
@@ -27,9 +28,10 @@ void for_each_bond(const HeatParams& params, double r0, const Box& box, const Co
     require(x.rows() == box.dim && T.size() == x.cols(),
             "conduction: positions must be D x N with one temperature per particle");
     const double support = params.radius * r0;
-    require(list.cutoff() >= support * (1.0 - 1e-12),
-            "conduction: neighbour cutoff " + std::to_string(list.cutoff()) +
-                " is shorter than the conduction radius " + std::to_string(support));
+    require_that(list.cutoff() >= support * (1.0 - 1e-12), [&] {
+        return "conduction: neighbour cutoff " + std::to_string(list.cutoff()) +
+               " is shorter than the conduction radius " + std::to_string(support);
+    });
     for (const NeighborPair& pair : list.pairs()) {
         const Vec3 d = box.displacement(x.col(pair.i).data(), x.col(pair.j).data());
         const double r = d.norm();
@@ -39,21 +41,44 @@ void for_each_bond(const HeatParams& params, double r0, const Box& box, const Co
 
 }  // namespace
 
+void add_conduction(const HeatParams& params, double r0, const PairGeometry& pairs, const double* T,
+                    double* heat) {
+    const double support = params.radius * r0;
+    require(pairs.range >= support * (1.0 - 1e-12),
+            "conduction: the pair geometry's range is shorter than the conduction radius");
+    // Psi(r) = bump(r) / bump(r0): the bump's normalisation once, not per bond.
+    const double conductance = params.conductivity / compact_bump(r0, support);
+    const int n = pairs.particles;
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+        double q = 0.0;
+        for (std::int64_t e = pairs.offsets[i]; e < pairs.offsets[i + 1]; ++e) {
+            const double r = pairs.distance[e];
+            if (r < support) q += compact_bump(r, support) * (T[pairs.neighbors[e]] - T[i]);
+        }
+        heat[i] += conductance * q;
+    }
+}
+
 ConductionResult conduct(const HeatParams& params, double r0, const Box& box,
                          const ConstMatrixRef& positions, const ConstVectorRef& temperatures,
                          const NeighborList& neighbors, const std::vector<bool>& held) {
     require(held.empty() || static_cast<Eigen::Index>(held.size()) == temperatures.size(),
             "conduction: held mask must be empty or have one flag per particle");
+    params.validate();
+    require(r0 > 0.0 && std::isfinite(r0), "conduction: r0 must be positive");
+    require(positions.rows() == box.dim && temperatures.size() == positions.cols(),
+            "conduction: positions must be D x N with one temperature per particle");
+    const double support = params.radius * r0;
+    require(neighbors.cutoff() >= support * (1.0 - 1e-12),
+            "conduction: neighbour cutoff " + std::to_string(neighbors.cutoff()) +
+                " is shorter than the conduction radius " + std::to_string(support));
+    PairGeometryBuffer geometry;
+    geometry.build(box, neighbors, positions, support);
+    const Vector T = temperatures;
     ConductionResult out;
     out.heat = Vector::Zero(temperatures.size());
-    const double support = params.radius * r0;
-    for_each_bond(params, r0, box, positions, temperatures, neighbors,
-                  [&](int i, int j, const Vec3&, double r) {
-                      const double flux = params.conductivity * conduction_kernel(r, support, r0) *
-                                          (temperatures[j] - temperatures[i]);
-                      out.heat[i] += flux;
-                      out.heat[j] -= flux;
-                  });
+    add_conduction(params, r0, geometry.view(), T.data(), out.heat.data());
     for (std::size_t i = 0; i < held.size(); ++i)
         if (held[i]) out.into_held += out.heat[static_cast<Eigen::Index>(i)];
     return out;

@@ -38,7 +38,7 @@ Matrix reference_neighbor_vectors(int dim, double radius) {
 }
 
 DensityKernel::DensityKernel(const PotentialParams& params, int dim)
-    : radius_(params.kernel_radius * params.r0) {
+    : radius_(params.kernel_radius * params.r0), inverse_radius_(1.0 / radius_) {
     const Matrix neighbors = reference_neighbor_vectors(dim, params.kernel_radius);
     double sum = 0.0, sum_slope = 0.0;
     for (Eigen::Index m = 0; m < neighbors.cols(); ++m) {
@@ -51,14 +51,6 @@ DensityKernel::DensityKernel(const PotentialParams& params, int dim)
     scale_ = 1.0 / sum;
     // n(lambda) = sum K(lambda r_k): d ln n / d ln lambda = sum K'(r_k) r_k / sum K(r_k).
     exponent_ = -sum_slope / sum;
-}
-
-KernelValue DensityKernel::evaluate(double r) const {
-    const double q = r / radius_;
-    if (q >= 1.0) return {};
-    const double m = 1.0 - q;
-    return {scale_ * (1.0 + 3.0 * q) * m * m * m, scale_ * (-12.0 * q * m * m) / radius_,
-            scale_ * 12.0 * m * (3.0 * q - 1.0) / (radius_ * radius_)};
 }
 
 }  // namespace mesotherm

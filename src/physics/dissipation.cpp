@@ -15,25 +15,27 @@ template <int Dim> using Mat = Eigen::Matrix<double, Dim, Dim>;
 template <int Dim> using Vec = Eigen::Matrix<double, Dim, 1>;
 
 /// Particle i's stencil: itself (s = 0) then its neighbours, with the coefficients c_s of
-/// L_i = sum_s v_k(s) c_s^T (c_0 = -G_i, c_s = g_ij).
+/// L_i = sum_s v_k(s) c_s^T (c_0 = -G_i, c_s = g_ij), over storage that outlives the call.
 template <int Dim>
 struct LocalStencil {
-    std::vector<int> particle;
-    std::vector<Vec<Dim>> coeff;
+    std::vector<int>& particle;
+    std::vector<double>& storage;
 
     void gather(const GradientStencil& st, int i) {
         particle.assign(1, i);
-        coeff.assign(1, -st.coefficient_sum.col(i));
+        storage.resize(Dim);
+        for (int a = 0; a < Dim; ++a) storage[a] = -st.coefficient_sum(a, i);
         for (std::int64_t e = st.offsets[i]; e < st.offsets[i + 1]; ++e) {
             particle.push_back(st.neighbors[e]);
-            coeff.push_back(st.coefficient.col(e));
+            for (int a = 0; a < Dim; ++a) storage.push_back(st.coefficient(a, e));
         }
     }
     int size() const { return static_cast<int>(particle.size()); }
+    Vec<Dim> coeff(int s) const { return Eigen::Map<const Vec<Dim>>(storage.data() + std::size_t(s) * Dim); }
 
     Mat<Dim> gradient(const ConstMatrixRef& v) const {
         Mat<Dim> L = Mat<Dim>::Zero();
-        for (int s = 0; s < size(); ++s) L.noalias() += Vec<Dim>(v.col(particle[s])) * coeff[s].transpose();
+        for (int s = 0; s < size(); ++s) L.noalias() += Vec<Dim>(v.col(particle[s])) * coeff(s).transpose();
         return L;
     }
 };
@@ -71,45 +73,73 @@ void check_inputs(const GradientStencil& st, const ConstMatrixRef* v, const Cons
     }
     require(w.size() == st.particles, "dissipation: need one weight per particle");
     for (int i = 0; i < st.particles; ++i) {
-        require(std::isfinite(w[i]) && w[i] >= 0.0,
-                "dissipation: weight of particle " + std::to_string(i) + " must be finite and >= 0");
+        if (!(std::isfinite(w[i]) && w[i] >= 0.0)) {
+            throw Error("dissipation: weight of particle " + std::to_string(i) + " must be finite and >= 0");
+        }
     }
 }
 
+void fit(Vector& x, Eigen::Index n) {
+    if (x.size() != n) x.resize(n);
+}
+void fit(Matrix& x, Eigen::Index rows, Eigen::Index cols) {
+    if (x.rows() != rows || x.cols() != cols) x.resize(rows, cols);
+}
+
+/// Owner computes in two passes: each particle's strain rate and stress, then each particle
+/// gathers dD/dv_k from every stencil it belongs to (through the reverse entries).
 template <int Dim>
-DissipationEvaluation evaluate(const DissipationParams& p, HeatingMode heating,
-                               const GradientStencil& st, const ConstMatrixRef& v,
-                               const ConstVectorRef& w) {
+void evaluate(const DissipationParams& p, HeatingMode heating, const GradientStencil& st, const ConstMatrixRef& v,
+              const ConstVectorRef& w, DissipationEvaluation& out) {
     const int n = st.particles;
     const Rheology<Dim> rheology{p.eta, p.zeta};
-    DissipationEvaluation out;
-    out.per_particle = Vector::Zero(n);
-    out.weight_sensitivity = Vector::Zero(n);
-    out.form = Vector::Zero(n);
-    out.stress = Matrix::Zero(Dim * Dim, n);
-    Matrix dD_dv = Matrix::Zero(Dim, n);
-    LocalStencil<Dim> local;
+    fit(out.per_particle, n);
+    fit(out.weight_sensitivity, n);
+    fit(out.form, n);
+    fit(out.heating, n);
+    fit(out.stress, Dim * Dim, n);
+    fit(out.forces, Dim, n);
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
         const double chi = st.confidence[i];
-        if (chi <= 0.0) continue;
-        local.gather(st, i);
-        const Mat<Dim> S = symmetric<Dim>(local.gradient(v));
-        const Mat<Dim> sigma = rheology.stress(S);
+        Eigen::Map<Mat<Dim>> sigma_out(out.stress.col(i).data());
+        if (chi <= 0.0) {
+            out.form[i] = out.weight_sensitivity[i] = out.per_particle[i] = 0.0;
+            sigma_out.setZero();
+            continue;
+        }
+        const Vec<Dim> vi = v.col(i);
+        Mat<Dim> L = -vi * Vec<Dim>(st.coefficient_sum.col(i)).transpose();
+        for (std::int64_t e = st.offsets[i]; e < st.offsets[i + 1]; ++e)
+            L.noalias() += Vec<Dim>(v.col(st.neighbors[e])) * Vec<Dim>(st.coefficient.col(e)).transpose();
+        const Mat<Dim> S = symmetric<Dim>(L);
         const double Q = rheology.form(S);
-        const double weight = w[i] * chi;
         out.form[i] = Q;
         out.weight_sensitivity[i] = chi * Q;
-        out.per_particle[i] = weight * Q;
-        Eigen::Map<Mat<Dim>>(out.stress.col(i).data()) = sigma;
-        for (int s = 0; s < local.size(); ++s) dD_dv.col(local.particle[s]) += weight * (sigma * local.coeff[s]);
+        out.per_particle[i] = w[i] * chi * Q;
+        sigma_out = rheology.stress(S);
     }
-    out.total = out.per_particle.sum();
-    out.forces = -dD_dv;
-    if (heating == HeatingMode::Local)
-        out.heating = 2.0 * out.per_particle;
-    else
-        out.heating = (v.array() * dD_dv.array()).colwise().sum().transpose();
-    return out;
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < n; ++k) {
+        Vec<Dim> P = Vec<Dim>::Zero();
+        const double weight_k = w[k] * st.confidence[k];
+        if (weight_k > 0.0) {
+            P -= weight_k * (Eigen::Map<const Mat<Dim>>(out.stress.col(k).data()) *
+                             Vec<Dim>(st.coefficient_sum.col(k)));
+        }
+        for (std::int64_t e = st.offsets[k]; e < st.offsets[k + 1]; ++e) {
+            const int j = st.neighbors[e];
+            const double weight_j = w[j] * st.confidence[j];
+            if (weight_j <= 0.0) continue;
+            P += weight_j * (Eigen::Map<const Mat<Dim>>(out.stress.col(j).data()) *
+                             Vec<Dim>(st.coefficient.col(st.reverse[e])));
+        }
+        out.forces.col(k) = -P;
+        out.heating[k] = heating == HeatingMode::Local ? 2.0 * out.per_particle[k] : Vec<Dim>(v.col(k)).dot(P);
+    }
+    double total = 0.0;
+    for (int i = 0; i < n; ++i) total += out.per_particle[i];
+    out.total = total;
 }
 
 /// Sorted particle columns of every particle row of C: all particles sharing a stencil.
@@ -147,7 +177,9 @@ CsrMatrix assemble_matrix(const DissipationParams& p, const GradientStencil& st,
                 for (int b = 0; b < Dim; ++b) C.col_index[pos++] = std::int64_t(l) * Dim + b;
         }
     const Rheology<Dim> rheology{p.eta, p.zeta};
-    LocalStencil<Dim> local;
+    std::vector<int> members;
+    std::vector<double> coefficients;
+    LocalStencil<Dim> local{members, coefficients};
     for (int i = 0; i < st.particles; ++i) {
         const double weight = w[i] * st.confidence[i];
         if (weight <= 0.0) continue;
@@ -157,7 +189,7 @@ CsrMatrix assemble_matrix(const DissipationParams& p, const GradientStencil& st,
             for (int t = 0; t < local.size(); ++t) {
                 const int l = local.particle[t];
                 const auto where = std::lower_bound(cols[k].begin(), cols[k].end(), l) - cols[k].begin();
-                const Mat<Dim> block = weight * rheology.block(local.coeff[s], local.coeff[t]);
+                const Mat<Dim> block = weight * rheology.block(local.coeff(s), local.coeff(t));
                 for (int a = 0; a < Dim; ++a) {
                     const std::int64_t base = C.row_start[std::int64_t(k) * Dim + a] + where * Dim;
                     for (int b = 0; b < Dim; ++b) C.values[base + b] += block(a, b);
@@ -172,17 +204,17 @@ CsrMatrix assemble_matrix(const DissipationParams& p, const GradientStencil& st,
 /// JF(s, t) = d(-dD_i/dv_k(s)) / dx_k(t); JQ(s, t) = d q_k(s) / dx_k(t) (q's share from D_i).
 template <int Dim>
 struct PositionBlocks {
+    std::vector<double>& force;
+    std::vector<double>& heat;
     int members = 0;
-    std::vector<Mat<Dim>> force;
-    std::vector<Vec<Dim>> heat;
 
     void reset(int m) {
         members = m;
-        force.assign(std::size_t(m) * m, Mat<Dim>::Zero());
-        heat.assign(std::size_t(m) * m, Vec<Dim>::Zero());
+        force.assign(std::size_t(m) * m * Dim * Dim, 0.0);
+        heat.assign(std::size_t(m) * m * Dim, 0.0);
     }
-    Mat<Dim>& F(int s, int t) { return force[std::size_t(s) * members + t]; }
-    Vec<Dim>& Q(int s, int t) { return heat[std::size_t(s) * members + t]; }
+    Eigen::Map<Mat<Dim>> F(int s, int t) { return Eigen::Map<Mat<Dim>>(force.data() + (std::size_t(s) * members + t) * Dim * Dim); }
+    Eigen::Map<Vec<Dim>> Q(int s, int t) { return Eigen::Map<Vec<Dim>>(heat.data() + (std::size_t(s) * members + t) * Dim); }
 };
 
 /// Fills @p blocks for particle i by differentiating along each component of each d_ij.
@@ -224,11 +256,11 @@ void position_blocks(const DissipationParams& p, HeatingMode heating, const Grad
             const Mat<Dim> dS = symmetric<Dim>(-L * M.transpose() + u * h.transpose());
             const Mat<Dim> dsigma = rheology.stress(dS);
             for (int s = 0; s < members; ++s) {
-                Vec<Dim> dc = -M * local.coeff[s];
+                Vec<Dim> dc = -M * local.coeff(s);
                 if (s == m) dc += h;
                 if (s == 0) dc -= h;
-                const Vec<Dim> dP = dweight * (sigma * local.coeff[s]) +
-                                    weight * (dsigma * local.coeff[s] + sigma * dc);
+                const Vec<Dim> dP = dweight * (sigma * local.coeff(s)) +
+                                    weight * (dsigma * local.coeff(s) + sigma * dc);
                 blocks.F(s, m).col(e) -= dP;
                 blocks.F(s, 0).col(e) += dP;
                 if (heating == HeatingMode::Paper) {
@@ -248,11 +280,14 @@ void position_blocks(const DissipationParams& p, HeatingMode heating, const Grad
 
 template <int Dim>
 void jacobian(const DissipationParams& p, HeatingMode heating, const GradientStencil& st,
-              const ConstMatrixRef& v, const ConstVectorRef& w, JacobianSink& sink) {
+              const ConstMatrixRef& v, const ConstVectorRef& w, DissipationJacobianWorkspace& work,
+              JacobianSink& sink) {
     const Rheology<Dim> rheology{p.eta, p.zeta};
-    LocalStencil<Dim> local;
-    PositionBlocks<Dim> blocks;
-    Matrix dD_dv = Matrix::Zero(Dim, st.particles);
+    LocalStencil<Dim> local{work.members, work.coefficients};
+    PositionBlocks<Dim> blocks{work.force_blocks, work.heat_blocks};
+    Matrix& dD_dv = work.velocity_derivative;
+    if (dD_dv.rows() != Dim || dD_dv.cols() != st.particles) dD_dv.resize(Dim, st.particles);
+    dD_dv.setZero();
     for (int i = 0; i < st.particles; ++i) {
         if (st.confidence[i] <= 0.0 || w[i] <= 0.0) continue;
         const double weight = w[i] * st.confidence[i];
@@ -261,7 +296,7 @@ void jacobian(const DissipationParams& p, HeatingMode heating, const GradientSte
         const int members = local.size();
         for (int s = 0; s < members; ++s) {
             const int k = local.particle[s];
-            const Vec<Dim> Ps = weight * (sigma * local.coeff[s]);  // dD_i / dv_k
+            const Vec<Dim> Ps = weight * (sigma * local.coeff(s));  // dD_i / dv_k
             dD_dv.col(k) += Ps;
             if (heating == HeatingMode::Local) {
                 const Vec<Dim> row = 2.0 * Ps;
@@ -269,7 +304,7 @@ void jacobian(const DissipationParams& p, HeatingMode heating, const GradientSte
             }
             for (int t = 0; t < members; ++t) {
                 const int l = local.particle[t];
-                const Mat<Dim> C = weight * rheology.block(local.coeff[s], local.coeff[t]);
+                const Mat<Dim> C = weight * rheology.block(local.coeff(s), local.coeff(t));
                 const Mat<Dim> minusC = -C;
                 sink.add(Output::Force, Block::Velocity, k, l, minusC.data());
                 if (heating == HeatingMode::Paper) {
@@ -281,8 +316,8 @@ void jacobian(const DissipationParams& p, HeatingMode heating, const GradientSte
         position_blocks<Dim>(p, heating, st, local, v, w[i], i, blocks);
         for (int s = 0; s < members; ++s)
             for (int t = 0; t < members; ++t) {
-                sink.add(Output::Force, Block::Position, local.particle[s], local.particle[t],
-                         blocks.F(s, t).data());
+                const Mat<Dim> F = blocks.F(s, t);
+                sink.add(Output::Force, Block::Position, local.particle[s], local.particle[t], F.data());
                 if (heating == HeatingMode::Paper || s == 0)
                     sink.add(Output::Heat, Block::Position, local.particle[s], local.particle[t],
                              blocks.Q(s, t).data());
@@ -303,22 +338,24 @@ void weight_chain(HeatingMode heating, const GradientStencil& st, const Dissipat
     const double chi = st.confidence[i];
     if (chi <= 0.0) return;
     const int columns = var == Block::Temperature ? 1 : Dim;
-    const Eigen::Map<const Eigen::RowVectorXd> dw_row(dw, columns);
+    using Row = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 3>;
+    using Block = Eigen::Matrix<double, Dim, Eigen::Dynamic, Eigen::ColMajor, Dim, 3>;
+    const Row dw_row = Eigen::Map<const Row>(dw, columns);
     const Mat<Dim> sigma = Eigen::Map<const Mat<Dim>>(ev.stress.col(i).data());
-    LocalStencil<Dim> local;
-    local.gather(st, i);
-    for (int s = 0; s < local.size(); ++s) {
-        const int k = local.particle[s];
-        const Vec<Dim> dP = chi * (sigma * local.coeff[s]);  // d(dD/dv_k) / dw_i
-        const Eigen::MatrixXd force = -dP * dw_row;
+    // Member s = 0 is i itself (coefficient -G_i), then i's stencil entries.
+    auto add_member = [&](int k, const Vec<Dim>& coefficient) {
+        const Vec<Dim> dP = chi * (sigma * coefficient);  // d(dD/dv_k) / dw_i
+        const Block force = -dP * dw_row;
         sink.add(Output::Force, var, k, m, force.data());
         if (heating == HeatingMode::Paper) {
-            const Eigen::RowVectorXd heat = Vec<Dim>(v.col(k)).dot(dP) * dw_row;
+            const Row heat = Vec<Dim>(v.col(k)).dot(dP) * dw_row;
             sink.add(Output::Heat, var, k, m, heat.data());
         }
-    }
+    };
+    add_member(i, -Vec<Dim>(st.coefficient_sum.col(i)));
+    for (std::int64_t e = st.offsets[i]; e < st.offsets[i + 1]; ++e) add_member(st.neighbors[e], st.coefficient.col(e));
     if (heating == HeatingMode::Local) {
-        const Eigen::RowVectorXd heat = 2.0 * ev.weight_sensitivity[i] * dw_row;
+        const Row heat = 2.0 * ev.weight_sensitivity[i] * dw_row;
         sink.add(Output::Heat, var, i, m, heat.data());
     }
 }
@@ -330,13 +367,23 @@ Vector dissipation_weights(DissipationWeight kind, const ConstVectorRef& potenti
     return potential_shares.cwiseAbs();
 }
 
+void evaluate_dissipation(const DissipationParams& params, HeatingMode heating, const GradientStencil& stencil,
+                          const ConstMatrixRef& velocities, const ConstVectorRef& weights,
+                          DissipationEvaluation& out) {
+    check_inputs(stencil, &velocities, weights);
+    if (stencil.dim == 2)
+        evaluate<2>(params, heating, stencil, velocities, weights, out);
+    else
+        evaluate<3>(params, heating, stencil, velocities, weights, out);
+}
+
 DissipationEvaluation evaluate_dissipation(const DissipationParams& params, HeatingMode heating,
                                            const GradientStencil& stencil,
                                            const ConstMatrixRef& velocities,
                                            const ConstVectorRef& weights) {
-    check_inputs(stencil, &velocities, weights);
-    if (stencil.dim == 2) return evaluate<2>(params, heating, stencil, velocities, weights);
-    return evaluate<3>(params, heating, stencil, velocities, weights);
+    DissipationEvaluation out;
+    evaluate_dissipation(params, heating, stencil, velocities, weights, out);
+    return out;
 }
 
 CsrMatrix dissipation_matrix(const DissipationParams& params, const GradientStencil& stencil,
@@ -348,20 +395,28 @@ CsrMatrix dissipation_matrix(const DissipationParams& params, const GradientSten
 
 void add_dissipation_jacobian(const DissipationParams& params, HeatingMode heating,
                               const GradientStencil& stencil, const ConstMatrixRef& velocities,
-                              const ConstVectorRef& weights, JacobianSink& sink) {
+                              const ConstVectorRef& weights, DissipationJacobianWorkspace& work, JacobianSink& sink) {
     check_inputs(stencil, &velocities, weights);
     if (stencil.dim == 2)
-        jacobian<2>(params, heating, stencil, velocities, weights, sink);
+        jacobian<2>(params, heating, stencil, velocities, weights, work, sink);
     else
-        jacobian<3>(params, heating, stencil, velocities, weights, sink);
+        jacobian<3>(params, heating, stencil, velocities, weights, work, sink);
+}
+
+void add_dissipation_jacobian(const DissipationParams& params, HeatingMode heating,
+                              const GradientStencil& stencil, const ConstMatrixRef& velocities,
+                              const ConstVectorRef& weights, JacobianSink& sink) {
+    DissipationJacobianWorkspace work;
+    add_dissipation_jacobian(params, heating, stencil, velocities, weights, work, sink);
 }
 
 void add_weight_chain_rule(HeatingMode heating, const GradientStencil& stencil,
                            const DissipationEvaluation& evaluation,
                            const ConstMatrixRef& velocities, int i, Block var, int m,
                            const double* dw_dvar, JacobianSink& sink) {
-    require(i >= 0 && i < stencil.particles && m >= 0 && m < stencil.particles,
-            "dissipation: weight chain rule particle index out of range");
+    if (i < 0 || i >= stencil.particles || m < 0 || m >= stencil.particles) {
+        throw Error("dissipation: weight chain rule particle index out of range");
+    }
     if (stencil.dim == 2)
         weight_chain<2>(heating, stencil, evaluation, velocities, i, var, m, dw_dvar, sink);
     else

@@ -45,8 +45,11 @@ ManyBodyEnergy::ManyBodyEnergy(const PotentialParams& params, int dim, double ke
 
 EmbeddingValue ManyBodyEnergy::evaluate(double n) const {
     const double x = n / n0_;
-    const Power pa = guarded_power(x, a_);
     const Power pb = guarded_power(x, b_);
+    // a = 2b exactly, so x^a = (x^b)^2 above the guard: one pow per particle, not two.
+    const Power pa = x >= kPowerGuard ? Power{pb.value * pb.value, a_ * pb.value * pb.value / x,
+                                              a_ * (a_ - 1.0) * pb.value * pb.value / (x * x)}
+                                      : guarded_power(x, a_);
     return {prefactor_ * (pa.value - 2.0 * pb.value), prefactor_ * (pa.first - 2.0 * pb.first) / n0_,
             prefactor_ * (pa.second - 2.0 * pb.second) / (n0_ * n0_)};
 }

@@ -11,16 +11,6 @@ TemperatureFactor smooth_ramp(double x, double h) {
             6.0 * t * (1.0 - t) / (2.0 * h)};
 }
 
-TemperatureFactor smootherstep(double x, double lo, double hi) {
-    if (x <= lo) return {0.0, 0.0, 0.0};
-    if (x >= hi) return {1.0, 0.0, 0.0};
-    const double span = hi - lo;
-    const double t = (x - lo) / span;
-    const double t2 = t * t;
-    return {t2 * t * (10.0 - 15.0 * t + 6.0 * t2), 30.0 * t2 * (1.0 - t) * (1.0 - t) / span,
-            60.0 * t * (1.0 - t) * (1.0 - 2.0 * t) / (span * span)};
-}
-
 TemperatureFactor pair_weight(const PotentialParams& params, double temperature) {
     switch (params.mixing) {
     case MixingMode::Constant:

@@ -7,38 +7,9 @@
 
 namespace mesotherm {
 
-TemperatureFactor switching_function(double r, double r_on, double r_c) {
-    if (r <= r_on) return {1.0, 0.0, 0.0};
-    if (r >= r_c) return {0.0, 0.0, 0.0};
-    // The step in x = -r from -r_c to -r_on: evaluated directly (not 1 - step) so S >= 0 to
-    // the last bit near r_c; d/dr = -d/dx.
-    const TemperatureFactor down = smootherstep(-r, -r_c, -r_on);
-    return {down.value, -down.first, down.second};
-}
-
 PairPotential::PairPotential(const PotentialParams& params)
     : V0_(params.V0), r0_(params.r0), cutoff_(params.pair_cutoff * params.r0),
       switch_start_(0.8 * params.pair_cutoff * params.r0) {}
-
-PairTerms PairPotential::terms(double r) const {
-    PairTerms t;
-    if (r >= cutoff_) return t;
-    require(r > 0.0, "pair potential evaluated at zero distance (two particles coincide)");
-    const double inv = r0_ / r;
-    const double inv6 = std::pow(inv, 6);
-    const double inv12 = inv6 * inv6;
-    // Unswitched parts u = V0 (r0/r)^12 and w = 2 V0 (r0/r)^6 with their r-derivatives.
-    const double u = V0_ * inv12, du = -12.0 * u / r, ddu = 156.0 * u / (r * r);
-    const double w = 2.0 * V0_ * inv6, dw = -6.0 * w / r, ddw = 42.0 * w / (r * r);
-    const TemperatureFactor S = switching_function(r, switch_start_, cutoff_);
-    t.repulsion = u * S.value;
-    t.d_repulsion = du * S.value + u * S.first;
-    t.dd_repulsion = ddu * S.value + 2.0 * du * S.first + u * S.second;
-    t.attraction = w * S.value;
-    t.d_attraction = dw * S.value + w * S.first;
-    t.dd_attraction = ddw * S.value + 2.0 * dw * S.first + w * S.second;
-    return t;
-}
 
 namespace {
 

@@ -1,25 +1,14 @@
 #include "mesotherm/physics/velocity_gradient.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "mesotherm/error.hpp"
+#include "mesotherm/pair_geometry.hpp"
 
 namespace mesotherm {
-
-double compact_bump(double r, double support) {
-    if (r >= support) return 0.0;
-    const double s = 1.0 - (r / support) * (r / support);
-    return s * s * s;
-}
-
-double compact_bump_derivative(double r, double support) {
-    if (r >= support) return 0.0;
-    const double q = r / support;
-    const double s = 1.0 - q * q;
-    return -6.0 * q * s * s / support;
-}
 
 double smooth_step(double t) {
     if (t <= 0.0) return 0.0;
@@ -35,37 +24,64 @@ double smooth_step_derivative(double t) {
 
 namespace {
 
-/// Collects every neighbour within the support, with its displacement and weight.
-/// Arrays are sized for every listed pair first and trimmed once: no reallocation per entry.
-void collect_neighbours(const Box& box, const ConstMatrixRef& x, const NeighborList& list,
-                        GradientStencil& st) {
-    const int dim = st.dim;
+/// Sizes @p m for @p rows x @p cols, allocating only when the size changes.
+void fit(Matrix& m, Eigen::Index rows, Eigen::Index cols) {
+    if (m.rows() != rows || m.cols() != cols) m.resize(rows, cols);
+}
+void fit(Vector& v, Eigen::Index size) {
+    if (v.size() != size) v.resize(size);
+}
+
+/// Entries within the support, compacted per particle: counts, offsets, then the entries.
+template <int Dim>
+void collect_neighbours(const PairGeometry& g, GradientStencil& st) {
     const int n = st.particles;
-    const auto listed = static_cast<Eigen::Index>(list.full_indices().size());
-    st.offsets.assign(n + 1, 0);
-    st.neighbors.resize(listed);
-    st.displacement.resize(dim, listed);
-    st.weight.resize(listed);
-    st.weight_slope.resize(listed);
-    Eigen::Index entries = 0;
+    const std::int64_t capacity = g.entries();
+    st.offsets.resize(n + 1);
+    st.offsets[0] = 0;
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
-        for (std::int64_t e = list.full_offsets()[i]; e < list.full_offsets()[i + 1]; ++e) {
-            const int j = list.full_indices()[e];
-            const Vec3 d = box.displacement(x.col(i).data(), x.col(j).data());
-            const double r = d.norm();  // entries past dim are zero
-            if (r >= st.support || r <= 0.0) continue;
-            st.neighbors[entries] = j;
-            for (int a = 0; a < dim; ++a) st.displacement(a, entries) = d[a];
-            st.weight[entries] = compact_bump(r, st.support);
-            st.weight_slope[entries] = compact_bump_derivative(r, st.support);
-            ++entries;
-        }
-        st.offsets[i + 1] = entries;
+        std::int64_t count = 0;
+        for (std::int64_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) count += g.distance[e] < st.support;
+        st.offsets[i + 1] = count;
     }
-    st.neighbors.resize(entries);
-    st.displacement.conservativeResize(dim, entries);
-    st.weight.conservativeResize(entries);
-    st.weight_slope.conservativeResize(entries);
+    for (int i = 0; i < n; ++i) st.offsets[i + 1] += st.offsets[i];
+    // Arrays keep the capacity of the full list, so later evaluations do not allocate.
+    st.neighbors.resize(capacity);
+    st.list_entry.resize(capacity);
+    st.reverse.resize(capacity);
+    st.stencil_entry.resize(capacity);
+    fit(st.displacement, Dim, capacity);
+    fit(st.weight, capacity);
+    fit(st.weight_slope, capacity);
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+        std::int64_t c = st.offsets[i];
+        for (std::int64_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
+            const double r = g.distance[e];
+            if (!(r < st.support)) {
+                st.stencil_entry[e] = -1;
+                continue;
+            }
+            st.stencil_entry[e] = c;
+            st.list_entry[c] = e;
+            st.neighbors[c] = g.neighbors[e];
+            for (int a = 0; a < Dim; ++a) st.displacement(a, c) = g.displacement[e * Dim + a];
+            st.weight[c] = compact_bump(r, st.support);
+            st.weight_slope[c] = compact_bump_derivative(r, st.support);
+            ++c;
+        }
+    }
+    // Distances are symmetric to the bit, so (j, i) is in j's stencil whenever (i, j) is in i's.
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i)
+        for (std::int64_t c = st.offsets[i]; c < st.offsets[i + 1]; ++c)
+            st.reverse[c] = st.stencil_entry[g.reverse[st.list_entry[c]]];
+}
+
+template <int Dim>
+double power_of_dim(double x) {
+    return Dim == 2 ? x * x : x * x * x;
 }
 
 /// Moment, isotropy, confidence and coefficients of every particle, for a fixed dimension.
@@ -74,6 +90,7 @@ void fit_moments(const DissipationParams& params, GradientStencil& st) {
     using Mat = Eigen::Matrix<double, Dim, Dim>;
     using Vec = Eigen::Matrix<double, Dim, 1>;
     const double band = params.isotropy_full - params.isotropy_floor;
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < st.particles; ++i) {
         Mat A = Mat::Zero();
         for (std::int64_t e = st.offsets[i]; e < st.offsets[i + 1]; ++e) {
@@ -82,13 +99,18 @@ void fit_moments(const DissipationParams& params, GradientStencil& st) {
         }
         const double trace = A.trace();
         double rho = 0.0;
-        if (trace > 0.0) rho = std::max(0.0, A.determinant() / std::pow(trace / Dim, Dim));
+        if (trace > 0.0) rho = std::max(0.0, A.determinant() / power_of_dim<Dim>(trace / Dim));
         const double t = (rho - params.isotropy_floor) / band;
         st.moment_trace[i] = trace;
         st.isotropy[i] = rho;
         st.confidence[i] = smooth_step(t);
         st.confidence_slope[i] = smooth_step_derivative(t) / band;
-        if (st.confidence[i] <= 0.0) continue;  // unresolved: A_i^-1 and g_ij stay zero
+        if (st.confidence[i] <= 0.0) {  // unresolved: A_i^-1 and g_ij are zero
+            st.inverse_moment.col(i).setZero();
+            st.coefficient_sum.col(i).setZero();
+            for (std::int64_t e = st.offsets[i]; e < st.offsets[i + 1]; ++e) st.coefficient.col(e).setZero();
+            continue;
+        }
         // rho >= floor > 0 here, so A is safely invertible (condition number < D / floor).
         const Mat Ainv = A.inverse();
         Eigen::Map<Mat>(st.inverse_moment.col(i).data()) = Ainv;
@@ -102,7 +124,34 @@ void fit_moments(const DissipationParams& params, GradientStencil& st) {
     }
 }
 
+template <int Dim>
+void fill_stencil(const PairGeometry& pairs, const DissipationParams& params, GradientStencil& st) {
+    collect_neighbours<Dim>(pairs, st);
+    const std::int64_t capacity = pairs.entries();
+    fit(st.coefficient, Dim, capacity);
+    fit(st.coefficient_sum, Dim, st.particles);
+    fit(st.inverse_moment, Dim * Dim, st.particles);
+    fit(st.moment_trace, st.particles);
+    fit(st.isotropy, st.particles);
+    fit(st.confidence, st.particles);
+    fit(st.confidence_slope, st.particles);
+    fit_moments<Dim>(params, st);
+}
+
 }  // namespace
+
+void fill_gradient_stencil(const PairGeometry& pairs, const DissipationParams& params, double r0,
+                           GradientStencil& st) {
+    st.dim = pairs.dim;
+    st.particles = pairs.particles;
+    st.support = params.radius * r0;
+    require(pairs.range >= st.support * (1.0 - 1e-12),
+            "velocity gradient: the pair geometry's range is shorter than the dissipation radius");
+    if (st.dim == 2)
+        fill_stencil<2>(pairs, params, st);
+    else
+        fill_stencil<3>(pairs, params, st);
+}
 
 GradientStencil build_gradient_stencil(const Box& box, const ConstMatrixRef& positions,
                                        const NeighborList& neighbors,
@@ -110,29 +159,16 @@ GradientStencil build_gradient_stencil(const Box& box, const ConstMatrixRef& pos
     params.validate();
     require(r0 > 0.0 && std::isfinite(r0), "velocity gradient: r0 must be positive");
     require(positions.rows() == box.dim, "velocity gradient: positions must have D rows");
-    GradientStencil st;
-    st.dim = box.dim;
-    st.particles = static_cast<int>(positions.cols());
-    st.support = params.radius * r0;
-    require(neighbors.cutoff() >= st.support * (1.0 - 1e-12),
+    const double support = params.radius * r0;
+    require(neighbors.cutoff() >= support * (1.0 - 1e-12),
             "velocity gradient: neighbour cutoff " + std::to_string(neighbors.cutoff()) +
-                " is shorter than the dissipation radius " + std::to_string(st.support));
-    require(static_cast<int>(neighbors.full_offsets().size()) == st.particles + 1,
+                " is shorter than the dissipation radius " + std::to_string(support));
+    require(static_cast<Eigen::Index>(neighbors.full_offsets().size()) == positions.cols() + 1,
             "velocity gradient: neighbour list was not built for these particles");
-    collect_neighbours(box, positions, neighbors, st);
-    const int dim = st.dim;
-    const auto entries = static_cast<Eigen::Index>(st.neighbors.size());
-    st.coefficient = Matrix::Zero(dim, entries);
-    st.coefficient_sum = Matrix::Zero(dim, st.particles);
-    st.inverse_moment = Matrix::Zero(dim * dim, st.particles);
-    st.moment_trace = Vector::Zero(st.particles);
-    st.isotropy = Vector::Zero(st.particles);
-    st.confidence = Vector::Zero(st.particles);
-    st.confidence_slope = Vector::Zero(st.particles);
-    if (dim == 2)
-        fit_moments<2>(params, st);
-    else
-        fit_moments<3>(params, st);
+    PairGeometryBuffer geometry;
+    geometry.build(box, neighbors, positions, support);
+    GradientStencil st;
+    fill_gradient_stencil(geometry.view(), params, r0, st);
     return st;
 }
 

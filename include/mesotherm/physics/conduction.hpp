@@ -11,6 +11,7 @@
 
 #include "mesotherm/box.hpp"
 #include "mesotherm/neighbors.hpp"
+#include "mesotherm/pair_geometry.hpp"
 #include "mesotherm/physics/heat_params.hpp"
 #include "mesotherm/physics/jacobian_sink.hpp"
 #include "mesotherm/types.hpp"
@@ -34,6 +35,10 @@ struct ConductionResult {
 ConductionResult conduct(const HeatParams& params, double r0, const Box& box,
                          const ConstMatrixRef& positions, const ConstVectorRef& temperatures,
                          const NeighborList& neighbors, const std::vector<bool>& held = {});
+
+/// The fast path: adds Q_i to @p heat (N) for the pair geometry @p pairs (range at least
+/// params.radius * r0) and temperatures @p T. Owner computes, threaded, allocation-free.
+void add_conduction(const HeatParams& params, double r0, const PairGeometry& pairs, const double* T, double* heat);
 
 /// Adds the exact blocks Heat w.r.t. Temperature (the conduction Laplacian, dQ_i/dT_j) and
 /// Heat w.r.t. Position (through Psi(r_ij)), for every particle; the model drops held rows.

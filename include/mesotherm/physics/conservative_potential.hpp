@@ -7,6 +7,7 @@
 
 #include "mesotherm/box.hpp"
 #include "mesotherm/neighbors.hpp"
+#include "mesotherm/pair_geometry.hpp"
 #include "mesotherm/physics/density_kernel.hpp"
 #include "mesotherm/physics/jacobian_sink.hpp"
 #include "mesotherm/physics/many_body.hpp"
@@ -28,6 +29,31 @@ struct PotentialEvaluation {
     Vector energy_gradient_T;             ///< N, g_i = dE/dT_i
     Vector particle_energy;               ///< N, e_i = alpha_i (1/2) sum_j phi_ij + beta_i V*(n_i); sums to E
     Vector density;                       ///< N, n_i
+};
+
+/// Per-particle quantities of one evaluation, kept between calls: an evaluation allocates
+/// nothing once the workspace has the particle count.
+struct ConservativeWorkspace {
+    std::vector<TemperatureFactor> alpha;   ///< alpha(T_i)
+    std::vector<TemperatureFactor> scale;   ///< s(T_i)
+    std::vector<EmbeddingValue> embed;      ///< V*(n_i) and its derivatives
+    std::vector<double> embed_slope;        ///< beta_i V*'(n_i)
+    std::vector<double> density;            ///< n_i
+    std::vector<double> pair_share;         ///< (1/2) sum_j phi_ij (unweighted)
+    std::vector<double> particle_energy;    ///< e_i = alpha_i pair_share_i + beta_i V*(n_i)
+
+    /// Sizes every array for @p particles (no allocation when already that size).
+    void resize(int particles);
+    /// E = sum_i e_i, summed in particle order.
+    double energy() const;
+};
+
+/// Scratch of the derivative passes, kept between calls.
+struct ConservativeJacobianWorkspace {
+    std::vector<double> tt_diagonal;     ///< d2E/dT_i^2
+    std::vector<int> hop_particle;       ///< particles that move one n_k (two-hop term)
+    std::vector<double> hop_gradient;    ///< d n_k / d x_m for those, D per particle
+    std::vector<double> density_change;  ///< beta_i V*''(n_i) dn_i of the direction
 };
 
 /// The conservative potential: pair part, many-body part and their temperature-dependent mix.
@@ -54,6 +80,11 @@ public:
     /// may hold more; pairs beyond the cutoffs are skipped). Minimum image through @p box.
     void evaluate(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
                   const ConstVectorRef& T, PotentialEvaluation& out) const;
+    /// The fast path: per-particle values into @p work, forces added to @p force (D x N,
+    /// column-major) and dE/dT_i added to @p temperature_gradient (N), for the pair geometry
+    /// @p pairs (range at least cutoff()) and temperatures @p T (N). Owner computes, threaded.
+    void evaluate(const PairGeometry& pairs, const double* T, ConservativeWorkspace& work, double* force,
+                  double* temperature_gradient) const;
     /// Same, returning a fresh result.
     PotentialEvaluation evaluate(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
                                  const ConstVectorRef& T) const;
@@ -65,6 +96,16 @@ public:
     void add_jacobian(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
                       const ConstVectorRef& T, JacobianSink& sink) const;
 
+    /// Fast path of add_jacobian(): blocks from the pair geometry and an evaluation at the same
+    /// state (@p work from evaluate()); allocation-free once @p scratch has grown.
+    void add_jacobian(const PairGeometry& pairs, const ConservativeWorkspace& work,
+                      ConservativeJacobianWorkspace& scratch, JacobianSink& sink) const;
+    /// Fast path of apply_jacobian(): adds dF (D x N) and dg (N) along (dx, dT) for an evaluation
+    /// at the same state. Owner computes, threaded, allocation-free once @p scratch has grown.
+    void apply_jacobian(const PairGeometry& pairs, const ConservativeWorkspace& work,
+                        ConservativeJacobianWorkspace& scratch, const double* dx, const double* dT, double* dF,
+                        double* dg) const;
+
     /// The Jacobian applied to a direction (@p dx, D x N; @p dT, N) without assembling it:
     /// @p dF = dF/dx dx + dF/dT dT (D x N) and @p dg = d(dE/dT)/dx dx + d(dE/dT)/dT dT (N).
     /// Two passes over the pairs (the two-hop terms go through the density changes).
@@ -73,14 +114,6 @@ public:
                         Vector& dg) const;
 
 private:
-    struct Bond;
-    struct ParticleState;
-    struct Workspace;
-    struct BondDerivatives;
-    static BondDerivatives differentiate(const Bond& b, const ParticleState& pi, const ParticleState& pj);
-    void prepare(const Box& box, const NeighborList& neighbors, const ConstMatrixRef& x,
-                 const ConstVectorRef& T, Workspace& work) const;
-
     PotentialParams params_;
     int dim_;
     PairPotential pair_;

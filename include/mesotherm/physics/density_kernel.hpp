@@ -37,8 +37,18 @@ public:
 
 private:
     double radius_;
+    double inverse_radius_;
     double scale_ = 1.0;
     double exponent_ = 0.0;
 };
+
+// Defined here so per-bond loops inline it.
+inline KernelValue DensityKernel::evaluate(double r) const {
+    const double q = r * inverse_radius_;
+    if (q >= 1.0) return {};
+    const double m = 1.0 - q;
+    return {scale_ * (1.0 + 3.0 * q) * m * m * m, scale_ * (-12.0 * q * m * m) * inverse_radius_,
+            scale_ * 12.0 * m * (3.0 * q - 1.0) * inverse_radius_ * inverse_radius_};
+}
 
 }  // namespace mesotherm

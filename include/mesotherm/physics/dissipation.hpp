@@ -8,6 +8,8 @@
 /// The weights w_i are an input (the model passes |particle i's share of the potential
 /// energy|); their dependence on x and T is added by the model through add_weight_chain_rule().
 
+#include <vector>
+
 #include "mesotherm/physics/dissipation_params.hpp"
 #include "mesotherm/physics/heat_params.hpp"
 #include "mesotherm/physics/jacobian_sink.hpp"
@@ -37,6 +39,12 @@ DissipationEvaluation evaluate_dissipation(const DissipationParams& params, Heat
                                            const ConstMatrixRef& velocities,
                                            const ConstVectorRef& weights);
 
+/// Same, into @p out: allocation-free once @p out has the particle count. Owner computes,
+/// threaded; any thread count gives the same bits.
+void evaluate_dissipation(const DissipationParams& params, HeatingMode heating, const GradientStencil& stencil,
+                          const ConstMatrixRef& velocities, const ConstVectorRef& weights,
+                          DissipationEvaluation& out);
+
 /// The friction matrix C(x) (N*D square, F^d = -C v) in CSR. Row and column of component c of
 /// particle i is i*D + c, as in the velocity block of the state; the pattern couples particles
 /// up to two support radii apart (every pair sharing a stencil), columns sorted.
@@ -49,6 +57,21 @@ CsrMatrix dissipation_matrix(const DissipationParams& params, const GradientSten
 void add_dissipation_jacobian(const DissipationParams& params, HeatingMode heating,
                               const GradientStencil& stencil, const ConstMatrixRef& velocities,
                               const ConstVectorRef& weights, JacobianSink& sink);
+
+/// Scratch of add_dissipation_jacobian(), kept between calls so that refreshing the blocks
+/// allocates nothing once it has grown.
+struct DissipationJacobianWorkspace {
+    std::vector<int> members;           ///< particles of one stencil (itself first)
+    std::vector<double> coefficients;   ///< D per member
+    std::vector<double> force_blocks;   ///< D*D per (member, member)
+    std::vector<double> heat_blocks;    ///< D per (member, member)
+    Matrix velocity_derivative;         ///< dD/dv, D x N
+};
+
+/// Same, with scratch kept by the caller.
+void add_dissipation_jacobian(const DissipationParams& params, HeatingMode heating,
+                              const GradientStencil& stencil, const ConstMatrixRef& velocities,
+                              const ConstVectorRef& weights, DissipationJacobianWorkspace& work, JacobianSink& sink);
 
 /// Adds the chain-rule terms through weight w_i: d(F^d, q)/d var_m += d(F^d, q)/dw_i dw_i/dvar_m.
 /// @p dw_dvar holds dw_i / d var_m (D entries for Position or Velocity, 1 for Temperature);

@@ -14,11 +14,12 @@ namespace mesotherm {
 enum class Output {
     Force,              ///< F_i, D rows
     Heat,               ///< heat rate into particle i (heating or conduction), 1 row
-    TemperatureGradient ///< g_i = dE/dT_i of the potential energy, 1 row
+    TemperatureGradient, ///< g_i = dE/dT_i of the potential energy, 1 row
+    PositionRate        ///< x'_i (the kinematics), D rows
 };
 
 /// Receives blocks d out_i / d var_j. A block has rows(out) x cols(var) entries, column
-/// major, where Force has D rows, Heat and TemperatureGradient one; Position and Velocity
+/// major, where Force and PositionRate have D rows, Heat and TemperatureGradient one; Position and Velocity
 /// variables D columns, Temperature one. Calls for the same (out, var, i, j) add up.
 class JacobianSink {
 public:

@@ -33,4 +33,15 @@ TemperatureFactor smooth_ramp(double x, double h);
 /// derivatives are with respect to x.
 TemperatureFactor smootherstep(double x, double lo, double hi);
 
+// Defined here so per-bond loops (the pair switch) inline it.
+inline TemperatureFactor smootherstep(double x, double lo, double hi) {
+    if (x <= lo) return {0.0, 0.0, 0.0};
+    if (x >= hi) return {1.0, 0.0, 0.0};
+    const double span = hi - lo;
+    const double t = (x - lo) / span;
+    const double t2 = t * t;
+    return {t2 * t * (10.0 - 15.0 * t + 6.0 * t2), 30.0 * t2 * (1.0 - t) * (1.0 - t) / span,
+            60.0 * t * (1.0 - t) * (1.0 - 2.0 * t) / (span * span)};
+}
+
 }  // namespace mesotherm

@@ -6,6 +6,9 @@
 /// attraction A = 2 V0 (r0/r)^6 S(r), S the C2 switching polynomial over the last 20% of the
 /// cutoff. Lennard-Jones has s = 1; Ostermeyer's bond (i, j) has s = (s(T_i) + s(T_j)) / 2.
 
+#include <cmath>
+
+#include "mesotherm/error.hpp"
 #include "mesotherm/physics/mixing.hpp"
 #include "mesotherm/physics/potential_params.hpp"
 
@@ -64,5 +67,49 @@ TemperatureFactor switching_function(double r, double r_on, double r_c);
 /// Ostermeyer's attraction scale s(T) = sqrt(1 - (T/Tc)^2) (regularised near Tc, 0 above);
 /// 1 for the Lennard-Jones form.
 TemperatureFactor attraction_scale(const PotentialParams& params, double temperature);
+
+// Defined here so per-bond loops inline them.
+
+inline TemperatureFactor switching_function(double r, double r_on, double r_c) {
+    if (r <= r_on) return {1.0, 0.0, 0.0};
+    if (r >= r_c) return {0.0, 0.0, 0.0};
+    // The step in x = -r from -r_c to -r_on: evaluated directly (not 1 - step) so S >= 0 to
+    // the last bit near r_c; d/dr = -d/dx.
+    const TemperatureFactor down = smootherstep(-r, -r_c, -r_on);
+    return {down.value, -down.first, down.second};
+}
+
+inline PairTerms PairPotential::terms(double r) const {
+    PairTerms t;
+    if (r >= cutoff_) return t;
+    require(r > 0.0, "pair potential evaluated at zero distance (two particles coincide)");
+    // One division per bond: everything else multiplies by 1/r.
+    const double inv_r = 1.0 / r;
+    const double inv = r0_ * inv_r;
+    const double inv2 = inv * inv;
+    const double inv6 = inv2 * inv2 * inv2;
+    const double inv12 = inv6 * inv6;
+    const double inv_r2 = inv_r * inv_r;
+    // Unswitched parts u = V0 (r0/r)^12 and w = 2 V0 (r0/r)^6 with their r-derivatives.
+    const double u = V0_ * inv12, du = -12.0 * u * inv_r, ddu = 156.0 * u * inv_r2;
+    const double w = 2.0 * V0_ * inv6, dw = -6.0 * w * inv_r, ddw = 42.0 * w * inv_r2;
+    if (r <= switch_start_) {
+        t.repulsion = u;
+        t.d_repulsion = du;
+        t.dd_repulsion = ddu;
+        t.attraction = w;
+        t.d_attraction = dw;
+        t.dd_attraction = ddw;
+        return t;
+    }
+    const TemperatureFactor S = switching_function(r, switch_start_, cutoff_);
+    t.repulsion = u * S.value;
+    t.d_repulsion = du * S.value + u * S.first;
+    t.dd_repulsion = ddu * S.value + 2.0 * du * S.first + u * S.second;
+    t.attraction = w * S.value;
+    t.d_attraction = dw * S.value + w * S.first;
+    t.dd_attraction = ddw * S.value + 2.0 * dw * S.first + w * S.second;
+    return t;
+}
 
 }  // namespace mesotherm

@@ -19,6 +19,13 @@ struct ParticleEnergyJacobian {
     Vector d_temperature;               ///< entries
 };
 
+/// Fast path: the same entries for an evaluation at the same state (@p work from
+/// ConservativePotential::evaluate on @p pairs) into @p out, allocation-free once sized.
+/// Particle i's entries are itself, then its neighbour-list row.
+void particle_energy_jacobian(const ConservativePotential& potential, const PairGeometry& pairs,
+                              const ConservativeWorkspace& work, ParticleEnergyJacobian& out);
+
+
 /// The exact derivatives of e_i = alpha(T_i) (1/2) sum_j phi_ij + beta(T_i) V*(n_i) with
 /// respect to positions and temperatures. @p evaluation must come from @p potential at the
 /// same (x, T) (its densities are reused).

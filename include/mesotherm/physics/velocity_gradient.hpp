@@ -13,6 +13,7 @@
 
 #include "mesotherm/box.hpp"
 #include "mesotherm/neighbors.hpp"
+#include "mesotherm/pair_geometry.hpp"
 #include "mesotherm/physics/dissipation_params.hpp"
 #include "mesotherm/types.hpp"
 
@@ -22,6 +23,20 @@ namespace mesotherm {
 double compact_bump(double r, double support);
 /// d compact_bump / dr.
 double compact_bump_derivative(double r, double support);
+// Defined here so per-bond loops inline them.
+inline double compact_bump(double r, double support) {
+    if (r >= support) return 0.0;
+    const double s = 1.0 - (r / support) * (r / support);
+    return s * s * s;
+}
+
+inline double compact_bump_derivative(double r, double support) {
+    if (r >= support) return 0.0;
+    const double q = r / support;
+    const double s = 1.0 - q * q;
+    return -6.0 * q * s * s / support;
+}
+
 /// The C2 quintic step 6t^5 - 15t^4 + 10t^3 on [0, 1], clamped to 0 and 1 outside.
 double smooth_step(double t);
 /// d smooth_step / dt.
@@ -30,7 +45,8 @@ double smooth_step_derivative(double t);
 /// The position-only part of the least-squares gradient around every particle.
 ///
 /// Particle i's neighbours (r_ij < support) are entries offsets[i] .. offsets[i+1] of the
-/// per-entry arrays. chi_i is the confidence of the fit: 0 when A_i is singular or too
+/// per-entry arrays (which may be longer than offsets[N]: they keep the capacity of the full
+/// neighbour list so that refilling them allocates nothing). chi_i is the confidence of the fit: 0 when A_i is singular or too
 /// anisotropic to resolve a D-dimensional gradient (isolated particle, collinear or coplanar
 /// neighbours), 1 when well conditioned. Where chi_i = 0, A_i^-1, g_ij and L_i are stored as 0.
 struct GradientStencil {
@@ -39,6 +55,9 @@ struct GradientStencil {
     double support = 2.0;                ///< absolute support radius of Phi
     std::vector<std::int64_t> offsets;   ///< N + 1 entry offsets
     std::vector<int> neighbors;          ///< j of each entry
+    std::vector<std::int64_t> reverse;   ///< the entry (j, i) of j for entry (i, j) of i
+    std::vector<std::int64_t> list_entry;    ///< the full neighbour-list entry of each entry
+    std::vector<std::int64_t> stencil_entry; ///< per full-list entry: its stencil entry, or -1
     Matrix displacement;                 ///< D x entries: d_ij = x_j - x_i
     Vector weight;                       ///< Phi(r_ij) per entry
     Vector weight_slope;                 ///< Phi'(r_ij) per entry
@@ -59,6 +78,11 @@ struct GradientStencil {
 GradientStencil build_gradient_stencil(const Box& box, const ConstMatrixRef& positions,
                                        const NeighborList& neighbors,
                                        const DissipationParams& params, double r0);
+
+/// Refills @p stencil for the pair geometry @p pairs (range at least params.radius * r0):
+/// the fast path, allocation-free once @p stencil has the list's size. Threaded.
+void fill_gradient_stencil(const PairGeometry& pairs, const DissipationParams& params, double r0,
+                           GradientStencil& stencil);
 
 /// L_i of every particle as a D*D x N array (L_i(a, b) at row a + D b); zero where chi_i = 0.
 Matrix velocity_gradients(const GradientStencil& stencil, const ConstMatrixRef& velocities);

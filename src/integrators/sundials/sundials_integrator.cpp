@@ -216,6 +216,7 @@ IntegratorStats SundialsIntegrator::stats() const {
     IntegratorStats s;
     collect_solver_stats(s);
     s.neighbor_rebuilds = problem_.neighbor_rebuilds();
+    s.model_evaluations = problem_.model_evaluations();
     s.klu_symbolic_analyses = assembler_ ? assembler_->symbolic_analyses() : 0;
     s.rhs_seconds = callbacks_.seconds.rhs;
     s.jacobian_seconds = callbacks_.seconds.jacobian;

@@ -1,0 +1,74 @@
+#include "physics/terms/dissipation_term.hpp"
+
+#include <cmath>
+
+#include "physics/terms/product_sink.hpp"
+
+namespace mesotherm {
+
+DissipationTerm::DissipationTerm(const DissipationParams& params, HeatingMode heating, double r0, double V0,
+                                 const ConservativeTerm& weights_from)
+    : params_(params), heating_(heating), r0_(r0), V0_(V0), conservative_(weights_from) {
+    params_.validate();
+}
+
+TermParts DissipationTerm::parts() const {
+    TermParts p;
+    p.force = SplitPart::Implicit;
+    p.heat = SplitPart::Implicit;
+    return p;
+}
+
+bool DissipationTerm::reads(const Term& other) const {
+    return params_.weight == DissipationWeight::PotentialShare && &other == &conservative_;
+}
+
+void DissipationTerm::evaluate(const TermState& state, TermOutputs& out) {
+    const int n = static_cast<int>(state.x.cols());
+    if (weights_.size() != n) weights_.resize(n);
+    if (params_.weight == DissipationWeight::Unit) {
+        weights_.setConstant(V0_);
+    } else {
+        const std::vector<double>& e = conservative_.workspace().particle_energy;
+        for (int i = 0; i < n; ++i) weights_[i] = std::abs(e[i]);
+    }
+    fill_gradient_stencil(state.pairs, params_, r0_, stencil_);
+    evaluate_dissipation(params_, heating_, stencil_, state.v, weights_, evaluation_);
+    out.force += evaluation_.forces;
+    out.heat += evaluation_.heating;
+    out.dissipation_rate += evaluation_.total;
+}
+
+void DissipationTerm::add_jacobian(const TermState& state, JacobianSink& sink) {
+    add_dissipation_jacobian(params_, heating_, stencil_, state.v, weights_, scratch_, sink);
+    if (params_.weight == DissipationWeight::PotentialShare) add_weight_dependence(state, sink);
+}
+
+void DissipationTerm::add_weight_dependence(const TermState& state, JacobianSink& sink) {
+    // w_i = |e_i|: d(F, q)/d var_m += d(F, q)/dw_i * sign(e_i) de_i/d var_m.
+    const ConservativeWorkspace& work = conservative_.workspace();
+    const int n = static_cast<int>(state.x.cols());
+    const int dim = static_cast<int>(state.x.rows());
+    particle_energy_jacobian(conservative_.potential(), state.pairs, work, energy_jacobian_);
+    const ParticleEnergyJacobian& de = energy_jacobian_;
+    for (int i = 0; i < n; ++i) {
+        const double e = work.particle_energy[i];
+        const double sign = e > 0.0 ? 1.0 : (e < 0.0 ? -1.0 : 0.0);
+        if (sign == 0.0) continue;
+        for (std::int64_t k = de.offsets[i]; k < de.offsets[i + 1]; ++k) {
+            const int m = de.particle[k];
+            double dwx[3] = {0.0, 0.0, 0.0};
+            for (int a = 0; a < dim; ++a) dwx[a] = sign * de.d_position(a, k);
+            const double dwT = sign * de.d_temperature[k];
+            add_weight_chain_rule(heating_, stencil_, evaluation_, state.v, i, Block::Position, m, dwx, sink);
+            add_weight_chain_rule(heating_, stencil_, evaluation_, state.v, i, Block::Temperature, m, &dwT, sink);
+        }
+    }
+}
+
+void DissipationTerm::apply_jacobian(const TermState& state, const TermDirection& direction, TermOutputs& d) {
+    ProductSink product(direction, d, static_cast<int>(state.x.rows()));
+    add_jacobian(state, product);
+}
+
+}  // namespace mesotherm

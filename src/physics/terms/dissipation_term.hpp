@@ -1,0 +1,45 @@
+#pragma once
+// Dissipation (forces and heating, implicit) as a model term. With potential-share weights it
+// reads the conservative term's per-particle energies at the same state.
+
+#include "mesotherm/physics/dissipation.hpp"
+#include "mesotherm/physics/particle_energy_jacobian.hpp"
+#include "physics/terms/conservative_term.hpp"
+
+namespace mesotherm {
+
+class DissipationTerm final : public Term {
+public:
+    /// @p weights_from must outlive the term; it is read when params.weight is PotentialShare.
+    DissipationTerm(const DissipationParams& params, HeatingMode heating, double r0, double V0,
+                    const ConservativeTerm& weights_from);
+
+    const char* name() const override { return "dissipation"; }
+    TermParts parts() const override;
+    double range() const override { return params_.radius * r0_; }
+    bool reads(const Term& other) const override;
+    bool depends_on_velocity() const override { return true; }
+    void evaluate(const TermState& state, TermOutputs& out) override;
+    void add_jacobian(const TermState& state, JacobianSink& sink) override;
+    void apply_jacobian(const TermState& state, const TermDirection& direction, TermOutputs& d) override;
+
+    /// The stencil and the evaluation of the last evaluate().
+    const GradientStencil& stencil() const { return stencil_; }
+    const DissipationEvaluation& evaluation() const { return evaluation_; }
+
+private:
+    void add_weight_dependence(const TermState& state, JacobianSink& sink);
+
+    DissipationParams params_;
+    HeatingMode heating_;
+    double r0_;
+    double V0_;
+    const ConservativeTerm& conservative_;
+    GradientStencil stencil_;
+    DissipationEvaluation evaluation_;
+    Vector weights_;
+    ParticleEnergyJacobian energy_jacobian_;
+    DissipationJacobianWorkspace scratch_;
+};
+
+}  // namespace mesotherm
