@@ -1,0 +1,28 @@
+# The pytest suite of the Python module: one CTest test per tests/python/test_*.py (so
+# `ctest -j` runs them side by side), the example examples/python/melting.py, and an
+# install check (the package imports from a `cmake --install` prefix).
+file(GLOB MESOTHERM_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+set(MESOTHERM_PYTHON_TEST_ENVIRONMENT
+  PYTHONPATH=${PROJECT_BINARY_DIR}/python
+  PYTHONDONTWRITEBYTECODE=1
+  MPLBACKEND=Agg
+  MESOTHERM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+  MESOTHERM_CLI=$<$<TARGET_EXISTS:mesotherm_cli>:$<TARGET_FILE:mesotherm_cli>>)
+foreach(test_file ${MESOTHERM_PYTHON_TESTS})
+  get_filename_component(name ${test_file} NAME_WE)
+  add_test(NAME python_${name}
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python_${name} PROPERTIES ENVIRONMENT "${MESOTHERM_PYTHON_TEST_ENVIRONMENT}")
+endforeach()
+
+add_test(NAME python_example_melting
+  COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/melting.py
+          --output-dir ${CMAKE_CURRENT_BINARY_DIR}/example-melting
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(python_example_melting PROPERTIES ENVIRONMENT "${MESOTHERM_PYTHON_TEST_ENVIRONMENT}")
+
+add_test(NAME python_install
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPYTHON=${Python_EXECUTABLE}
+          -DSITE=${MESOTHERM_PYTHON_INSTALL_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/InstallCheck.cmake)

@@ -1,0 +1,68 @@
+"""Case files from Python: load_case with overrides, the Case's live options, help texts."""
+import numpy as np
+import pytest
+
+import mesotherm
+
+
+def test_load_case_with_overrides(source_dir):
+    case = mesotherm.load_case(source_dir / "examples" / "melting-slab.toml",
+                               {"run.t_end": 2.5, "heat.conductivity": 1.5, "system.cells": [4, 3],
+                                "integrator.method": "cvode-bdf", "dissipation.enabled": False})
+    assert case.run.t_end == 2.5
+    assert case.model.heat.conductivity == 1.5
+    assert not case.model.dissipation_enabled
+    assert case.integrator.method == "cvode-bdf"
+    assert case.model.potential.mixing == "first-order"
+    assert len(case.overrides) == 5
+    system = case.system()
+    assert len(system) == 4 * 3 * 2 and system.dim == 2
+    assert "floor" in system.groups
+    assert [c.group for c in case.model.conditions] == ["floor"]
+    assert case.model.conditions[0].temperature == 0.9
+
+
+def test_case_options_are_live(source_dir):
+    case = mesotherm.load_case(source_dir / "examples" / "viscous-squeeze.toml")
+    case.run.t_end = 3.0
+    case.model.heat.conductivity = 0.0
+    assert case.run.t_end == 3.0 and case.model.heat.conductivity == 0.0
+    sim = mesotherm.Simulation(case)
+    assert sim.model.options.heat.conductivity == 0.0
+
+
+def test_options_keywords_and_defaults_follow_the_case_file():
+    integrator = mesotherm.IntegratorOptions()
+    assert (integrator.method, integrator.linear_solver, integrator.rtol) == ("cvode-bdf", "auto", 1e-6)
+    assert integrator.atol == {"position": 1e-8, "velocity": 1e-8, "temperature": 1e-8}
+    integrator = mesotherm.IntegratorOptions(atol=1e-7, method="arkode-imex", rtol=1e-5)
+    assert integrator.atol_velocity == 1e-7 and integrator.method == "arkode-imex"
+    model = mesotherm.ModelOptions(dissipation=mesotherm.Dissipation(eta=3.0))
+    assert model.dissipation_enabled and model.dissipation.eta == 3.0
+    assert not mesotherm.ModelOptions().dissipation_enabled
+    model.heat.conductivity = 2.0  # nested options are live
+    assert model.heat.conductivity == 2.0
+    assert "conductivity=2.0" in repr(model)
+    with pytest.raises(AttributeError):
+        model.conditions.append(mesotherm.GroupCondition("x"))  # a tuple: assign a list instead
+    model.conditions = [mesotherm.GroupCondition("x", force=(0.0, -1.0))]
+    assert model.conditions[0].force == (0.0, -1.0, 0.0)
+
+
+def test_help_is_useful():
+    for thing, words in ((mesotherm.Simulation, "advance_to"), (mesotherm.Model, "jacobian"),
+                         (mesotherm.System, "view"), (mesotherm.run_case, "progress"),
+                         (mesotherm.load_case, "overrides")):
+        assert words in thing.__doc__ or any(words in (getattr(thing, a).__doc__ or "") for a in dir(thing))
+    assert mesotherm.Simulation.__module__ == "mesotherm"
+    assert "copy" in mesotherm.Simulation.temperatures.__doc__
+    assert "view" in mesotherm.System.temperatures.__doc__
+
+
+def test_lattice_systems():
+    fcc = mesotherm.System.from_lattice("fcc", cells=(2, 2, 2), spacing=1.0)
+    assert fcc.dim == 3 and len(fcc) == 32 and fcc.box.boundary == ("periodic",) * 3
+    hexagonal = mesotherm.System.from_lattice("hex", cells=(3, 2), boundary="free", mass=2.0, temperature=0.3)
+    assert len(hexagonal) == 12 and np.all(hexagonal.masses == 2.0) and np.all(hexagonal.temperatures == 0.3)
+    d = np.linalg.norm(hexagonal.positions[:, None, :] - hexagonal.positions[None, :, :], axis=-1)
+    assert np.min(d[d > 0]) == pytest.approx(1.0)

@@ -1,0 +1,66 @@
+"""A case run from Python (run_case) writes exactly what `mesotherm run` writes."""
+import subprocess
+
+import numpy as np
+import pytest
+
+import mesotherm
+
+CASES = {
+    "melting-slab.toml": ["run.t_end=3.0", "run.output_interval=1.0"],
+    "viscous-squeeze.toml": ["run.t_end=4.0", "run.output_interval=2.0"],
+}
+
+
+def read_all(path):
+    reader = mesotherm.H5mdReader(path)
+    frames = [reader.frame(i) for i in range(reader.frame_count)]
+    observables = {name: reader.observable(name) for name in reader.observable_names}
+    return frames, observables
+
+
+@pytest.mark.parametrize("case_name", sorted(CASES))
+def test_run_case_equals_cli_run(tmp_path, source_dir, cli, case_name):
+    case = source_dir / "examples" / case_name
+    overrides = CASES[case_name]
+    cli_output = tmp_path / "cli" / "out.h5"
+    command = [cli, "run", str(case), "--quiet", "--output", str(cli_output)]
+    for setting in overrides:
+        command += ["--set", setting]
+    subprocess.run(command, check=True, capture_output=True)
+
+    python_output = tmp_path / "python" / "out.h5"
+    reports = []
+    result = mesotherm.run_case(case, overrides, output=python_output, progress=reports.append)
+    assert not result.interrupted
+    assert result.output == str(python_output)
+    assert result.frames == len(mesotherm.H5mdReader(python_output))
+    assert reports and reports[-1].time == pytest.approx(result.time)
+
+    cli_frames, cli_observables = read_all(cli_output)
+    py_frames, py_observables = read_all(python_output)
+    assert len(py_frames) == len(cli_frames) >= 3
+    for cli_frame, py_frame in zip(cli_frames, py_frames):
+        assert py_frame["step"] == cli_frame["step"]
+        assert py_frame["time"] == cli_frame["time"]
+        for key in ("positions", "velocities", "temperatures"):
+            np.testing.assert_array_equal(py_frame[key], cli_frame[key], err_msg=key)
+    assert py_observables.keys() == cli_observables.keys()
+    for name in cli_observables:
+        np.testing.assert_array_equal(py_observables[name][2], cli_observables[name][2], err_msg=name)
+
+
+def test_simulation_of_a_case_follows_the_run(tmp_path, source_dir):
+    """Simulation(case) advanced through the run's progress points lands on its frames."""
+    case = mesotherm.load_case(source_dir / "examples" / "melting-slab.toml",
+                               {"run.t_end": 1.0, "run.output_interval": 1.0,
+                                "run.output": str(tmp_path / "run.h5")})
+    result = mesotherm.run_case(case)
+    final = mesotherm.H5mdReader(result.output).frame(-1)
+    sim = mesotherm.Simulation(case)
+    parts = case.run.progress_reports_per_frame
+    for k in range(1, parts + 1):
+        sim.advance_to(case.run.t_end * k / parts)
+    assert sim.time == final["time"]
+    np.testing.assert_allclose(sim.positions, final["positions"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(sim.temperatures, final["temperatures"], rtol=0, atol=1e-12)
