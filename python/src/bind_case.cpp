@@ -89,7 +89,7 @@ void create_parent_directory(const std::string& path) {
     if (error) throw Error(path + ": cannot create directory " + parent.string() + ": " + error.message());
 }
 
-RunResult run_case(py::handle case_or_path, py::handle overrides, py::handle output, py::object progress) {
+RunResult run_case(const py::object& case_or_path, const py::object& overrides, const py::object& output, py::object progress) {
     std::vector<std::string> settings = override_strings(overrides);
     if (!output.is_none()) settings.push_back("run.output=" + toml_string(path_argument(output, "run_case: output")));
     Case c;
@@ -186,7 +186,7 @@ what run_case() records and reruns when given overrides.)")
 
     m.def(
         "load_case",
-        [](py::handle path, py::handle overrides) {
+        [](const py::object& path, const py::object& overrides) {
             return load_case(path_argument(path, "load_case: path"), override_strings(overrides));
         },
         py::arg("path"), py::arg("overrides") = py::none(),
@@ -194,7 +194,7 @@ what run_case() records and reruns when given overrides.)")
         "'section.key=value' strings, as `--set`). mesotherm.Error names the file, the key and the problem.");
     m.def(
         "parse_case",
-        [](const std::string& text, const std::string& name, py::handle overrides) {
+        [](const std::string& text, const std::string& name, const py::object& overrides) {
             return parse_case(text, name, override_strings(overrides));
         },
         py::arg("text"), py::arg("name") = "<string>", py::arg("overrides") = py::none(),

@@ -36,7 +36,7 @@ void bind_reader(py::module_& m) {
 
 Every array returned is a new copy. Only completely written frames are seen (a file still
 being written shows the frames flushed when it was opened).)")
-        .def(py::init([](py::handle path) {
+        .def(py::init([](const py::object& path) {
                  return std::make_unique<H5mdReader>(path_argument(path, "H5mdReader: path"));
              }),
              py::arg("path"), "Open path read-only; mesotherm.Error if it is missing or not a mesotherm H5MD file.")
@@ -91,7 +91,7 @@ void bind_writer(py::module_& m) {
         for k, t in enumerate(times):
             sim.advance_to(t)
             w.append_frame(k, t, sim.positions, sim.velocities, sim.temperatures))")
-        .def(py::init([](py::handle path, const Box& box, py::handle masses, const std::string& author, bool xdmf,
+        .def(py::init([](const py::object& path, const Box& box, const py::object& masses, const std::string& author, bool xdmf,
                          const std::string& case_text) {
                  const Vector mass = to_vector(masses, py::len(masses), "H5mdWriter: masses");
                  H5mdWriterOptions options;
@@ -110,7 +110,7 @@ void bind_writer(py::module_& m) {
         })
         .def(
             "append_frame",
-            [](H5mdWriter& w, std::int64_t step, double time, py::handle x, py::handle v, py::handle T, py::handle forces) {
+            [](H5mdWriter& w, std::int64_t step, double time, const py::object& x, const py::object& v, const py::object& T, const py::object& forces) {
                 const auto n = static_cast<std::int64_t>(py::len(T));
                 const Vector temperatures = to_vector(T, n, "H5mdWriter.append_frame: temperatures");
                 const auto dim_of = as_float_array(x, "H5mdWriter.append_frame: positions");

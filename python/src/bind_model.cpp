@@ -17,7 +17,7 @@ void require_idle(const std::atomic<bool>& busy, const char* what) {
 
 namespace {
 
-Vector state_argument(const Model& model, py::handle y, const char* what) {
+Vector state_argument(const Model& model, const py::object& y, const char* what) {
     return to_vector(y, model.layout().size(), what);
 }
 
@@ -35,7 +35,7 @@ py::object csr_matrix(const CsrMatrix& jac) {
 }
 
 // Views of the three blocks of a float64 state array (no copy when it already is one).
-py::tuple split_state(const StateLayout& layout, py::handle y) {
+py::tuple split_state(const StateLayout& layout, const py::object& y) {
     auto array = as_float_array(y, "StateLayout.split: y");
     if (array.ndim() != 1 || array.shape(0) != layout.size())
         throw py::value_error("StateLayout.split: y must have shape (" + std::to_string(layout.size()) + ",)");
@@ -145,7 +145,7 @@ jac=model.jacobian)``.)")
              "The starting state y0 (a new array) built from the system, held velocities and temperatures applied.")
         .def(
             "rhs",
-            [](const ModelHandle& h, double t, py::handle y, const std::string& part) {
+            [](const ModelHandle& h, double t, const py::object& y, const std::string& part) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.rhs: y");
                 py::array_t<double> ydot(static_cast<py::ssize_t>(state.size()));
@@ -155,7 +155,7 @@ jac=model.jacobian)``.)")
             py::arg("t"), py::arg("y"), py::arg("part") = "full", "f_part(t, y) as a new array.")
         .def(
             "jacobian",
-            [](const ModelHandle& h, double t, py::handle y, const std::string& part) {
+            [](const ModelHandle& h, double t, const py::object& y, const std::string& part) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.jacobian: y");
                 CsrMatrix jac;
@@ -166,7 +166,7 @@ jac=model.jacobian)``.)")
             "The exact Jacobian d f_part / dy at (t, y) as a scipy.sparse.csr_matrix (a new matrix).")
         .def(
             "jacobian_times_vector",
-            [](const ModelHandle& h, double t, py::handle y, py::handle v, const std::string& part) {
+            [](const ModelHandle& h, double t, const py::object& y, const py::object& v, const std::string& part) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.jacobian_times_vector: y");
                 const Vector direction = state_argument(model, v, "Model.jacobian_times_vector: v");
@@ -179,7 +179,7 @@ jac=model.jacobian)``.)")
             "J v, the Jacobian at (t, y) times v, without forming J (a new array).")
         .def(
             "energy",
-            [](const ModelHandle& h, double t, py::handle y) {
+            [](const ModelHandle& h, double t, const py::object& y) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.energy: y");
                 return model.energy(time_argument(t, "Model.energy: t"), state.data());
@@ -187,7 +187,7 @@ jac=model.jacobian)``.)")
             py::arg("t"), py::arg("y"), "Total energy H(y) = kinetic + potential + thermal.")
         .def(
             "energy_parts",
-            [](const ModelHandle& h, py::handle y) {
+            [](const ModelHandle& h, const py::object& y) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.energy_parts: y");
                 return model.energy_parts(state.data());
@@ -195,7 +195,7 @@ jac=model.jacobian)``.)")
             py::arg("y"), "Kinetic, potential and thermal energy and the dissipation rate at y (EnergyParts).")
         .def(
             "total_forces",
-            [](const ModelHandle& h, py::handle y) {
+            [](const ModelHandle& h, const py::object& y) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.total_forces: y");
                 return copy_particles(model.total_forces(state.data()));
@@ -203,7 +203,7 @@ jac=model.jacobian)``.)")
             py::arg("y"), "Force on every particle at y (conservative + dissipative + external), (N, D).")
         .def(
             "step_accepted",
-            [](const ModelHandle& h, double t, py::handle y) {
+            [](const ModelHandle& h, double t, const py::object& y) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.step_accepted: y");
                 model.step_accepted(time_argument(t, "Model.step_accepted: t"), state.data());
@@ -212,7 +212,7 @@ jac=model.jacobian)``.)")
             "Tell the model a step of your integrator ended at (t, y): accumulates the boundary flows.")
         .def(
             "reset_flows",
-            [](const ModelHandle& h, double t, py::handle y) {
+            [](const ModelHandle& h, double t, const py::object& y) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.reset_flows: y");
                 model.reset_flows(time_argument(t, "Model.reset_flows: t"), state.data());

@@ -42,7 +42,7 @@ void def_keyword_init(Class& cls, const std::string& name, Validate validate) {
              "TypeError, values out of range a ValueError."));
     cls.def("validate", [validate](const Type& o) { validate(o); },
             "Raises mesotherm.Error naming the first parameter out of range.");
-    cls.def("__repr__", [name](py::handle self) { return repr_from_properties(self, "mesotherm." + name); });
+    cls.def("__repr__", [name](const py::object& self) { return repr_from_properties(self, "mesotherm." + name); });
     cls.def("__copy__", [](const Type& o) { return o; });
     cls.def("__deepcopy__", [](const Type& o, py::handle) { return o; }, py::arg("memo"));
 }
@@ -92,7 +92,7 @@ void bind_heat(py::module_& m) {
 
 py::object optional_point(bool given, const Vec3& v) { return given ? py::object(point_tuple(v, 3)) : py::none(); }
 
-Vec3 condition_vector(py::handle value, const std::string& what) {
+Vec3 condition_vector(const py::object& value, const std::string& what) {
     const auto array = as_float_array(value, what);
     if (array.ndim() != 1 || array.shape(0) < 2 || array.shape(0) > 3)
         throw py::value_error(what + ": expected 2 or 3 numbers (one per axis)");
@@ -103,7 +103,7 @@ void bind_group_condition(py::module_& m) {
     py::class_<GroupCondition> c(m, "GroupCondition",
                                  "What a named group is held at or pushed with: a case file's [[group]] keys "
                                  "velocity, temperature and force (the region is System.add_group's).");
-    c.def(py::init([](const std::string& group, py::handle velocity, py::handle temperature, py::handle force) {
+    c.def(py::init([](const std::string& group, const py::object& velocity, const py::object& temperature, const py::object& force) {
               if (group.empty()) throw py::value_error("GroupCondition: group must name a System group");
               GroupCondition g;
               g.group = group;
@@ -133,7 +133,7 @@ void bind_group_condition(py::module_& m) {
     }, "The reservoir temperature, or None.");
     c.def_property_readonly("force", [](const GroupCondition& g) { return point_tuple(g.force, 3); },
                             "External force per particle (3 numbers).");
-    c.def("__repr__", [](py::handle self) { return repr_from_properties(self, "mesotherm.GroupCondition"); });
+    c.def("__repr__", [](const py::object& self) { return repr_from_properties(self, "mesotherm.GroupCondition"); });
 }
 
 void bind_model_options(py::module_& m) {
@@ -155,7 +155,7 @@ dissipation_enabled=False is given too. The nested options are live references:
           "Keyword arguments set the attributes of the same names; unknown names are a TypeError, values out "
           "of range a ValueError.");
     c.def("validate", &ModelOptions::validate, "Raises mesotherm.Error naming the first parameter out of range.");
-    c.def("__repr__", [](py::handle self) { return repr_from_properties(self, "mesotherm.ModelOptions"); });
+    c.def("__repr__", [](const py::object& self) { return repr_from_properties(self, "mesotherm.ModelOptions"); });
     c.def("__copy__", [](const ModelOptions& o) { return o; });
     c.def("__deepcopy__", [](const ModelOptions& o, py::handle) { return o; }, py::arg("memo"));
     c.def_readwrite("potential", &ModelOptions::potential, "The conservative energy (a mesotherm.Potential).");
@@ -181,7 +181,7 @@ py::dict atol_dict(const IntegratorOptions& o) {
     return d;
 }
 
-void set_atol(IntegratorOptions& o, py::handle value) {
+void set_atol(IntegratorOptions& o, const py::object& value) {
     if (py::isinstance<py::dict>(value)) {
         for (auto item : py::reinterpret_borrow<py::dict>(value)) {
             const std::string key = py::str(item.first);

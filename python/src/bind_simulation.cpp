@@ -129,7 +129,7 @@ py::dict stats_dict(const IntegratorStats& s) {
     return d;
 }
 
-void write_snapshot(SimulationHandle& s, py::handle path_object, const std::string& author) {
+void write_snapshot(SimulationHandle& s, const py::object& path_object, const std::string& author) {
     const std::string path = path_argument(path_object, "Simulation.write_h5md: path");
     const Model& model = s.model();
     const StateLayout layout = model.layout();
@@ -213,7 +213,7 @@ the next step starts from the new values.)")
         }, "The current state y = [x, v, T] (a copy).")
         .def_property(
             "positions", [](const SimulationHandle& s) { return copy_particles(s.model_->layout().positions(current_state(s).data())); },
-            [](SimulationHandle& s, py::handle value) {
+            [](SimulationHandle& s, const py::object& value) {
                 const StateLayout l = s.model_->layout();
                 const Matrix x = to_particle_matrix(value, l.dim, l.particles, "Simulation.positions");
                 replace_block(s, Block::Position, Eigen::Map<const Vector>(x.data(), x.size()));
@@ -221,7 +221,7 @@ the next step starts from the new values.)")
             "Positions (N, D) now: a copy. Assigning restarts from the new positions.")
         .def_property(
             "velocities", [](const SimulationHandle& s) { return copy_particles(s.model_->layout().velocities(current_state(s).data())); },
-            [](SimulationHandle& s, py::handle value) {
+            [](SimulationHandle& s, const py::object& value) {
                 const StateLayout l = s.model_->layout();
                 const Matrix v = to_particle_matrix(value, l.dim, l.particles, "Simulation.velocities");
                 replace_block(s, Block::Velocity, Eigen::Map<const Vector>(v.data(), v.size()));
@@ -233,7 +233,7 @@ the next step starts from the new values.)")
                 const StateLayout l = s.model_->layout();
                 return copy_vector(y.data() + l.offset(Block::Temperature), l.particles);
             },
-            [](SimulationHandle& s, py::handle value) {
+            [](SimulationHandle& s, const py::object& value) {
                 const Vector T = to_vector(value, s.model_->layout().particles, "Simulation.temperatures");
                 if (T.minCoeff() < 0) throw py::value_error("Simulation.temperatures: must be >= 0");
                 replace_block(s, Block::Temperature, T);
@@ -249,7 +249,7 @@ the next step starts from the new values.)")
              "Solver work counters and timings (IntegratorStats).")
         .def(
             "restart",
-            [](SimulationHandle& s, double t, py::handle y, const std::optional<EnergyFlows>& flows) {
+            [](SimulationHandle& s, double t, const py::object& y, const std::optional<EnergyFlows>& flows) {
                 finite_number(t, "Simulation.restart: t");
                 const Vector state = to_vector(y, s.model_->layout().size(), "Simulation.restart: y");
                 s.restart(t, state.data(), flows.value_or(EnergyFlows{}));

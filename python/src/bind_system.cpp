@@ -10,7 +10,7 @@
 namespace mesotherm::python {
 namespace {
 
-std::array<Boundary, 3> to_boundaries(py::handle object, int dim, Boundary fill) {
+std::array<Boundary, 3> to_boundaries(const py::object& object, int dim, Boundary fill) {
     std::array<Boundary, 3> boundary{fill, fill, Boundary::Periodic};
     if (object.is_none()) return boundary;
     if (py::isinstance<py::str>(object)) {
@@ -32,7 +32,7 @@ py::tuple boundary_tuple(const Box& box) {
     return t;
 }
 
-Box make_box(py::handle lo, py::handle hi, py::handle boundary) {
+Box make_box(const py::object& lo, const py::object& hi, const py::object& boundary) {
     const auto lo_array = as_float_array(lo, "Box: lo");
     if (lo_array.ndim() != 1 || (lo_array.shape(0) != 2 && lo_array.shape(0) != 3))
         throw py::value_error("Box: lo must hold 2 or 3 numbers (the dimension)");
@@ -51,8 +51,8 @@ py::array_t<int> members_array(const Group& group) {
     return a;
 }
 
-System make_system(py::handle positions, py::handle velocities, py::handle temperatures, py::handle masses,
-                   py::handle box_object) {
+System make_system(const py::object& positions, const py::object& velocities, const py::object& temperatures, const py::object& masses,
+                   const py::object& box_object) {
     if (box_object.is_none()) throw py::type_error("System(): box is required, e.g. box=mesotherm.Box(lo, hi)");
     const Box box = cast_argument<Box>(box_object, "System: box", "a mesotherm.Box");
     const Matrix x = to_particle_matrix(positions, box.dim, -1, "System: positions");
@@ -65,7 +65,7 @@ System make_system(py::handle positions, py::handle velocities, py::handle tempe
     return system;
 }
 
-System lattice_system(const std::string& lattice, py::handle cells, double spacing, py::handle boundary, double mass,
+System lattice_system(const std::string& lattice, const py::object& cells, double spacing, const py::object& boundary, double mass,
                       double temperature) {
     LatticeSpec spec;
     value_error_on_failure([&] { spec.kind = parse_lattice_kind(lattice); });
@@ -148,7 +148,7 @@ System do not reach it.)")
                 auto& s = py::cast<System&>(self);
                 return view_particles(s.positions().data(), s.dim(), s.size(), self);
             },
-            [](System& s, py::handle value) {
+            [](System& s, const py::object& value) {
                 s.positions() = to_particle_matrix(value, s.dim(), s.size(), "System.positions");
             },
             "Positions (N, D), unwrapped: a writable view; assigning copies in.")
@@ -158,7 +158,7 @@ System do not reach it.)")
                 auto& s = py::cast<System&>(self);
                 return view_particles(s.velocities().data(), s.dim(), s.size(), self);
             },
-            [](System& s, py::handle value) {
+            [](System& s, const py::object& value) {
                 s.velocities() = to_particle_matrix(value, s.dim(), s.size(), "System.velocities");
             },
             "Velocities (N, D): a writable view; assigning copies in.")
@@ -168,7 +168,7 @@ System do not reach it.)")
                 auto& s = py::cast<System&>(self);
                 return view_vector(s.temperatures().data(), s.size(), self);
             },
-            [](System& s, py::handle value) {
+            [](System& s, const py::object& value) {
                 s.temperatures() = to_vector(value, s.size(), "System.temperatures");
             },
             "Temperatures (N,): a writable view; assigning copies in (must stay >= 0).")
@@ -178,11 +178,11 @@ System do not reach it.)")
                 auto& s = py::cast<System&>(self);
                 return view_vector(s.masses().data(), s.size(), self);
             },
-            [](System& s, py::handle value) { s.masses() = to_vector(value, s.size(), "System.masses"); },
+            [](System& s, const py::object& value) { s.masses() = to_vector(value, s.size(), "System.masses"); },
             "Masses (N,): a writable view; assigning copies in (must stay > 0).")
         .def(
             "add_group",
-            [](System& s, const std::string& name, py::handle lo, py::handle hi, py::handle members) {
+            [](System& s, const std::string& name, const py::object& lo, const py::object& hi, const py::object& members) {
                 if (name.empty()) throw py::value_error("System.add_group: the name must not be empty");
                 if (!members.is_none()) {
                     if (!lo.is_none() || !hi.is_none())

@@ -30,8 +30,8 @@ PYBIND11_MODULE(_core, m) {
     bind_system(m);
     bind_options(m);
     bind_model(m);
-    bind_simulation(m);
     bind_case(m);
+    bind_simulation(m);
     bind_h5md(m);
     m.attr("__name__") = own_name;
 }

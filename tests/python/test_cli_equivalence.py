@@ -7,7 +7,7 @@ import pytest
 import mesotherm
 
 CASES = {
-    "melting-slab.toml": ["run.t_end=3.0", "run.output_interval=1.0"],
+    "melting-slab.toml": ["system.cells=[8, 6]", "run.t_end=3.0", "run.output_interval=1.0"],
     "viscous-squeeze.toml": ["run.t_end=4.0", "run.output_interval=2.0"],
 }
 

@@ -111,3 +111,17 @@ def test_a_busy_simulation_refuses_other_threads():
     worker.join()
     assert errors and "another thread" in errors[0]
     assert sim.time == 3.0
+
+
+def test_keyboard_interrupt_stops_run_case_with_a_checkpoint(tmp_path, source_dir):
+    output = tmp_path / "long.h5"
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        mesotherm.run_case(source_dir / "examples" / "melting-slab.toml",
+                           {"run.t_end": 1e4, "run.output_interval": 0.5}, output=output)
+    timer.join()
+    reader = mesotherm.H5mdReader(output)
+    assert 1 <= len(reader)
+    checkpoint = mesotherm.H5mdReader(tmp_path / "long.checkpoint.h5")
+    assert checkpoint.frame(-1)["time"] >= reader.times[-1]
