@@ -56,6 +56,26 @@ def test_interrupt_leaves_a_genuine_step_end():
     np.testing.assert_array_equal(twin.state, sim.state)
 
 
+@pytest.mark.parametrize("integrator", [
+    dict(method="cvode-adams", rtol=1e-10, atol=1e-12),
+    dict(method="arkode-imex", rtol=1e-9, atol=1e-11),
+    dict(method="verlet", dt=1e-4),
+], ids=lambda options: options["method"])
+def test_keyboard_interrupt_with_every_kind_of_back_end(integrator):
+    sim = mesotherm.Simulation(small_slab(cells=(6, 4)), viscous_conducting_options(),
+                               mesotherm.IntegratorOptions(max_steps=10**12, **integrator))
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.advance_to(1e6)
+    timer.join()
+    stopped_at = sim.time
+    assert 0.0 < stopped_at < 1e6
+    assert np.all(np.isfinite(sim.state))
+    sim.advance_to(stopped_at + 0.01)
+    assert sim.time == stopped_at + 0.01
+
+
 def test_advancing_releases_the_gil():
     sim = long_simulation()
     ticks = []

@@ -53,7 +53,7 @@ def test_scipy_bdf_agrees_with_cvode_bdf():
     scipy_final = reference.y[:, -1]
     # Something happened: the state moved and heat flowed in from the floor.
     assert np.abs(scipy_final - y0).max() > 1e-2
-    np.testing.assert_allclose(sim.state, scipy_final, rtol=0, atol=2e-7)
+    np.testing.assert_allclose(sim.state, scipy_final, rtol=0, atol=1e-9)  # measured: 2.4e-11
     # The two integrators are independent: cvode-bdf at a loose tolerance is further off.
     loose = mesotherm.Simulation(system, options, mesotherm.IntegratorOptions(rtol=1e-4, atol=1e-6))
     loose.advance_to(T_END)
