@@ -94,8 +94,12 @@ RunResult run_case(const py::object& case_or_path, const py::object& overrides, 
     if (!output.is_none()) settings.push_back("run.output=" + toml_string(path_argument(output, "run_case: output")));
     Case c;
     if (py::isinstance<Case>(case_or_path)) {
-        const Case& given = py::cast<const Case&>(case_or_path);
-        c = settings.empty() ? given : parse_case(given.run_text, given.name, settings);
+        // A Case is run as it stands (attribute changes included); overrides belong to load_case.
+        if (!override_strings(overrides).empty())
+            throw py::value_error("run_case: overrides apply to a case file path; for a Case, pass them to "
+                                  "load_case or change its attributes");
+        c = py::cast<const Case&>(case_or_path);
+        if (!output.is_none()) c.run.output = path_argument(output, "run_case: output");
     } else {
         c = load_case(path_argument(case_or_path, "run_case: case"), settings);
     }
@@ -202,7 +206,8 @@ what run_case() records and reruns when given overrides.)")
     m.def("run_case", &run_case, py::arg("case"), py::arg("overrides") = py::none(), py::arg("output") = py::none(),
           py::arg("progress") = py::none(),
           R"(Run a case as `mesotherm run` does: integrate to run.t_end writing H5MD frames, observables and
-checkpoints. `case` is a path or a Case; overrides as for load_case; output replaces run.output;
+checkpoints. `case` is a path (with overrides as for load_case) or a Case (run as it stands,
+its attribute changes included; the output records the case text as read); output replaces run.output;
 progress(p) is called with a RunProgress at every progress point (run.progress_reports_per_frame
 per frame). Returns a RunResult. Ctrl-C, or an exception raised by progress, stops the run at
 the next progress point: the frames so far and a checkpoint are written, then the exception

@@ -11,7 +11,7 @@ namespace mesotherm::python {
 namespace {
 
 std::array<Boundary, 3> to_boundaries(const py::object& object, int dim, Boundary fill) {
-    std::array<Boundary, 3> boundary{fill, fill, Boundary::Periodic};
+    std::array<Boundary, 3> boundary{fill, fill, fill};
     if (object.is_none()) return boundary;
     if (py::isinstance<py::str>(object)) {
         const Boundary b = parse_boundary(py::cast<std::string>(object));

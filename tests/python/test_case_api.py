@@ -62,6 +62,8 @@ def test_help_is_useful():
 def test_lattice_systems():
     fcc = mesotherm.System.from_lattice("fcc", cells=(2, 2, 2), spacing=1.0)
     assert fcc.dim == 3 and len(fcc) == 32 and fcc.box.boundary == ("periodic",) * 3
+    assert mesotherm.Box((0, 0, 0), (1, 2, 3)).boundary == ("free",) * 3
+    assert mesotherm.Box((0, 0, 0), (1, 2, 3), ("periodic", "free", "periodic")).boundary == ("periodic", "free", "periodic")
     hexagonal = mesotherm.System.from_lattice("hex", cells=(3, 2), boundary="free", mass=2.0, temperature=0.3)
     assert len(hexagonal) == 12 and np.all(hexagonal.masses == 2.0) and np.all(hexagonal.temperatures == 0.3)
     d = np.linalg.norm(hexagonal.positions[:, None, :] - hexagonal.positions[None, :, :], axis=-1)

@@ -137,6 +137,8 @@ def test_case_errors(tmp_path, source_dir):
         mesotherm.parse_case("[solver]\nx = 1\n", "inline.toml")
     with pytest.raises(TypeError, match="progress"):
         mesotherm.run_case(case, {"run.t_end": 0.1}, output=tmp_path / "x.h5", progress=3)
+    with pytest.raises(ValueError, match="load_case"):
+        mesotherm.run_case(mesotherm.load_case(case), {"run.t_end": 0.1}, output=tmp_path / "y.h5")
     with pytest.raises(mesotherm.Error):
         mesotherm.H5mdReader(tmp_path / "missing.h5")
     not_h5 = tmp_path / "text.h5"
