@@ -102,18 +102,16 @@ py::array_t<double> copy_vector(const double* values, std::int64_t n) {
     return array;
 }
 
-py::array_t<double> view_particles(double* data, int dim, std::int64_t particles, py::handle owner, bool writable) {
+py::array_t<double> view_particles(double* data, int dim, std::int64_t particles, py::handle owner) {
     const auto d = static_cast<py::ssize_t>(dim);
     py::array_t<double> array({static_cast<py::ssize_t>(particles), d},
                               {d * static_cast<py::ssize_t>(sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
                               data, owner);
-    if (!writable) py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
     return array;
 }
 
-py::array_t<double> view_vector(double* data, std::int64_t n, py::handle owner, bool writable) {
+py::array_t<double> view_vector(double* data, std::int64_t n, py::handle owner) {
     py::array_t<double> array({static_cast<py::ssize_t>(n)}, {static_cast<py::ssize_t>(sizeof(double))}, data, owner);
-    if (!writable) py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
     return array;
 }
 

@@ -42,10 +42,9 @@ py::array_t<double> copy_particles(const Matrix& m);
 /// A new 1-D array holding a copy of @p values.
 py::array_t<double> copy_vector(const double* values, std::int64_t n);
 /// An (N, D) array viewing the D x N column-major data at @p data, kept alive by @p owner.
-py::array_t<double> view_particles(double* data, int dim, std::int64_t particles, py::handle owner,
-                                   bool writable = true);
+py::array_t<double> view_particles(double* data, int dim, std::int64_t particles, py::handle owner);
 /// A 1-D array viewing @p n values at @p data, kept alive by @p owner.
-py::array_t<double> view_vector(double* data, std::int64_t n, py::handle owner, bool writable = true);
+py::array_t<double> view_vector(double* data, std::int64_t n, py::handle owner);
 
 /// The first @p dim entries of @p v as a tuple.
 py::tuple point_tuple(const Vec3& v, int dim);
