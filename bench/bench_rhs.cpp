@@ -31,7 +31,7 @@ struct Fixture {
 void report(benchmark::State& state, int particles) {
     state.SetItemsProcessed(state.iterations() * particles);
     state.counters["particles"] = particles;
-    // Seconds per particle-evaluation (shown with an SI prefix, e.g. 250n = 250 ns).
+    // Wall seconds per particle-evaluation (shown with an SI prefix, e.g. 250n = 250 ns).
     state.counters["s_per_particle"] =
         benchmark::Counter(particles, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
@@ -96,6 +96,7 @@ void register_all() {
                 const std::string label = name + "/" + std::to_string(dim) + "d/" + std::to_string(int(n));
                 benchmark::RegisterBenchmark(label.c_str(), term, dim, n)
                     ->Iterations(iterations_for(n))
+                    ->UseRealTime()  // wall time: comparable with LAMMPS' timers and across thread counts
                     ->Unit(benchmark::kMillisecond);
             }
 }
