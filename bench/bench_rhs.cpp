@@ -39,6 +39,7 @@ void report(benchmark::State& state, int particles) {
 void conservative(benchmark::State& state, int dim, double particles) {
     Fixture f(dim, particles);
     PotentialEvaluation out;
+    f.potential.evaluate(f.system.box(), f.neighbors, f.system.positions(), f.system.temperatures(), out);  // warm-up
     for (auto _ : state) {
         f.potential.evaluate(f.system.box(), f.neighbors, f.system.positions(), f.system.temperatures(), out);
         benchmark::DoNotOptimize(out.energy);
@@ -51,23 +52,27 @@ void dissipation(benchmark::State& state, int dim, double particles) {
     const PotentialEvaluation potential =
         f.potential.evaluate(f.system.box(), f.neighbors, f.system.positions(), f.system.temperatures());
     const Vector weights = dissipation_weights(f.options.dissipation.weight, potential.particle_energy, 1.0);
-    for (auto _ : state) {
+    const auto once = [&] {
         const GradientStencil stencil = build_gradient_stencil(f.system.box(), f.system.positions(), f.neighbors,
                                                                f.options.dissipation, f.options.potential.r0);
         const DissipationEvaluation d =
             evaluate_dissipation(f.options.dissipation, f.options.heat.heating, stencil, f.system.velocities(), weights);
         benchmark::DoNotOptimize(d.total);
-    }
+    };
+    once();  // warm-up
+    for (auto _ : state) once();
     report(state, f.system.size());
 }
 
 void heat(benchmark::State& state, int dim, double particles) {
     Fixture f(dim, particles);
-    for (auto _ : state) {
+    const auto once = [&] {
         const ConductionResult q = conduct(f.options.heat, f.options.potential.r0, f.system.box(),
                                            f.system.positions(), f.system.temperatures(), f.neighbors);
         benchmark::DoNotOptimize(q.heat.data());
-    }
+    };
+    once();  // warm-up
+    for (auto _ : state) once();
     report(state, f.system.size());
 }
 
@@ -76,6 +81,7 @@ void full_rhs(benchmark::State& state, int dim, double particles) {
     Model model(system, benchmark_model());
     const Vector y = model.initial_state();
     Vector ydot(y.size());
+    model.rhs(0.0, y.data(), ydot.data(), RhsPart::Full);  // warm-up: the first call may size workspaces
     for (auto _ : state) {
         model.rhs(0.0, y.data(), ydot.data(), RhsPart::Full);
         benchmark::DoNotOptimize(ydot.data());
@@ -83,8 +89,9 @@ void full_rhs(benchmark::State& state, int dim, double particles) {
     report(state, system.size());
 }
 
-// About 0.3-1 s per benchmark on one core: fixed iteration counts, so each fixture is built once.
-std::int64_t iterations_for(double particles) { return std::max<std::int64_t>(2, std::int64_t(3e5 / particles)); }
+// Fixed iteration counts (2e5 particle-evaluations, at least one), so each fixture is built once; every
+// benchmark makes one untimed warm-up call first, so one iteration at 1e6 is a steady-state call.
+std::int64_t iterations_for(double particles) { return std::max<std::int64_t>(1, std::int64_t(2e5 / particles)); }
 
 void register_all() {
     using Term = void (*)(benchmark::State&, int, double);
