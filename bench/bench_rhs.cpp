@@ -1,13 +1,16 @@
 // Right-hand-side throughput per particle: conservative forces, dissipation (stencil + forces and
-// heating), conduction and the full Model::rhs, for 2D hex (1e3 .. 1e6) and 3D fcc (1e3 .. 1e5).
+// heating), conduction (each with the shared pair geometry it needs) and the full Model::rhs, for 2D hex (1e3 .. 1e6) and 3D fcc (1e3 .. 1e5).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "bench_configurations.hpp"
 #include "mesotherm/model.hpp"
 #include "mesotherm/neighbors.hpp"
+#include "mesotherm/pair_geometry.hpp"
 #include "mesotherm/physics/conduction.hpp"
 #include "mesotherm/physics/conservative_potential.hpp"
 #include "mesotherm/physics/dissipation.hpp"
@@ -16,15 +19,29 @@
 namespace mesotherm::bench {
 namespace {
 
-// Everything the terms need, built once per benchmark (the neighbour list is not timed).
+// Everything the terms need, built once per benchmark (the neighbour list is not timed; the pair
+// geometry is, since every evaluation computes it: each term's figure includes it).
 struct Fixture {
     System system;
     ModelOptions options = benchmark_model();
     ConservativePotential potential{options.potential, system.dim()};
     NeighborList neighbors{2.0 * options.potential.r0, options.skin * options.potential.r0};
+    PairGeometryBuffer geometry;
+    ConservativeWorkspace work;
+    Matrix forces;
+    Vector gradient;
 
     Fixture(int dim, double particles) : system(benchmark_crystal(dim, particles)) {
         neighbors.build(system.box(), system.positions());
+        forces = Matrix::Zero(dim, system.size());
+        gradient = Vector::Zero(system.size());
+    }
+    /// The shared pair geometry and the conservative potential: what an evaluation always pays.
+    void evaluate_potential(double range) {
+        geometry.build(system.box(), neighbors, system.positions(), range);
+        forces.setZero();
+        gradient.setZero();
+        potential.evaluate(geometry.view(), system.temperatures().data(), work, forces.data(), gradient.data());
     }
 };
 
@@ -38,25 +55,27 @@ void report(benchmark::State& state, int particles) {
 
 void conservative(benchmark::State& state, int dim, double particles) {
     Fixture f(dim, particles);
-    PotentialEvaluation out;
-    f.potential.evaluate(f.system.box(), f.neighbors, f.system.positions(), f.system.temperatures(), out);  // warm-up
+    const double range = f.potential.cutoff();
+    f.evaluate_potential(range);  // warm-up
     for (auto _ : state) {
-        f.potential.evaluate(f.system.box(), f.neighbors, f.system.positions(), f.system.temperatures(), out);
-        benchmark::DoNotOptimize(out.energy);
+        f.evaluate_potential(range);
+        benchmark::DoNotOptimize(f.forces.data());
     }
     report(state, f.system.size());
 }
 
 void dissipation(benchmark::State& state, int dim, double particles) {
     Fixture f(dim, particles);
-    const PotentialEvaluation potential =
-        f.potential.evaluate(f.system.box(), f.neighbors, f.system.positions(), f.system.temperatures());
-    const Vector weights = dissipation_weights(f.options.dissipation.weight, potential.particle_energy, 1.0);
+    const double support = f.options.dissipation.radius * f.options.potential.r0;
+    f.evaluate_potential(std::max(support, f.potential.cutoff()));
+    Vector weights(f.system.size());
+    for (int i = 0; i < f.system.size(); ++i) weights[i] = std::abs(f.work.particle_energy[i]);
+    GradientStencil stencil;
+    DissipationEvaluation d;
     const auto once = [&] {
-        const GradientStencil stencil = build_gradient_stencil(f.system.box(), f.system.positions(), f.neighbors,
-                                                               f.options.dissipation, f.options.potential.r0);
-        const DissipationEvaluation d =
-            evaluate_dissipation(f.options.dissipation, f.options.heat.heating, stencil, f.system.velocities(), weights);
+        f.geometry.build(f.system.box(), f.neighbors, f.system.positions(), support);
+        fill_gradient_stencil(f.geometry.view(), f.options.dissipation, f.options.potential.r0, stencil);
+        evaluate_dissipation(f.options.dissipation, f.options.heat.heating, stencil, f.system.velocities(), weights, d);
         benchmark::DoNotOptimize(d.total);
     };
     once();  // warm-up
@@ -66,10 +85,14 @@ void dissipation(benchmark::State& state, int dim, double particles) {
 
 void heat(benchmark::State& state, int dim, double particles) {
     Fixture f(dim, particles);
+    const double support = f.options.heat.radius * f.options.potential.r0;
+    Vector q = Vector::Zero(f.system.size());
     const auto once = [&] {
-        const ConductionResult q = conduct(f.options.heat, f.options.potential.r0, f.system.box(),
-                                           f.system.positions(), f.system.temperatures(), f.neighbors);
-        benchmark::DoNotOptimize(q.heat.data());
+        f.geometry.build(f.system.box(), f.neighbors, f.system.positions(), support);
+        q.setZero();
+        add_conduction(f.options.heat, f.options.potential.r0, f.geometry.view(), f.system.temperatures().data(),
+                       q.data());
+        benchmark::DoNotOptimize(q.data());
     };
     once();  // warm-up
     for (auto _ : state) once();
@@ -79,11 +102,17 @@ void heat(benchmark::State& state, int dim, double particles) {
 void full_rhs(benchmark::State& state, int dim, double particles) {
     const System system = benchmark_crystal(dim, particles);
     Model model(system, benchmark_model());
+    // Two nearby states, alternated: the model serves a repeated point from its last evaluation.
     const Vector y = model.initial_state();
+    Vector nearby = y;
+    nearby[0] += 1e-9;
+    const Vector* states[2] = {&y, &nearby};
     Vector ydot(y.size());
     model.rhs(0.0, y.data(), ydot.data(), RhsPart::Full);  // warm-up: the first call may size workspaces
+    int which = 0;
     for (auto _ : state) {
-        model.rhs(0.0, y.data(), ydot.data(), RhsPart::Full);
+        which ^= 1;
+        model.rhs(0.0, states[which]->data(), ydot.data(), RhsPart::Full);
         benchmark::DoNotOptimize(ydot.data());
     }
     report(state, system.size());
