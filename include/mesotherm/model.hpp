@@ -103,6 +103,11 @@ public:
 
     /// Work counters (every evaluation, the model's own included).
     const ModelCounters& counters() const;
+    /// Makes @p y the state the neighbour list serves, rebuilding it (and the Jacobian pattern)
+    /// when a particle moved more than half the skin since the last build. Integrators do this
+    /// in step_accepted(); call it before evaluating far from the last accepted state (a
+    /// restart, a perturbed configuration, a host integrator that has no accepted-step hook).
+    void prepare_state(const double* y);
     /// Kinetic, potential and thermal energy and the dissipation rate at @p y.
     EnergyParts energy_parts(const double* y);
     /// Boundary flows accumulated over the accepted steps so far.

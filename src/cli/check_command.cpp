@@ -60,6 +60,7 @@ int run_check(const CheckOptions& options) {
     const double spacing =
         checked.system.initial_state.empty() ? checked.system.lattice.spacing : checked.potential.r0;
     if (options.perturb > 0.0) perturb_positions(y, model->layout(), options.perturb * spacing, options.seed);
+    model->prepare_state(y.data());  // the perturbed state may lie beyond the neighbour skin
 
     std::vector<RhsPart> parts = {RhsPart::Full};
     if (checked.integrator.method == Method::ArkodeImex) {

@@ -402,11 +402,17 @@ const EnergyFlows& Model::flows() const { return impl_->flows; }
 
 void Model::restore_flows(const EnergyFlows& flows) { impl_->flows = flows; }
 
+void Model::prepare_state(const double* y) {
+    Impl& m = *impl_;
+    const ConstMatrixMap x = m.layout.positions(y);
+    require(x.allFinite(), "model: a position is not finite");
+    m.neighbors.update(m.system.box(), x);
+    m.displacement_at_last_step = m.neighbors.max_displacement(m.system.box(), x);
+}
+
 void Model::reset_flows(double t, const double* y) {
     Impl& m = *impl_;
-    // A (re)start may jump anywhere: the list must hold for y itself.
-    m.neighbors.update(m.system.box(), m.layout.positions(y));
-    m.displacement_at_last_step = 0.0;
+    prepare_state(y);  // a (re)start may jump anywhere: the list must hold for y itself
     m.flows = EnergyFlows{};
     m.last_rates = m.flow_rates(t, y);
     m.last_flow_time = t;
