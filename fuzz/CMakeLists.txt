@@ -1,0 +1,6 @@
+# libFuzzer targets (MESOTHERM_FUZZ=ON, clang): run them with scripts/fuzz.
+foreach(target fuzz_case_file fuzz_h5md_reader)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE mesotherm)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
