@@ -1,12 +1,20 @@
 #include "mesotherm/run.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
+#include <fmt/format.h>
+
+#include "blow_up_detector.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_writer.hpp"
+#include "output_lock.hpp"
 
 namespace mesotherm {
 namespace {
@@ -44,12 +52,57 @@ SolverStatistics statistics_of(const IntegratorStats& s, const std::string& back
             {"total_seconds", s.total_seconds}};
 }
 
+/// The checkpoint of state @p y at time @p time of @p sim's system.
+CheckpointData checkpoint_of(const Simulation& sim, double time, const double* y, const EnergyFlows& f,
+                             const std::string& case_text, std::int64_t step) {
+    CheckpointData data;
+    const StateLayout layout = sim.layout();
+    data.time = time;
+    data.step = step;
+    data.box = sim.model().system().box();
+    data.masses = sim.model().system().masses();
+    data.x = layout.positions(y);
+    data.v = layout.velocities(y);
+    data.T = layout.temperatures(y);
+    data.case_text = case_text;
+    data.extra = {{"dissipated", f.dissipated},          {"reservoir_heat", f.reservoir_heat},
+                  {"prescribed_work", f.prescribed_work}, {"external_work", f.external_work},
+                  {"closure_defect", f.closure_defect}};
+    return data;
+}
+
+/// Identity of a file, to notice when the output is removed or replaced during a run.
+struct FileIdentity {
+    dev_t device = 0;
+    ino_t inode = 0;
+};
+
+/// Installs the run's stop flag and blow-up check on the integrator, and removes them again.
+class IntegratorWatch {
+public:
+    IntegratorWatch(Integrator& integrator, const std::atomic<bool>* stop, BlowUpDetector& detector)
+        : integrator_(integrator) {
+        integrator.set_stop_flag(stop);
+        integrator.set_step_check([&detector](double t, const double* y) { detector.check(t, y); });
+    }
+    ~IntegratorWatch() {
+        integrator_.set_stop_flag(nullptr);
+        integrator_.set_step_check({});
+    }
+    IntegratorWatch(const IntegratorWatch&) = delete;
+    IntegratorWatch& operator=(const IntegratorWatch&) = delete;
+
+private:
+    Integrator& integrator_;
+};
+
 /// Writes frames and checkpoints for one run.
 class RunRecorder {
 public:
     RunRecorder(Simulation& sim, const RunOptions& options, const std::string& case_text, std::int64_t first_step)
         : sim_(sim), options_(options), case_text_(case_text), first_step_(first_step),
-          writer_(options.output, sim.model().system().box(), sim.model().system().masses(), writer_options(case_text)) {}
+          writer_(options.output, sim.model().system().box(), sim.model().system().masses(), writer_options(case_text)),
+          output_identity_(identity_of_output()) {}
 
     std::int64_t step_number() const { return first_step_ + sim_.stats().steps; }
 
@@ -62,7 +115,27 @@ public:
         const EnergyParts energy = sim_.energy();
         writer_.append_observables(step_number(), sim_.time(), observables(energy, sim_.flows()));
         writer_.flush();
+        require_output_in_place();
         return energy;
+    }
+
+    /// After a solver failure or a blow-up: checkpoints @p good, finishes the file and
+    /// throws @p what with where the good state went.
+    [[noreturn]] void abandon(const GoodState& good, const std::string& what) {
+        std::string message = what;
+        const std::string checkpoint = options_.checkpoint_path();
+        try {
+            write_checkpoint(checkpoint, checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step));
+            message += fmt::format("; the last good state (t = {}) is checkpointed in {}", good.time, checkpoint);
+        } catch (const Error& error) {
+            message += std::string("; the checkpoint of the last good state failed too: ") + error.what();
+        }
+        try {
+            finish();
+        } catch (const Error& error) {
+            message += std::string("; ") + error.what();
+        }
+        throw Error(message);
     }
 
     void write_checkpoint_now() {
@@ -77,6 +150,25 @@ public:
     std::int64_t frames() const { return writer_.frame_count(); }
 
 private:
+    FileIdentity identity_of_output() const {
+        struct stat status {};
+        if (::stat(options_.output.c_str(), &status) != 0)
+            throw Error(fmt::format("run.output '{}': cannot stat the file just created: {}", options_.output,
+                                    std::strerror(errno)));
+        return {status.st_dev, status.st_ino};
+    }
+
+    /// Frames written to a file that was unlinked (its directory removed) are lost: stop.
+    void require_output_in_place() const {
+        struct stat status {};
+        if (::stat(options_.output.c_str(), &status) != 0)
+            throw Error(fmt::format("run.output '{}' disappeared during the run ({}): was it or its directory "
+                                    "removed?",
+                                    options_.output, std::strerror(errno)));
+        if (status.st_dev != output_identity_.device || status.st_ino != output_identity_.inode)
+            throw Error(fmt::format("run.output '{}' was replaced by another file during the run", options_.output));
+    }
+
     static H5mdWriterOptions writer_options(const std::string& case_text) {
         H5mdWriterOptions o;
         o.case_text = case_text;
@@ -88,6 +180,7 @@ private:
     const std::string& case_text_;
     std::int64_t first_step_;
     H5mdWriter writer_;
+    FileIdentity output_identity_;
 };
 
 }  // namespace
@@ -107,20 +200,7 @@ std::string RunOptions::checkpoint_path() const {
 }
 
 CheckpointData make_checkpoint(const Simulation& sim, const std::string& case_text, std::int64_t step) {
-    CheckpointData data;
-    data.time = sim.time();
-    data.step = step;
-    data.box = sim.model().system().box();
-    data.masses = sim.model().system().masses();
-    data.x = sim.positions();
-    data.v = sim.velocities();
-    data.T = sim.temperatures();
-    data.case_text = case_text;
-    const EnergyFlows& f = sim.flows();
-    data.extra = {{"dissipated", f.dissipated},          {"reservoir_heat", f.reservoir_heat},
-                  {"prescribed_work", f.prescribed_work}, {"external_work", f.external_work},
-                  {"closure_defect", f.closure_defect}};
-    return data;
+    return checkpoint_of(sim, sim.time(), sim.state(), sim.flows(), case_text, step);
 }
 
 EnergyFlows flows_from_checkpoint(const CheckpointData& data) {
@@ -144,7 +224,10 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
     require(options.t_end > start, "run.t_end (" + std::to_string(options.t_end) +
                                        ") must lie after the start time " + std::to_string(start));
     const auto wall_start = std::chrono::steady_clock::now();
+    const OutputLock lock(options.output);  // before the writer truncates anything
     RunRecorder recorder(sim, options, case_text, continuation.first_step);
+    BlowUpDetector detector(sim, recorder.step_number());
+    const IntegratorWatch watch(sim.integrator(), hooks.stop_requested, detector);
 
     RunResult result;
     result.output = options.output;
@@ -182,7 +265,14 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
             const double target = part == options.progress_reports_per_frame
                                       ? frame_time
                                       : from + (frame_time - from) * part / options.progress_reports_per_frame;
-            sim.advance_to(target);
+            try {
+                sim.advance_to(target);
+            } catch (const StopRequested&) {
+                result.interrupted = true;  // sim stands at its last completed step
+                break;
+            } catch (const Error& error) {
+                recorder.abandon(detector.last_good(), error.what());
+            }
             if (part < options.progress_reports_per_frame) report(false, {});
         }
         if (result.interrupted) break;

@@ -15,6 +15,19 @@ public:
     explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+/// A programming error inside mesotherm (a violated invariant, a Jacobian entry outside its
+/// pattern): not caused by the input or by a too-large step, so a solver must not retry.
+class InternalError : public Error {
+public:
+    /// An error whose what() is "internal error: <message>".
+    explicit InternalError(const std::string& message) : Error("internal error: " + message) {}
+};
+
+/// Throws mesotherm::InternalError with @p message when the invariant @p condition is false.
+inline void require_invariant(bool condition, const std::string& message) {
+    if (!condition) throw InternalError(message);
+}
+
 /// Throws mesotherm::Error with @p message when @p condition is false.
 /// Always on, unlike assert: these guard user input and physical validity.
 inline void require(bool condition, const std::string& message) {

@@ -12,10 +12,14 @@
 ///   explicit choice (dense, klu, gmres) switches it to Newton iteration with that solver.
 /// - arkode-erk, verlet: none (explicit); an explicit choice is rejected by validate().
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 
+#include "mesotherm/error.hpp"
 #include "mesotherm/ode_problem.hpp"
 
 namespace mesotherm {
@@ -102,6 +106,18 @@ struct IntegratorStats {
 /// One line per counter, for logs and the CLI.
 std::string to_string(const IntegratorStats& stats);
 
+/// Thrown by Integrator::advance_to() and step() once the flag given to set_stop_flag() is
+/// raised: time() and state() are then the last completed step.
+class StopRequested : public Error {
+public:
+    /// A stop whose what() is @p message.
+    explicit StopRequested(const std::string& message) : Error(message) {}
+};
+
+/// Called after every accepted internal step with its time and state (after the problem's
+/// step_accepted()); throwing mesotherm::Error from it ends the integration at that step.
+using StepCheck = std::function<void(double t, const double* y)>;
+
 /// A time integrator bound to one OdeProblem (which must outlive it).
 ///
 /// Each instance owns all its solver state (its own SUNDIALS context), so integrators on
@@ -134,6 +150,25 @@ public:
     virtual void reset(double t, const double* y) = 0;
     /// Human-readable back end, e.g. "cvode-bdf + klu" or "cvode-adams + fixed-point".
     virtual std::string description() const = 0;
+
+    /// Watches @p flag (null: none; it must outlive its use here). Once it is true,
+    /// advance_to() and step() throw StopRequested before the next step, and the SUNDIALS
+    /// back ends also abandon the step under way at the next evaluation of the problem.
+    virtual void set_stop_flag(const std::atomic<bool>* flag) { stop_flag_ = flag; }
+    /// Installs @p check (empty: none), run after every accepted internal step.
+    void set_step_check(StepCheck check) { step_check_ = std::move(check); }
+
+protected:
+    /// True when the stop flag is set and raised.
+    bool stop_requested() const { return stop_flag_ != nullptr && stop_flag_->load(std::memory_order_relaxed); }
+    /// Runs the step check (if any) on the accepted step (t, y).
+    void check_step(double t, const double* y) const {
+        if (step_check_) step_check_(t, y);
+    }
+
+private:
+    const std::atomic<bool>* stop_flag_ = nullptr;
+    StepCheck step_check_;
 };
 
 }  // namespace mesotherm

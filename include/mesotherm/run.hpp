@@ -41,8 +41,10 @@ struct RunProgress {
     EnergyParts energy;              ///< only filled when frame_written
 };
 
-/// Optional callbacks and a stop flag (set it from a signal handler: the run then stops at
-/// the next progress point, writes a checkpoint, and returns with interrupted = true).
+/// Optional callbacks and a stop flag (set it from a signal handler: the run then stops
+/// within one internal step, abandoning a SUNDIALS step under way at the problem's next
+/// evaluation, writes a checkpoint of the last completed step and finishes the file, and
+/// returns with interrupted = true).
 struct RunHooks {
     std::function<void(const RunProgress&)> on_progress;  ///< called at every progress point; may be empty
     const std::atomic<bool>* stop_requested = nullptr;    ///< checked before each advance; null: never stop
@@ -70,8 +72,16 @@ struct RunResult {
 /// Runs @p simulation from its current time to options.t_end. Writes a frame at the start,
 /// every output_interval and at the end (each flushed as written), the observables
 /// kinetic/potential/thermal/total/dissipated energy (and the boundary flows), the case text
-/// and solver statistics under /parameters, and checkpoints atomically. Throws
-/// mesotherm::Error (naming time and cause) if the solver fails; frames written so far stay valid.
+/// and solver statistics under /parameters, and checkpoints atomically.
+///
+/// Every accepted step is checked for a blow-up: a non-finite position, velocity or
+/// temperature, or a particle more than BlowUpDetector::runaway_box_lengths (2) box edge
+/// lengths beyond the box on a free axis. On a blow-up or a solver failure the run writes a
+/// checkpoint of the last good step, finishes the file and throws mesotherm::Error naming
+/// the time, the cause and that checkpoint; frames written so far stay valid. An I/O error
+/// (a full disk, the output removed) throws mesotherm::Error naming the file and the cause.
+/// While it runs, "<output>.lock" holds an flock(): a second run with the same output fails
+/// at its start with an Error saying so.
 RunResult run_simulation(Simulation& simulation, const RunOptions& options, const std::string& case_text,
                          const RunHooks& hooks = {}, const RunContinuation& continuation = {});
 

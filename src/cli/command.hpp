@@ -25,8 +25,9 @@ constexpr int exit_success = 0;
 constexpr int exit_failure = 1;
 /// Exit status for bad input: case file, overrides, options.
 constexpr int exit_bad_input = 2;
-/// Exit status of a run stopped by SIGINT or SIGTERM (128 + SIGINT, as shells report it).
-constexpr int exit_interrupted = 130;
+/// Exit status of a run stopped by @p signal: 128 + signal as shells report it (130 for
+/// SIGINT, 143 for SIGTERM).
+constexpr int exit_status_after_signal(int signal) { return 128 + signal; }
 
 /// Bad input found by a command; main() reports it and exits with exit_bad_input.
 class InputError : public Error {

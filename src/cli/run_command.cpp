@@ -22,22 +22,32 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A signal handler can only reach the run's stop flag through a variable of static storage;
-// it holds a pointer to the flag the running command owns, and is cleared when it returns.
-std::atomic<std::atomic<bool>*> stop_flag_of_running_command{nullptr};
+/// What the running command's signal handler sets: the run's stop flag and the signal.
+struct StopRequest {
+    std::atomic<bool> requested{false};
+    std::atomic<int> signal{0};
+};
 
-extern "C" void request_stop(int) {
-    std::atomic<bool>* flag = stop_flag_of_running_command.load();
-    if (flag != nullptr) flag->store(true);
+// A signal handler can only reach the run's stop request through a variable of static
+// storage; it holds a pointer to the request the running command owns, cleared on return.
+std::atomic<StopRequest*> stop_request_of_running_command{nullptr};
+
+extern "C" void request_stop(int signal) {
+    StopRequest* request = stop_request_of_running_command.load();
+    if (request == nullptr) return;
+    request->signal.store(signal);
+    request->requested.store(true);
 }
 
-/// Installs SIGINT/SIGTERM handlers that set @p flag, and restores the old ones on exit.
+/// Installs SIGINT/SIGTERM handlers that fill @p request, and restores the old ones on exit.
+/// The handlers reset themselves: a second signal ends the process at once.
 class StopOnSignal {
 public:
-    explicit StopOnSignal(std::atomic<bool>& flag) {
-        stop_flag_of_running_command.store(&flag);
+    explicit StopOnSignal(StopRequest& request) {
+        stop_request_of_running_command.store(&request);
         struct sigaction action {};
         action.sa_handler = request_stop;
+        action.sa_flags = SA_RESETHAND;
         sigemptyset(&action.sa_mask);
         sigaction(SIGINT, &action, &old_int_);
         sigaction(SIGTERM, &action, &old_term_);
@@ -45,7 +55,7 @@ public:
     ~StopOnSignal() {
         sigaction(SIGINT, &old_int_, nullptr);
         sigaction(SIGTERM, &old_term_, nullptr);
-        stop_flag_of_running_command.store(nullptr);
+        stop_request_of_running_command.store(nullptr);
     }
     StopOnSignal(const StopOnSignal&) = delete;
     StopOnSignal& operator=(const StopOnSignal&) = delete;
@@ -163,11 +173,11 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
     create_parent_directory(options.output);
     create_parent_directory(options.checkpoint_path());
 
-    std::atomic<bool> stop_requested{false};
-    StopOnSignal stop_on_signal(stop_requested);
+    StopRequest stop;
+    StopOnSignal stop_on_signal(stop);
     const bool terminal = ::isatty(2) == 1;
     RunHooks hooks;
-    hooks.stop_requested = &stop_requested;
+    hooks.stop_requested = &stop.requested;
     if (!quiet) hooks.on_progress = [terminal](const RunProgress& p) { show_progress(p, terminal); };
 
     const EnergyFlows flows_at_start = simulation.flows();
@@ -188,9 +198,10 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
     if (!quiet && terminal) std::cerr << '\n';
     std::cout << summary(result, flows_at_start, simulation.integrator().description());
     if (result.interrupted) {
-        std::cerr << "mesotherm: stopped by a signal at t = " << result.time << "; continue with: mesotherm restart "
-                  << result.checkpoint << "\n";
-        return exit_interrupted;
+        const int signal = stop.signal.load();
+        std::cerr << "mesotherm: stopped by " << (signal == SIGTERM ? "SIGTERM" : "SIGINT") << " at t = " << result.time
+                  << "; continue with: mesotherm restart " << result.checkpoint << "\n";
+        return exit_status_after_signal(signal);
     }
     return exit_success;
 }

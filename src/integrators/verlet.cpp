@@ -107,6 +107,7 @@ private:
 
     /// Advances by @p h to @p t_new (passed separately so the last step lands exactly).
     void take_step(double h, double t_new) {
+        throw_if_stop_requested();
         const std::size_t v0 = layout_.offset(Block::Velocity);
         const std::size_t T0 = layout_.offset(Block::Temperature);
         const std::size_t n = y_.size();
@@ -119,6 +120,7 @@ private:
         }
         for (std::size_t i = T0; i < n; ++i) trial_[i] = y_[i] + h * f_[i];
         evaluate(t_new, trial_, f_trial_);
+        throw_if_stop_requested();  // between the two evaluations: a stop waits for at most one
         // Corrected state (x_new is final already).
         for (std::size_t i = 0; i < dof; ++i)
             trial_[v0 + i] = y_[v0 + i] + 0.5 * h * (f_[v0 + i] + f_trial_[v0 + i]);
@@ -129,6 +131,11 @@ private:
         t_ = t_new;
         ++steps_;
         problem_.step_accepted(t_, y_.data());
+        check_step(t_, y_.data());
+    }
+
+    void throw_if_stop_requested() const {
+        if (stop_requested()) throw StopRequested(fmt::format("verlet: stopped on request at t = {}", t_));
     }
 
     OdeProblem& problem_;

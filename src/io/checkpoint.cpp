@@ -43,6 +43,7 @@ std::string directory_of(const std::string& path) {
 /// Adds the /checkpoint group (what H5MD has no place for) to the closed file @p path.
 void write_checkpoint_group(const std::string& path, const CheckpointData& data) {
     hdf5::QuietErrors quiet;
+    hdf5::require_free_space(path, 64 * (data.extra.size() + data.counters.size() + 4));
     Handle file = hdf5::checked(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose,
                                 "cannot reopen '" + path + "'");
     {

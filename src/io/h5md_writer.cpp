@@ -238,6 +238,7 @@ H5mdWriter::H5mdWriter(const std::string& path, const Box& box, const Vector& ma
     hdf5::QuietErrors quiet;
     try {
         box.validate();
+        hdf5::require_free_space(path, 8 * static_cast<std::uint64_t>(masses.size()) + options.case_text.size());
     } catch (const Error& error) {
         impl.fail(error.what());
     }
@@ -284,6 +285,7 @@ void H5mdWriter::append_frame(std::int64_t step, double time, const ConstMatrixR
                              : "forces were not stored from the first frame, so they cannot be added later");
 
     impl.guarded([&] {
+        hdf5::require_free_space(impl.path, 8 * static_cast<std::uint64_t>(n) * (d * (forces ? 3 : 2) + 1));
         if (first_frame && forces != nullptr)
             impl.force = create_series(impl.particles.get(), "force",
                                        {static_cast<hsize_t>(n), static_cast<hsize_t>(d)});
@@ -313,6 +315,7 @@ void H5mdWriter::append_observables(std::int64_t step, double time, const std::m
             impl.fail("observable name '" + name + "' is empty or contains '/'");
     }
     impl.guarded([&] {
+        hdf5::require_free_space(impl.path, 64 * values.size());
         for (const auto& [name, value] : values) {
             auto found = impl.observable_series.find(name);
             if (found == impl.observable_series.end())
@@ -328,6 +331,7 @@ void H5mdWriter::append_observables(std::int64_t step, double time, const std::m
 void H5mdWriter::write_parameters(const std::string& case_text, const SolverStatistics& statistics) {
     Impl& impl = *impl_;
     impl.guarded([&] {
+        hdf5::require_free_space(impl.path, case_text.size() + 64 * statistics.size());
         impl.write_case(case_text);
         Handle solver = hdf5::open_group(impl.parameters.get(), "solver");
         for (const std::string& old : hdf5::attribute_names(solver.get()))

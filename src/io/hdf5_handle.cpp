@@ -1,6 +1,11 @@
 #include "io/hdf5_handle.hpp"
 
+#include <sys/statvfs.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <sstream>
 
 #include "mesotherm/error.hpp"
@@ -40,6 +45,25 @@ herr_t keep_innermost(unsigned position, const H5E_error2_t* entry, void* client
 }
 
 }  // namespace
+
+void require_free_space(const std::string& path, std::uint64_t bytes) {
+    const auto slash = path.find_last_of('/');
+    const std::string directory = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+    struct statvfs status {};
+    if (::statvfs(directory.c_str(), &status) != 0)
+        throw Error("cannot query the free space of '" + directory + "': " + std::strerror(errno));
+    const std::uint64_t free_bytes = static_cast<std::uint64_t>(status.f_bavail) * status.f_frsize;
+    const std::uint64_t needed = bytes + close_reserve_bytes;
+    if (free_bytes >= needed) return;
+    const auto kilobytes = [](std::uint64_t count) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.1f kB", static_cast<double>(count) / 1024.0);
+        return std::string(text);
+    };
+    throw Error(std::string(std::strerror(ENOSPC)) + ": " + kilobytes(free_bytes) + " free in '" + directory +
+                "', writing needs " + kilobytes(needed) + " (" + kilobytes(bytes) + " of data and " +
+                kilobytes(close_reserve_bytes) + " kept free for closing the file)");
+}
 
 std::string last_error_description() {
     std::string description;

@@ -57,6 +57,16 @@ private:
     void* previous_data_ = nullptr;
 };
 
+/// Bytes kept free beyond each write so that closing a file (which flushes HDF5's metadata
+/// cache) always finds room.
+inline constexpr std::uint64_t close_reserve_bytes = 256 * 1024;
+
+/// Throws mesotherm::Error("No space left on device: ...") when the file system holding
+/// @p path has less than @p bytes + close_reserve_bytes free. Called before HDF5 writes:
+/// HDF5 1.10 cannot close a file whose flush failed (H5Fclose fails, its identifier stays
+/// behind and the library crashes or loops at exit), so a full disk must be found first.
+void require_free_space(const std::string& path, std::uint64_t bytes);
+
 /// The innermost description on the current HDF5 error stack ("" when empty).
 std::string last_error_description();
 

@@ -2,10 +2,12 @@
 // fe = RhsPart::Explicit and fi = RhsPart::Implicit; Newton with a dense, KLU or GMRES
 // linear solver on the implicit part's Jacobian.
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 
 #include <arkode/arkode_arkstep.h>
+#include <fmt/format.h>
 
 #include "integrators/sundials/sundials_factory.hpp"
 #include "integrators/sundials/sundials_integrator.hpp"
@@ -73,24 +75,28 @@ private:
     }
     double solver_time() const override {
         double t = 0.0;
-        ARKStepGetCurrentTime(solver_memory_, &t);
+        // Only used in messages: a failure here must not hide the error being reported.
+        if (ARKStepGetCurrentTime(solver_memory_, &t) != 0) return std::nan("");
         return t;
     }
     std::string flag_name(int flag) const override { return take_sundials_string(ARKStepGetReturnFlagName(flag)); }
     int too_much_work_flag() const override { return ARK_TOO_MUCH_WORK; }
 
     void collect_solver_stats(IntegratorStats& s) const override {
-        auto get = [this](int (*fn)(void*, long*)) { return sundials_counter(solver_memory_, fn); };
-        s.steps = get(ARKStepGetNumSteps);
-        s.failed_steps = get(ARKStepGetNumErrTestFails) + get(ARKStepGetNumNonlinSolvConvFails);
+        auto get = [this](int (*fn)(void*, long*), const char* name) { return sundials_counter(solver_memory_, fn, name); };
+        s.steps = get(ARKStepGetNumSteps, "ARKStepGetNumSteps");
+        s.failed_steps = get(ARKStepGetNumErrTestFails, "ARKStepGetNumErrTestFails") + get(ARKStepGetNumNonlinSolvConvFails, "ARKStepGetNumNonlinSolvConvFails");
         long explicit_evaluations = 0, implicit_evaluations = 0;
-        ARKStepGetNumRhsEvals(solver_memory_, &explicit_evaluations, &implicit_evaluations);
-        s.rhs_evaluations = explicit_evaluations + implicit_evaluations + get(ARKStepGetNumLinRhsEvals);
-        s.newton_iterations = get(ARKStepGetNumNonlinSolvIters);
-        s.jacobian_setups = get(ARKStepGetNumJacEvals);
-        s.preconditioner_setups = get(ARKStepGetNumPrecEvals);
-        s.preconditioner_solves = get(ARKStepGetNumPrecSolves);
-        s.linear_iterations = get(ARKStepGetNumLinIters);
+        const int flag = ARKStepGetNumRhsEvals(solver_memory_, &explicit_evaluations, &implicit_evaluations);
+        if (flag != 0) throw InternalError(fmt::format("ARKStepGetNumRhsEvals failed with return code {}", flag));
+        s.rhs_evaluations = explicit_evaluations + implicit_evaluations;
+        s.newton_iterations = get(ARKStepGetNumNonlinSolvIters, "ARKStepGetNumNonlinSolvIters");
+        if (linear_solver_ == nullptr) return;
+        s.rhs_evaluations += get(ARKStepGetNumLinRhsEvals, "ARKStepGetNumLinRhsEvals");
+        s.jacobian_setups = get(ARKStepGetNumJacEvals, "ARKStepGetNumJacEvals");
+        s.preconditioner_setups = get(ARKStepGetNumPrecEvals, "ARKStepGetNumPrecEvals");
+        s.preconditioner_solves = get(ARKStepGetNumPrecSolves, "ARKStepGetNumPrecSolves");
+        s.linear_iterations = get(ARKStepGetNumLinIters, "ARKStepGetNumLinIters");
     }
 
     bool imex_;

@@ -16,12 +16,20 @@ namespace {
 CallbackContext& context_of(void* user_data) { return *static_cast<CallbackContext*>(user_data); }
 double* data_of(N_Vector v) { return N_VGetArrayPointer(v); }
 
-/// Runs @p body; maps mesotherm::Error to +1 (recoverable) and any other exception to -1.
+/// Runs @p body; maps mesotherm::Error to +1 (recoverable), InternalError and any other
+/// exception to -1 (unrecoverable), and returns -1 without running it when a stop is requested.
 template <class Body>
 int guarded(CallbackContext& context, const char* where, double t, Body&& body) noexcept {
+    if (context.stop_flag != nullptr && context.stop_flag->load(std::memory_order_relaxed)) {
+        context.record_failure(where, t, "stop requested");
+        return -1;
+    }
     try {
         body();
         return 0;
+    } catch (const InternalError& e) {
+        context.record_failure(where, t, e.what());
+        return -1;
     } catch (const Error& e) {
         context.record_failure(where, t, e.what());
         return 1;
@@ -57,7 +65,11 @@ int rhs_part(RhsPart part, const char* where, realtype t, N_Vector y, N_Vector y
 }  // namespace
 
 void CallbackContext::record_failure(const char* where, double t, const std::string& what) {
-    callback_error = fmt::format("{} at t = {}: {}", where, t, what);
+    try {
+        callback_error = fmt::format("{} at t = {}: {}", where, t, what);
+    } catch (...) {
+        callback_error = "a callback failed (no memory to describe it)";
+    }
 }
 
 int rhs_full_trampoline(realtype t, N_Vector y, N_Vector ydot, void* user_data) {
@@ -75,7 +87,7 @@ int jacobian_trampoline(realtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix jac, 
     CallbackContext& context = context_of(user_data);
     ScopedPhaseTimer timer(context.seconds.jacobian);
     return guarded(context, "jacobian", t, [&] {
-        require(context.assembler != nullptr, "internal: Jacobian requested without an assembler");
+        require_invariant(context.assembler != nullptr, "Jacobian requested without an assembler");
         context.assembler->assemble(t, data_of(y), jac);
     });
 }

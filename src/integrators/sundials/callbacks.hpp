@@ -2,9 +2,12 @@
 /// @file callbacks.hpp
 /// @brief C-callable trampolines from SUNDIALS into an OdeProblem. Every trampoline catches
 ///        all exceptions: mesotherm::Error becomes a recoverable failure (+1, SUNDIALS may
-///        retry with a smaller step), anything else an unrecoverable one (-1). The message is
-///        kept so that the error thrown after a failed solve names the cause.
+///        retry with a smaller step); mesotherm::InternalError (a programming error) and
+///        anything else an unrecoverable one (-1), as is a raised stop flag (checked on entry,
+///        so a stop never waits for more than one evaluation). The message is kept so that
+///        the error thrown after a failed solve names the cause.
 
+#include <atomic>
 #include <string>
 
 #include <sundials/sundials_linearsolver.h>
@@ -32,6 +35,7 @@ struct CallbackContext {
     PhaseSeconds seconds;                    ///< per-phase wall time
     std::string callback_error;              ///< last exception caught in a callback
     std::string solver_message;              ///< last error reported by SUNDIALS itself
+    const std::atomic<bool>* stop_flag = nullptr;  ///< raised: every callback returns -1 at once
 
     /// Remembers a callback failure as "<where> at t = <t>: <what>".
     void record_failure(const char* where, double t, const std::string& what);

@@ -1,6 +1,7 @@
 // CVODE back end: BDF (stiff, Newton with a dense, KLU or GMRES linear solver) and Adams
 // (non-stiff; fixed-point iteration unless a linear solver is asked for explicitly).
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 
@@ -63,24 +64,25 @@ private:
     void reinitialize(double t) override { check(CVodeReInit(solver_memory_, t, y_), "CVodeReInit"); }
     double solver_time() const override {
         double t = 0.0;
-        CVodeGetCurrentTime(solver_memory_, &t);
+        // Only used in messages: a failure here must not hide the error being reported.
+        if (CVodeGetCurrentTime(solver_memory_, &t) != 0) return std::nan("");
         return t;
     }
     std::string flag_name(int flag) const override { return take_sundials_string(CVodeGetReturnFlagName(flag)); }
     int too_much_work_flag() const override { return CV_TOO_MUCH_WORK; }
 
     void collect_solver_stats(IntegratorStats& s) const override {
-        auto get = [this](int (*fn)(void*, long*)) { return sundials_counter(solver_memory_, fn); };
-        s.steps = get(CVodeGetNumSteps);
-        s.failed_steps = get(CVodeGetNumErrTestFails) + get(CVodeGetNumNonlinSolvConvFails);
-        s.rhs_evaluations = get(CVodeGetNumRhsEvals);
-        s.newton_iterations = get(CVodeGetNumNonlinSolvIters);
+        auto get = [this](int (*fn)(void*, long*), const char* name) { return sundials_counter(solver_memory_, fn, name); };
+        s.steps = get(CVodeGetNumSteps, "CVodeGetNumSteps");
+        s.failed_steps = get(CVodeGetNumErrTestFails, "CVodeGetNumErrTestFails") + get(CVodeGetNumNonlinSolvConvFails, "CVodeGetNumNonlinSolvConvFails");
+        s.rhs_evaluations = get(CVodeGetNumRhsEvals, "CVodeGetNumRhsEvals");
+        s.newton_iterations = get(CVodeGetNumNonlinSolvIters, "CVodeGetNumNonlinSolvIters");
         if (linear_solver_ != nullptr) {
-            s.rhs_evaluations += get(CVodeGetNumLinRhsEvals);
-            s.jacobian_setups = get(CVodeGetNumJacEvals);
-            s.preconditioner_setups = get(CVodeGetNumPrecEvals);
-            s.preconditioner_solves = get(CVodeGetNumPrecSolves);
-            s.linear_iterations = get(CVodeGetNumLinIters);
+            s.rhs_evaluations += get(CVodeGetNumLinRhsEvals, "CVodeGetNumLinRhsEvals");
+            s.jacobian_setups = get(CVodeGetNumJacEvals, "CVodeGetNumJacEvals");
+            s.preconditioner_setups = get(CVodeGetNumPrecEvals, "CVodeGetNumPrecEvals");
+            s.preconditioner_solves = get(CVodeGetNumPrecSolves, "CVodeGetNumPrecSolves");
+            s.linear_iterations = get(CVodeGetNumLinIters, "CVodeGetNumLinIters");
         }
     }
 };

@@ -1,6 +1,7 @@
 // ARKODE ERKStep back end: adaptive (or, with options.dt > 0, fixed-step) explicit
 // Runge-Kutta of ARKODE's default order (4) on the full f.
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 
@@ -44,16 +45,17 @@ private:
     }
     double solver_time() const override {
         double t = 0.0;
-        ERKStepGetCurrentTime(solver_memory_, &t);
+        // Only used in messages: a failure here must not hide the error being reported.
+        if (ERKStepGetCurrentTime(solver_memory_, &t) != 0) return std::nan("");
         return t;
     }
     std::string flag_name(int flag) const override { return take_sundials_string(ERKStepGetReturnFlagName(flag)); }
     int too_much_work_flag() const override { return ARK_TOO_MUCH_WORK; }
 
     void collect_solver_stats(IntegratorStats& s) const override {
-        s.steps = sundials_counter(solver_memory_, ERKStepGetNumSteps);
-        s.failed_steps = sundials_counter(solver_memory_, ERKStepGetNumErrTestFails);
-        s.rhs_evaluations = sundials_counter(solver_memory_, ERKStepGetNumRhsEvals);
+        s.steps = sundials_counter(solver_memory_, ERKStepGetNumSteps, "ERKStepGetNumSteps");
+        s.failed_steps = sundials_counter(solver_memory_, ERKStepGetNumErrTestFails, "ERKStepGetNumErrTestFails");
+        s.rhs_evaluations = sundials_counter(solver_memory_, ERKStepGetNumRhsEvals, "ERKStepGetNumRhsEvals");
     }
 };
 

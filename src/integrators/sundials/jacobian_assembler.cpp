@@ -17,7 +17,9 @@ JacobianAssembler::JacobianAssembler(OdeProblem& problem, RhsPart part, SUNLinea
 void JacobianAssembler::assemble(double t, const double* y, SUNMatrix target) {
     problem_.jacobian(t, y, part_, jacobian_);
     const std::int64_t n = problem_.size();
-    require(jacobian_.rows == n && jacobian_.cols == n &&
+    // A malformed Jacobian is a bug in the problem, not a hard step: InternalError, so the
+    // solver gives up at once instead of retrying with ever smaller steps.
+    require_invariant(jacobian_.rows == n && jacobian_.cols == n &&
                 static_cast<std::int64_t>(jacobian_.row_start.size()) == n + 1 &&
                 jacobian_.values.size() == jacobian_.col_index.size() &&
                 jacobian_.row_start.back() == jacobian_.nonzeros(),
@@ -25,6 +27,12 @@ void JacobianAssembler::assemble(double t, const double* y, SUNMatrix target) {
                         "expected {} x {})",
                         jacobian_.rows, jacobian_.cols, jacobian_.row_start.size(), jacobian_.col_index.size(),
                         jacobian_.values.size(), n, n));
+    for (std::int64_t r = 0; r < n; ++r)
+        require_invariant(jacobian_.row_start[r] <= jacobian_.row_start[r + 1],
+                          fmt::format("the problem's Jacobian row starts decrease at row {}", r));
+    for (std::size_t k = 0; k < jacobian_.col_index.size(); ++k)
+        require_invariant(jacobian_.col_index[k] >= 0 && jacobian_.col_index[k] < n,
+                          fmt::format("the problem's Jacobian has column {} outside 0..{}", jacobian_.col_index[k], n - 1));
     if (SUNMatGetID(target) == SUNMATRIX_DENSE)
         assemble_dense(target);
     else
@@ -49,7 +57,7 @@ void JacobianAssembler::rebuild_merged_pattern() {
         bool diagonal_done = false;
         for (std::int64_t k = jacobian_.row_start[r]; k < jacobian_.row_start[r + 1]; ++k) {
             const std::int64_t c = jacobian_.col_index[k];
-            require(c >= 0 && c < n, fmt::format("Jacobian column {} out of range in row {}", c, r));
+            require_invariant(c >= 0 && c < n, fmt::format("Jacobian column {} out of range in row {}", c, r));
             if (!diagonal_done && c >= r) {
                 if (c > r) merged_columns_.push_back(r);  // structural zero on the diagonal
                 diagonal_done = true;
@@ -64,11 +72,27 @@ void JacobianAssembler::rebuild_merged_pattern() {
     merged_valid_ = true;
 }
 
+void JacobianAssembler::require_same_pattern() const {
+    // An unchanged pattern_version() promises the same entries: each must land where the
+    // cached pattern put it, or the factorisation would silently use a wrong matrix.
+    for (std::int64_t r = 0; r < jacobian_.rows; ++r)
+        for (std::int64_t k = jacobian_.row_start[r]; k < jacobian_.row_start[r + 1]; ++k)
+            require_invariant(merged_columns_[merged_position_[k]] == jacobian_.col_index[k] &&
+                                  merged_position_[k] >= merged_row_start_[r] &&
+                                  merged_position_[k] < merged_row_start_[r + 1],
+                              fmt::format("Jacobian entry ({}, {}) lies outside the pattern of version {} "
+                                          "(the problem changed its pattern without a new pattern_version())",
+                                          r, jacobian_.col_index[k], merged_version_));
+}
+
 void JacobianAssembler::assemble_sparse(SUNMatrix target) {
-    require(SUNSparseMatrix_SparseType(target) == CSR_MAT, "internal: the KLU matrix must be CSR");
+    require_invariant(SUNSparseMatrix_SparseType(target) == CSR_MAT, "the KLU matrix must be CSR");
     const bool pattern_changed = !merged_valid_ || merged_version_ != problem_.pattern_version() ||
                                  merged_position_.size() != jacobian_.col_index.size();
-    if (pattern_changed) rebuild_merged_pattern();
+    if (pattern_changed)
+        rebuild_merged_pattern();
+    else
+        require_same_pattern();
 
     const auto nnz = static_cast<sunindextype>(merged_columns_.size());
     if (SUNSparseMatrix_NNZ(target) < nnz)

@@ -36,6 +36,8 @@ private:
     void assemble_dense(SUNMatrix target) const;
     void assemble_sparse(SUNMatrix target);
     void rebuild_merged_pattern();
+    /// Throws InternalError when an entry of jacobian_ lies outside the cached pattern.
+    void require_same_pattern() const;
 
     OdeProblem& problem_;
     RhsPart part_;

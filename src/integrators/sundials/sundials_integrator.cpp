@@ -26,9 +26,10 @@ std::string take_sundials_string(char* text) {
     return result;
 }
 
-std::int64_t sundials_counter(void* memory, int (*get)(void*, long*)) {
+std::int64_t sundials_counter(void* memory, int (*get)(void*, long*), const char* name) {
     long value = 0;
-    get(memory, &value);
+    const int flag = get(memory, &value);
+    if (flag != 0) throw InternalError(fmt::format("{} failed with return code {}", name, flag));
     return static_cast<std::int64_t>(value);
 }
 
@@ -99,7 +100,7 @@ void SundialsIntegrator::build_linear_solver(LinearSolver kind, RhsPart part) {
         inner = SUNLinSol_SPGMR(y_, options_.use_preconditioner ? SUN_PREC_LEFT : SUN_PREC_NONE,
                                 options_.krylov_dimension, context_);
         break;
-    case LinearSolver::Automatic: throw Error("internal: unresolved automatic linear solver");
+    case LinearSolver::Automatic: throw InternalError("unresolved automatic linear solver");
     }
     if (inner == nullptr)
         throw Error(fmt::format("{}: could not create the {} linear solver for {} unknowns", description_,
@@ -123,7 +124,25 @@ const double* SundialsIntegrator::state() const {
     return N_VGetArrayPointer(showing_output_ ? output_ : y_);
 }
 
+void SundialsIntegrator::set_stop_flag(const std::atomic<bool>* flag) {
+    Integrator::set_stop_flag(flag);
+    callbacks_.stop_flag = flag;
+}
+
+void SundialsIntegrator::show_last_step() {
+    time_ = reached_;
+    showing_output_ = false;
+}
+
+void SundialsIntegrator::throw_stop() const {
+    throw StopRequested(fmt::format("{}: stopped on request at t = {}", description_, reached_));
+}
+
 void SundialsIntegrator::take_one_step(double t_out, double t_target) {
+    if (stop_requested()) {
+        show_last_step();
+        throw_stop();
+    }
     if (steps_this_call_ >= options_.max_steps) {
         std::string message = fmt::format("{}: too much work: {} internal steps (max_steps) did not reach t = {}; "
                                           "stopped at t = {} ({})",
@@ -140,8 +159,9 @@ void SundialsIntegrator::take_one_step(double t_out, double t_target) {
     if (flag < 0) {
         // SUNDIALS leaves the last successful step in y_ (ARKODE's current time may be a
         // failed stage's): expose that step with its own time.
-        time_ = reached_;
-        showing_output_ = false;
+        show_last_step();
+        // A raised stop flag made a callback return -1: not a failure.
+        if (stop_requested()) throw_stop();
         throw_failure(flag, t_target);
     }
     reached_ = t_reached;
@@ -150,6 +170,12 @@ void SundialsIntegrator::take_one_step(double t_out, double t_target) {
     callbacks_.callback_error.clear();  // recovered from; do not blame later failures on it
     callbacks_.solver_message.clear();
     problem_.step_accepted(t_reached, N_VGetArrayPointer(y_));
+    try {
+        check_step(t_reached, N_VGetArrayPointer(y_));
+    } catch (...) {
+        show_last_step();
+        throw;
+    }
 }
 
 void SundialsIntegrator::throw_failure(int flag, double t_out) const {

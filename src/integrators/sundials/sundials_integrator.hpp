@@ -23,8 +23,10 @@ namespace mesotherm {
 /// A string SUNDIALS malloc'ed (e.g. a return-flag name), copied and freed.
 std::string take_sundials_string(char* text);
 
-/// One `long` counter of solver memory @p memory read with getter @p get (0 if it fails).
-std::int64_t sundials_counter(void* memory, int (*get)(void*, long*));
+/// One `long` counter of solver memory @p memory read with getter @p get, named @p name in
+/// the InternalError thrown when the getter fails (a programming error: wrong memory, no
+/// linear solver attached).
+std::int64_t sundials_counter(void* memory, int (*get)(void*, long*), const char* name);
 
 /// Base of the SUNDIALS back ends.
 ///
@@ -45,6 +47,7 @@ public:
     IntegratorStats stats() const override;
     void reset(double t, const double* y) override;
     std::string description() const override { return description_; }
+    void set_stop_flag(const std::atomic<bool>* flag) override;
 
 protected:
     SundialsIntegrator(OdeProblem& problem, const IntegratorOptions& options, double t0, const double* y0);
@@ -98,6 +101,9 @@ protected:
 
 private:
     void take_one_step(double t_out, double t_target);
+    /// Shows the last successful step (y_ at reached_) as state() and time().
+    void show_last_step();
+    [[noreturn]] void throw_stop() const;
     [[noreturn]] void throw_failure(int flag, double t_out) const;
 
     double time_ = 0.0;           ///< time of state()

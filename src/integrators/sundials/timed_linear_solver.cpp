@@ -56,7 +56,7 @@ int timed_free(SUNLinearSolver s) {
 }  // namespace
 
 SUNLinearSolver make_timed_linear_solver(SUNLinearSolver inner, double* seconds, SUNContext context) {
-    require(inner != nullptr, "internal: no linear solver to wrap");
+    require_invariant(inner != nullptr, "no linear solver to wrap");
     SUNLinearSolver s = SUNLinSolNewEmpty(context);
     if (s == nullptr) {
         SUNLinSolFree(inner);

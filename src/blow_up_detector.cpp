@@ -1,0 +1,64 @@
+#include "blow_up_detector.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "mesotherm/error.hpp"
+
+namespace mesotherm {
+namespace {
+
+const char* axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"; }
+
+}  // namespace
+
+BlowUpDetector::BlowUpDetector(const Simulation& simulation, std::int64_t first_step)
+    : simulation_(simulation), layout_(simulation.layout()), box_(simulation.model().system().box()) {
+    good_.time = simulation.time();
+    good_.step = first_step;
+    good_.y = Eigen::Map<const Vector>(simulation.state(), layout_.size());
+    good_.flows = simulation.flows();
+}
+
+std::string BlowUpDetector::find_blow_up(const double* y) const {
+    const std::int64_t n = layout_.size();
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (std::isfinite(y[i])) continue;
+        const Block block = i < layout_.offset(Block::Velocity)      ? Block::Position
+                            : i < layout_.offset(Block::Temperature) ? Block::Velocity
+                                                                     : Block::Temperature;
+        const std::int64_t within = i - layout_.offset(block);
+        const std::int64_t particle = block == Block::Temperature ? within : within / layout_.dim;
+        const char* what = block == Block::Position ? "position" : block == Block::Velocity ? "velocity" : "temperature";
+        return fmt::format("the {} of particle {} is not finite ({})", what, particle, y[i]);
+    }
+    for (int axis = 0; axis < layout_.dim; ++axis) {
+        if (box_.periodic(axis)) continue;
+        const double margin = runaway_box_lengths * box_.length(axis);
+        const double lo = box_.lo[axis] - margin, hi = box_.hi[axis] + margin;
+        for (int p = 0; p < layout_.particles; ++p) {
+            const double x = y[layout_.index(Block::Position, p, axis)];
+            if (x >= lo && x <= hi) continue;
+            return fmt::format("particle {} flew out of the box: {} = {:.6g} lies more than {} box lengths ({:.6g}) "
+                               "beyond the box [{:.6g}, {:.6g}] on the free axis {}",
+                               p, axis_name(axis), x, runaway_box_lengths, margin, box_.lo[axis], box_.hi[axis],
+                               axis_name(axis));
+        }
+    }
+    return {};
+}
+
+void BlowUpDetector::check(double t, const double* y) {
+    const std::string cause = find_blow_up(y);
+    const std::int64_t step = good_.step + 1;
+    if (!cause.empty())
+        throw Error(fmt::format("blow-up at t = {} (step {}): {}; the last good state is at t = {} (step {})", t, step,
+                                cause, good_.time, good_.step));
+    good_.time = t;
+    good_.step = step;
+    good_.y = Eigen::Map<const Vector>(y, layout_.size());
+    good_.flows = simulation_.flows();
+}
+
+}  // namespace mesotherm
