@@ -19,6 +19,7 @@ option(MESOTHERM_BUILD_TESTS "Build the GoogleTest suite" ${MESOTHERM_IS_TOP_LEV
 option(MESOTHERM_BUILD_BENCH "Build the Google Benchmark programs in bench/" OFF)
 option(MESOTHERM_BUILD_CLI "Build the mesotherm command-line program" ${MESOTHERM_IS_TOP_LEVEL})
 option(MESOTHERM_INSTALL "Generate the install rules and the CMake package" ${MESOTHERM_IS_TOP_LEVEL})
+option(MESOTHERM_BUILD_CHECKS "Test the build itself: headers compile alone, the SUNDIALS range check (compile-time only; off in the sanitizer tree)" ON)
 option(MESOTHERM_SANITIZE "Build library, CLI and tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MESOTHERM_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
 if(MESOTHERM_SANITIZE OR MESOTHERM_FUZZ)
@@ -46,15 +47,20 @@ if(MESOTHERM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED CONFIG)
   add_subdirectory(tests)
-  include(cmake/MesothermHeaderCheck.cmake)
-  # Every public header compiles on its own, seeing only what a consumer sees (Eigen).
-  mesotherm_add_header_check(mesotherm_headers_standalone
-    INCLUDE_DIR ${PROJECT_SOURCE_DIR}/include LINK Eigen3::Eigen)
-  add_test(NAME headers_standalone
-    COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target mesotherm_headers_standalone)
-  add_test(NAME header_check_rejects_missing_include
-    COMMAND ${CMAKE_COMMAND} -DWORK_DIR=${PROJECT_BINARY_DIR}/header-check-selftest
-            -DCXX=${CMAKE_CXX_COMPILER} -P ${PROJECT_SOURCE_DIR}/cmake/HeaderCheckSelfTest.cmake)
+  if(MESOTHERM_BUILD_CHECKS)
+    include(cmake/MesothermHeaderCheck.cmake)
+    # Every public header compiles on its own, seeing only what a consumer sees (Eigen).
+    mesotherm_add_header_check(mesotherm_headers_standalone
+      INCLUDE_DIR ${PROJECT_SOURCE_DIR}/include LINK Eigen3::Eigen)
+    add_test(NAME headers_standalone
+      COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target mesotherm_headers_standalone)
+    add_test(NAME sundials_outside_supported_range_is_refused
+      COMMAND ${CMAKE_COMMAND} -DWORK_DIR=${PROJECT_BINARY_DIR}/sundials-range-selftest
+              -P ${PROJECT_SOURCE_DIR}/cmake/SundialsVersionSelfTest.cmake)
+    add_test(NAME header_check_rejects_missing_include
+      COMMAND ${CMAKE_COMMAND} -DWORK_DIR=${PROJECT_BINARY_DIR}/header-check-selftest
+              -DCXX=${CMAKE_CXX_COMPILER} -P ${PROJECT_SOURCE_DIR}/cmake/HeaderCheckSelfTest.cmake)
+  endif()
 endif()
 if(MESOTHERM_FUZZ)
   add_subdirectory(fuzz)

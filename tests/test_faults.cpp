@@ -365,8 +365,12 @@ TEST_P(StopSignal, StopsWithinASecondWithItsStatusAFinishedFileAndACheckpoint) {
     const Outcome outcome = finish(pid, dir, 60.0);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
     EXPECT_EQ(outcome.status, GetParam().status) << outcome.err;
-    // One second is the design bound; the slack covers a loaded machine and the sanitizers.
-    EXPECT_LT(seconds, 3.0) << "the stop took " << seconds << " s";
+    // Not a benchmark: a frame here takes minutes, so a stop that waited for the next frame
+    // (the old behaviour) fails this by far. Measured on an idle machine: 0.2 to 1 s, the
+    // checkpoint and closing the file included (docs/hardening.md); the bound leaves room
+    // for a loaded machine and the sanitizers. The one-evaluation bound itself is tested
+    // without timing in test_faults_integrator (StopFlag.RaisedMidEvaluation...).
+    EXPECT_LT(seconds, 20.0) << "the stop took " << seconds << " s";
     RecordProperty("stop_seconds", std::to_string(seconds));
     std::cerr << "stop took " << seconds << " s\n";
     EXPECT_NE(outcome.err.find("mesotherm restart"), std::string::npos) << outcome.err;
