@@ -1,5 +1,6 @@
 #include "mesotherm/lattice.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -7,6 +8,10 @@
 
 namespace mesotherm {
 namespace {
+
+/// Most particles a lattice may have: far beyond what one process integrates, and below
+/// where the cell counts' product or the state size would overflow.
+constexpr long max_lattice_particles = 10'000'000;
 
 /// Conventional cell: edge lengths (in units of the spacing) and basis points.
 struct UnitCell {
@@ -76,6 +81,12 @@ Lattice make_lattice(const LatticeSpec& spec) {
     const UnitCell cell = unit_cell(spec.kind);
     const Vec3 edge = cell.edges * spec.spacing;
     const int nz = dim == 3 ? spec.cells[2] : 1;
+    // In floating point first: the product of three int cell counts overflows any integer.
+    const double wanted = double(spec.cells[0]) * double(spec.cells[1]) * double(nz) * double(cell.basis.size());
+    require(wanted <= double(max_lattice_particles),
+            "lattice: cells " + std::to_string(spec.cells[0]) + " x " + std::to_string(spec.cells[1]) +
+                (dim == 3 ? " x " + std::to_string(nz) : std::string()) + " make " + std::to_string(static_cast<long long>(std::min(wanted, 9e18))) +
+                " particles, more than the " + std::to_string(max_lattice_particles) + " a lattice may have");
     const long count = long(spec.cells[0]) * spec.cells[1] * nz * long(cell.basis.size());
 
     Lattice lattice;
