@@ -28,9 +28,15 @@ if(MESOTHERM_IS_TOP_LEVEL)
   find_package(pybind11 2.6 CONFIG QUIET)
 endif()
 option(MESOTHERM_PYTHON "Build the mesotherm Python module (needs pybind11)" ${pybind11_FOUND})
+option(MESOTHERM_BUILD_CHECKS "Test the build itself: headers compile alone, the SUNDIALS range check (compile-time only; off in the sanitizer tree)" ON)
+option(MESOTHERM_SANITIZE "Build library, CLI and tests with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MESOTHERM_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
+if(MESOTHERM_SANITIZE OR MESOTHERM_FUZZ)
+  include(cmake/MesothermSanitize.cmake)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SUNDIALS 6.4 REQUIRED CONFIG)
+include(cmake/MesothermFindSundials.cmake)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(toml11 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
@@ -59,15 +65,23 @@ if(MESOTHERM_BUILD_TESTS)
   if(MESOTHERM_PYTHON)
     add_subdirectory(tests/python)
   endif()
-  include(cmake/MesothermHeaderCheck.cmake)
-  # Every public header compiles on its own, seeing only what a consumer sees (Eigen).
-  mesotherm_add_header_check(mesotherm_headers_standalone
-    INCLUDE_DIR ${PROJECT_SOURCE_DIR}/include LINK Eigen3::Eigen)
-  add_test(NAME headers_standalone
-    COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target mesotherm_headers_standalone)
-  add_test(NAME header_check_rejects_missing_include
-    COMMAND ${CMAKE_COMMAND} -DWORK_DIR=${PROJECT_BINARY_DIR}/header-check-selftest
-            -DCXX=${CMAKE_CXX_COMPILER} -P ${PROJECT_SOURCE_DIR}/cmake/HeaderCheckSelfTest.cmake)
+  if(MESOTHERM_BUILD_CHECKS)
+    include(cmake/MesothermHeaderCheck.cmake)
+    # Every public header compiles on its own, seeing only what a consumer sees (Eigen).
+    mesotherm_add_header_check(mesotherm_headers_standalone
+      INCLUDE_DIR ${PROJECT_SOURCE_DIR}/include LINK Eigen3::Eigen)
+    add_test(NAME headers_standalone
+      COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target mesotherm_headers_standalone)
+    add_test(NAME sundials_outside_supported_range_is_refused
+      COMMAND ${CMAKE_COMMAND} -DWORK_DIR=${PROJECT_BINARY_DIR}/sundials-range-selftest
+              -P ${PROJECT_SOURCE_DIR}/cmake/SundialsVersionSelfTest.cmake)
+    add_test(NAME header_check_rejects_missing_include
+      COMMAND ${CMAKE_COMMAND} -DWORK_DIR=${PROJECT_BINARY_DIR}/header-check-selftest
+              -DCXX=${CMAKE_CXX_COMPILER} -P ${PROJECT_SOURCE_DIR}/cmake/HeaderCheckSelfTest.cmake)
+  endif()
+endif()
+if(MESOTHERM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(MESOTHERM_BUILD_BENCH)
   find_package(benchmark REQUIRED CONFIG)
