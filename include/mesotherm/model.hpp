@@ -36,6 +36,15 @@ struct EnergyFlows {
     double supplied() const { return reservoir_heat + prescribed_work + external_work; }
 };
 
+/// Per-particle fields at one state, for output and analysis (each of length N).
+struct ParticleFields {
+    Vector pair_weight;        ///< alpha(T_i): 1 solid-like, 0 liquid-like (the phase)
+    Vector potential_energy;   ///< e_i, particle i's share of E (sums to the potential energy)
+    Vector density;            ///< n_i, the many-body local density
+    Vector heating_power;      ///< heat into particle i: dissipative heating q_i plus conduction Q_i
+    Vector strain_rate;        ///< |S_i| (Frobenius norm of the local strain-rate tensor; 0 without dissipation)
+};
+
 /// The model of THEORY.md: conservative forces, dissipation, heating and conduction over one
 /// System, with group conditions. It owns a neighbour list (rebuilt when a particle moved more
 /// than half the skin, at which point pattern_version() increments) and the Jacobian pattern.
@@ -77,6 +86,8 @@ public:
     void reset_flows(double t, const double* y);
     /// Continues the accounting of an earlier run (restart from a checkpoint).
     void restore_flows(const EnergyFlows& flows);
+    /// Phase, potential energy, density, heating power and strain-rate magnitude of every particle at @p y.
+    ParticleFields particle_fields(const double* y);
     /// Forces (conservative + dissipative + external) on every particle at @p y, D x N.
     Matrix total_forces(const double* y);
 

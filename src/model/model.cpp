@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mesotherm/error.hpp"
+#include "mesotherm/physics/mixing.hpp"
 #include "model/model_impl.hpp"
 
 namespace mesotherm {
@@ -173,6 +174,25 @@ Matrix Model::total_forces(const double* y) {
     Matrix f = m.terms.potential.forces + m.external_force;
     if (m.dissipation_on) f += m.terms.dissipation.forces;
     return f;
+}
+
+ParticleFields Model::particle_fields(const double* y) {
+    Impl& m = *impl_;
+    m.evaluate(y, true);
+    const int n = m.layout.particles;
+    ParticleFields fields;
+    fields.pair_weight.resize(n);
+    const ConstVectorMap T = m.layout.temperatures(y);
+    for (int i = 0; i < n; ++i) fields.pair_weight[i] = pair_weight(m.options.potential, T[i]).value;
+    fields.potential_energy = m.terms.potential.particle_energy;
+    fields.density = m.terms.potential.density;
+    fields.heating_power = m.terms.heat_power;
+    fields.strain_rate = Vector::Zero(n);
+    if (m.dissipation_on) {
+        const Matrix S = strain_rates(velocity_gradients(m.terms.stencil, m.layout.velocities(y)), m.layout.dim);
+        fields.strain_rate = S.colwise().norm().transpose();
+    }
+    return fields;
 }
 
 FlowRates Model::Impl::flow_rates(const double* y) {
