@@ -17,3 +17,13 @@ foreach(source ${MESOTHERM_TEST_SOURCES})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# Real tools read the output (tests/output/): ParaView's default reader (pvbatch), H5MD 1.1
+# conformance (h5py), MDAnalysis. They use Debian's /usr/bin/python3 with the packages
+# scripts/install-deps installs.
+if(TARGET mesotherm_cli)
+  add_test(NAME output.paraview_reads_sidecars
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_paraview.py
+      $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-paraview)
+  set_tests_properties(output.paraview_reads_sidecars PROPERTIES TIMEOUT 300)
+endif()

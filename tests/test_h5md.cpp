@@ -397,24 +397,38 @@ TEST_F(H5mdTest, XdmfSidecarPointsAtExistingDatasetsWithTheRightShape) {
         EXPECT_EQ(count("Name=\"force\""), static_cast<std::size_t>(frames));
         EXPECT_EQ(count("Name=\"mass\""), static_cast<std::size_t>(frames));
 
-        // Every heavy-data reference names an existing dataset with exactly the stated dims.
+        // Every heavy-data reference names an existing dataset. A whole dataset states its own
+        // dims; a frame selection "path|start:stride:count:dims" states the dims of one entry
+        // and the dataset's full dims after the last ':'.
         const hid_t file_id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
         ASSERT_GE(file_id, 0);
-        const std::regex heavy("Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):([^<]+)</DataItem>");
-        std::size_t references = 0;
+        const std::regex heavy("Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):([^<|]+)(\\|[^<]*)?</DataItem>");
+        auto dims_in = [](const std::string& text) {
+            std::stringstream stated(text);
+            std::vector<hsize_t> dims;
+            for (hsize_t extent; stated >> extent;) dims.push_back(extent);
+            return dims;
+        };
+        std::size_t references = 0, selections = 0;
         for (auto it = std::sregex_iterator(xml.begin(), xml.end(), heavy); it != std::sregex_iterator(); ++it) {
             ++references;
             EXPECT_EQ((*it)[2].str(), "movie" + std::to_string(dim) + ".h5");
             const std::string dataset = (*it)[3].str();
             ASSERT_TRUE(exists(file_id, dataset)) << dataset;
-            std::stringstream stated((*it)[1].str());
-            std::vector<hsize_t> dims;
-            for (hsize_t extent; stated >> extent;) dims.push_back(extent);
-            EXPECT_EQ(dims, dims_of(file_id, dataset)) << dataset;
+            const std::vector<hsize_t> full = dims_of(file_id, dataset);
+            if (!(*it)[4].matched || (*it)[4].length() == 0) {
+                EXPECT_EQ(dims_in((*it)[1].str()), full) << dataset;
+                continue;
+            }
+            ++selections;
+            const std::string selection = (*it)[4].str().substr(1);
+            EXPECT_EQ(dims_in((*it)[1].str()), std::vector<hsize_t>(full.begin() + 1, full.end())) << dataset;
+            EXPECT_EQ(dims_in(selection.substr(selection.rfind(':') + 1)), full) << dataset;
         }
         EXPECT_EQ(references, static_cast<std::size_t>(frames) * 5);  // geometry, T, v, f, mass
-        // Hyperslab selections: "start stride count" for each frame k is "k 0 [0]  1 1 [1]  1 n [d]".
-        const std::string last_slab = dim == 2 ? "19 0 0  1 1 1  1 6 2" : "19 0 0  1 1 1  1 6 3";
+        EXPECT_EQ(selections, static_cast<std::size_t>(frames) * 4);
+        // Frame selections: "start:stride:count:dims" for frame k is "k 0 [0]:1 1 [1]:1 n [d]:F n [d]".
+        const std::string last_slab = dim == 2 ? "|19 0 0:1 1 1:1 6 2:20 6 2" : "|19 0 0:1 1 1:1 6 3:20 6 3";
         EXPECT_NE(xml.find(last_slab), std::string::npos);
         EXPECT_NE(xml.find("<Time Value=\"" + [&] {
             std::ostringstream s;

@@ -36,8 +36,9 @@ std::string dims_text(const std::vector<std::int64_t>& dims) {
     return text;
 }
 
-/// A HyperSlab DataItem taking entry @p frame of dataset @p path, whose entries have shape
-/// @p entry_shape, out of @p frames entries.
+/// An HDF DataItem taking entry @p frame of dataset @p path (whose entries have shape
+/// @p entry_shape, out of @p frames entries) with Xdmf 3's "path|start:stride:count:dims"
+/// selection. ParaView's default reader (Xdmf3ReaderS) reads this, but not HyperSlab items.
 void write_frame_slab(std::ostream& out, const std::string& file, const std::string& path, std::int64_t frame,
                       std::int64_t frames, const std::vector<std::int64_t>& entry_shape, const char* indent) {
     std::vector<std::int64_t> count{1}, full{frames}, start{frame}, stride{1};
@@ -47,14 +48,10 @@ void write_frame_slab(std::ostream& out, const std::string& file, const std::str
         start.push_back(0);
         stride.push_back(1);
     }
-    const auto rank = static_cast<std::int64_t>(count.size());
-    out << indent << "<DataItem ItemType=\"HyperSlab\" Type=\"HyperSlab\" Dimensions=\"" << dims_text(count)
-        << "\">\n"
-        << indent << "  <DataItem Dimensions=\"3 " << rank << "\" Format=\"XML\">" << dims_text(start) << "  "
-        << dims_text(stride) << "  " << dims_text(count) << "</DataItem>\n"
-        << indent << "  <DataItem Dimensions=\"" << dims_text(full)
-        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":" << path << "</DataItem>\n"
-        << indent << "</DataItem>\n";
+    out << indent << "<DataItem Dimensions=\"" << dims_text(entry_shape)
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << file << ":" << path << "|"
+        << dims_text(start) << ":" << dims_text(stride) << ":" << dims_text(count) << ":" << dims_text(full)
+        << "</DataItem>\n";
 }
 
 void write_frame_attribute(std::ostream& out, const XdmfLayout& layout, const std::string& file, const char* name,
@@ -85,9 +82,10 @@ std::string xdmf_text(const XdmfLayout& layout) {
     for (std::int64_t frame = 0; frame < frames; ++frame) {
         out << "      <Grid Name=\"frame " << frame << "\" GridType=\"Uniform\">\n"
             << "        <Time Value=\"" << layout.times[static_cast<std::size_t>(frame)] << "\"/>\n"
-            // One poly-vertex cell over all N particles; its connectivity 0..N-1 is implicit.
-            << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"1\" NodesPerElement=\"" << n
-            << "\"/>\n"
+            // N one-vertex cells with implicit connectivity 0..N-1 (a single N-vertex cell
+            // without connectivity crashes Xdmf3ReaderS).
+            << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+            << "\" NodesPerElement=\"1\"/>\n"
             << "        <Geometry GeometryType=\"" << (layout.dimension == 2 ? "XY" : "XYZ") << "\">\n";
         write_frame_slab(out, file, "/particles/all/position/value", frame, frames, {n, layout.dimension},
                          "          ");

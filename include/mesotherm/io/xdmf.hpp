@@ -3,8 +3,10 @@
 /// @brief The XDMF 3 sidecar that lets ParaView open an H5MD trajectory without plugins.
 ///
 /// The sidecar `<stem>.xmf` sits next to `<stem>.h5` and holds a temporal collection with one
-/// uniform grid per frame: a Polyvertex topology over the N particles, Geometry XY (2D) or
-/// XYZ (3D) as a hyperslab of /particles/all/position/value, and node attributes temperature,
+/// uniform grid per frame: N Polyvertex cells of one particle each (implicit connectivity),
+/// Geometry XY (2D) or XYZ (3D) selecting frame k of /particles/all/position/value with Xdmf 3's
+/// "file:path|start:stride:count:dims" HDF reference (ParaView's default reader, Xdmf3ReaderS,
+/// reads that but not HyperSlab DataItems), and node attributes temperature,
 /// velocity (vector), force (vector, when stored) and mass. Data stay in the .h5 file, which
 /// the sidecar names by its base name, so the pair can be moved together.
 

@@ -1,0 +1,88 @@
+"""ctest check: ParaView's default reader opens mesotherm's 2D, 3D and checkpoint sidecars.
+
+Runs the small cases of this directory with the mesotherm CLI, opens every sidecar with pvbatch
+(paraview_read.py) and compares each frame's points, temperature and velocity arrays and the
+time steps with the H5MD file as h5py reads it.
+    check_paraview.py MESOTHERM_CLI WORK_DIR
+"""
+import os
+import shutil
+import subprocess
+import sys
+
+import h5py
+import numpy
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def fail(message):
+    print("check_paraview: FAIL: " + message)
+    sys.exit(1)
+
+
+def pvbatch_command():
+    pvbatch = shutil.which("pvbatch")
+    if pvbatch is None:
+        fail("pvbatch not found: install Debian's paraview (scripts/install-deps)")
+    command = [pvbatch, "--force-offscreen-rendering"]
+    # Debian's ParaView renders through X; without a display, run it under a virtual one.
+    if not os.environ.get("DISPLAY"):
+        xvfb_run = shutil.which("xvfb-run")
+        if xvfb_run is None:
+            fail("no DISPLAY and no xvfb-run: install Debian's xvfb (scripts/install-deps)")
+        command = [xvfb_run, "-a", "-s", "-screen 0 1024x768x24 +extension GLX"] + command
+    return command
+
+
+def compare(h5_path, npz_path):
+    read = numpy.load(npz_path)
+    with h5py.File(h5_path, "r") as f:
+        position = f["particles/all/position"]
+        times = position["time"][:]
+        positions = position["value"][:]
+        temperatures = f["particles/all/temperature/value"][:]
+        velocities = f["particles/all/velocity/value"][:]
+    frames, n, dim = positions.shape
+    if str(read["reader"]) != "Xdmf3ReaderS":
+        print("check_paraview: note: ParaView chose " + str(read["reader"]))
+    if len(read["times"]) != frames or (frames > 1 and not numpy.array_equal(read["times"], times)):
+        fail("%s: ParaView's time steps %s, the file has %s" % (h5_path, list(read["times"]), list(times)))
+    for k in range(frames):
+        points = read["points_%d" % k]
+        if points.shape != (n, 3):
+            fail("%s frame %d: ParaView has %d points, the file %d" % (h5_path, k, len(points), n))
+        if not numpy.array_equal(points[:, :dim], positions[k]) or (dim == 2 and points[:, 2].any()):
+            fail("%s frame %d: positions differ" % (h5_path, k))
+        for name, expected in (("temperature", temperatures[k]), ("velocity", velocities[k])):
+            key = "%s_%d" % (name, k)
+            if key not in read:
+                fail("%s frame %d: ParaView has no '%s' array" % (h5_path, k, name))
+            values = read[key][:, :dim] if name == "velocity" else read[key]
+            if not numpy.array_equal(values, expected):
+                fail("%s frame %d: '%s' differs" % (h5_path, k, name))
+    print("check_paraview: %s: %d frames x %d particles read by %s" % (h5_path, frames, n, read["reader"]))
+
+
+def main():
+    cli, work = sys.argv[1], sys.argv[2]
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    pvbatch = pvbatch_command()
+    for case in ("small-2d", "small-3d"):
+        h5 = os.path.join(work, case + ".h5")
+        subprocess.run([cli, "run", os.path.join(HERE, case + ".toml"), "--output", h5], check=True,
+                       stdout=subprocess.DEVNULL)
+        for stem in (case, case + ".checkpoint"):
+            xmf, png, npz = (os.path.join(work, stem + suffix) for suffix in (".xmf", ".png", ".npz"))
+            result = subprocess.run(pvbatch + [os.path.join(HERE, "paraview_read.py"), xmf, png, npz],
+                                    stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            if result.returncode != 0 or not os.path.exists(npz):
+                print(result.stdout[-3000:])
+                fail("pvbatch failed on %s (exit %d)" % (xmf, result.returncode))
+            compare(os.path.join(work, stem + ".h5"), npz)
+    shutil.rmtree(work)
+    print("check_paraview: OK")
+
+
+main()
