@@ -49,7 +49,8 @@ class RunRecorder {
 public:
     RunRecorder(Simulation& sim, const RunOptions& options, const std::string& case_text, std::int64_t first_step)
         : sim_(sim), options_(options), case_text_(case_text), first_step_(first_step),
-          writer_(options.output, sim.model().system().box(), sim.model().system().masses(), writer_options(case_text)) {}
+          writer_(options.output, sim.model().system().box(), sim.model().system().masses(),
+                  writer_options(case_text, options.author)) {}
 
     std::int64_t step_number() const { return first_step_ + sim_.stats().steps; }
 
@@ -66,7 +67,10 @@ public:
     }
 
     void write_checkpoint_now() {
-        write_checkpoint(options_.checkpoint_path(), make_checkpoint(sim_, case_text_, step_number()));
+        CheckpointData data = make_checkpoint(sim_, case_text_, step_number());
+        data.author = options_.author;
+        data.observables = observables(sim_.energy(), sim_.flows());
+        write_checkpoint(options_.checkpoint_path(), data);
     }
 
     void finish() {
@@ -77,9 +81,10 @@ public:
     std::int64_t frames() const { return writer_.frame_count(); }
 
 private:
-    static H5mdWriterOptions writer_options(const std::string& case_text) {
+    static H5mdWriterOptions writer_options(const std::string& case_text, const std::string& author) {
         H5mdWriterOptions o;
         o.case_text = case_text;
+        o.author = author;
         return o;
     }
 

@@ -26,4 +26,8 @@ if(TARGET mesotherm_cli)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_paraview.py
       $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-paraview)
   set_tests_properties(output.paraview_reads_sidecars PROPERTIES TIMEOUT 300)
+  add_test(NAME output.h5md_conformance
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_h5md.py
+      $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-h5md)
+  set_tests_properties(output.h5md_conformance PROPERTIES TIMEOUT 300)
 endif()

@@ -16,6 +16,7 @@
 #include <functional>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <limits>
 #include <random>
 #include <regex>
@@ -103,6 +104,14 @@ void write_trajectory(const std::string& path, const Box& box, const Trajectory&
 
 bool same(const Matrix& a, const Matrix& b) {
     return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
+}
+
+/// Positions read back: stored wrapped into the box on periodic axes and unwrapped by the
+/// reader (wrapped + image * edge), so equal to the written ones up to rounding of that sum.
+bool same_positions(const Matrix& read, const Matrix& written) {
+    if (read.rows() != written.rows() || read.cols() != written.cols()) return false;
+    const double scale = std::max(1.0, written.cwiseAbs().maxCoeff());
+    return ((read - written).cwiseAbs().array() <= 8 * std::numeric_limits<double>::epsilon() * scale).all();
 }
 
 std::string message_of(const std::function<void()>& action) {
@@ -243,7 +252,7 @@ TEST_F(H5mdTest, FramesObservablesAndParametersReadBackExactly) {
                 const H5mdFrame frame = reader.read_frame(k);
                 EXPECT_EQ(frame.step, t.steps[k]);
                 EXPECT_EQ(frame.time, t.times[k]);
-                EXPECT_TRUE(same(frame.positions, t.x[k])) << "frame " << k;
+                EXPECT_TRUE(same_positions(frame.positions, t.x[k])) << "frame " << k;
                 EXPECT_TRUE(same(frame.velocities, t.v[k])) << "frame " << k;
                 EXPECT_TRUE(same(frame.temperatures, t.T[k])) << "frame " << k;
                 ASSERT_EQ(frame.forces.has_value(), forces);
@@ -251,7 +260,7 @@ TEST_F(H5mdTest, FramesObservablesAndParametersReadBackExactly) {
                     EXPECT_TRUE(same(*frame.forces, t.f[k]));
                 }
             }
-            EXPECT_TRUE(same(reader.read_frame(-1).positions, t.x.back()));
+            EXPECT_TRUE(same_positions(reader.read_frame(-1).positions, t.x.back()));
             EXPECT_EQ(reader.observable_names(), (std::vector<std::string>{"kinetic_energy", "total_energy"}));
             const H5mdObservable kinetic = reader.observable("kinetic_energy");
             EXPECT_EQ(kinetic.steps, t.steps);
@@ -339,7 +348,8 @@ TEST_F(H5mdTest, ReaderCountsOnlyCommittedFrames) {
         H5Dclose(dataset);
         H5Fclose(file_id);
     };
-    const std::vector<std::string> series{"position", "velocity", "temperature"};
+    // make_box is periodic along x, so positions come with their H5MD image series.
+    const std::vector<std::string> series{"position", "image", "velocity", "temperature"};
     // value and time of frame 3 grown in every series, no step yet: still 3 frames.
     for (const auto& name : series) {
         grow("/particles/all/" + name + "/value", 4, h5md_unwritten_step);
@@ -351,6 +361,7 @@ TEST_F(H5mdTest, ReaderCountsOnlyCommittedFrames) {
     EXPECT_EQ(H5mdReader(path).frame_count(), 3);
     // position and velocity committed, temperature not: the frame is incomplete, still 3.
     grow("/particles/all/position/step", 4, 1000);
+    grow("/particles/all/image/step", 4, 1000);
     grow("/particles/all/velocity/step", 4, 1000);
     EXPECT_EQ(H5mdReader(path).frame_count(), 3);
     EXPECT_EQ(H5mdReader(path).steps().size(), 3u);
@@ -477,7 +488,7 @@ TEST_F(H5mdTest, ReadStateRejectsNonFiniteValuesNamingTheQuantity) {
     write_trajectory(path, make_box(3), t, false);
 
     const H5mdState good = read_state(path, 0);
-    EXPECT_TRUE(same(good.frame.positions, t.x[0]));
+    EXPECT_TRUE(same_positions(good.frame.positions, t.x[0]));
     EXPECT_TRUE(same(good.masses, masses_for(8)));
 
     const std::string temperature_error = message_of([&] { read_state(path, 1); });

@@ -21,6 +21,7 @@ struct RunOptions {
     double checkpoint_interval = 0.0;   ///< time between checkpoints; 0: only at the end or on a stop
     std::string checkpoint;             ///< checkpoint file; empty: `<output stem>.checkpoint.h5`
     bool write_forces = false;          ///< add /particles/all/force to every frame
+    std::string author;                 ///< H5MD author of outputs and checkpoints; empty: the login name
     int progress_reports_per_frame = 4; ///< how often between frames hooks.on_progress is called
 
     /// Throws mesotherm::Error naming the key (`run.t_end`, ...) when a value is out of range.

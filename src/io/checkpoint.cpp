@@ -52,17 +52,22 @@ void write_checkpoint_group(const std::string& path, const CheckpointData& data)
         for (const auto& [name, value] : data.extra) hdf5::write_attribute(extra.get(), name, value);
         Handle counters = hdf5::create_group(group.get(), "counters");
         for (const auto& [name, value] : data.counters) hdf5::write_attribute(counters.get(), name, value);
+        // The frame holds positions wrapped into the box; these are the exact (unwrapped)
+        // ones, so a restart continues from bit-identical positions.
+        const std::vector<hsize_t> shape{static_cast<hsize_t>(data.x.cols()), static_cast<hsize_t>(data.x.rows())};
+        hdf5::write_double_dataset(group.get(), "position", shape, data.x.data());
     }
     if (!file.reset()) hdf5::check(-1, "cannot close '" + path + "'");
 }
 
 void write_temporary(const std::string& temporary, const CheckpointData& data) {
     H5mdWriterOptions options;
-    options.author = "mesotherm checkpoint";
+    options.author = data.author;
     options.write_xdmf = false;  // the sidecar must name the final file, so it comes after the rename
     options.case_text = data.case_text;
     H5mdWriter writer(temporary, data.box, data.masses, options);
     writer.append_frame(data.step, data.time, data.x, data.v, data.T);
+    if (!data.observables.empty()) writer.append_observables(data.step, data.time, data.observables);
     writer.close();
     write_checkpoint_group(temporary, data);
     sync_to_disk(temporary, false);
@@ -158,6 +163,14 @@ CheckpointData read_checkpoint(const std::string& path) {
         Handle counters = hdf5::open_group(group.get(), "counters");
         for (const std::string& name : hdf5::attribute_names(counters.get()))
             data.counters[name] = hdf5::read_int64_attribute(counters.get(), name);
+        if (hdf5::path_exists(group.get(), "position")) {
+            Handle position = hdf5::open_dataset(group.get(), "position");
+            const std::vector<double> exact = hdf5::read_doubles(position.get());
+            if (static_cast<Eigen::Index>(exact.size()) != data.x.size())
+                throw Error("/checkpoint/position holds " + std::to_string(exact.size()) + " values, expected " +
+                            std::to_string(data.x.size()));
+            data.x = Eigen::Map<const Matrix>(exact.data(), data.x.rows(), data.x.cols());
+        }
     } catch (const Error& error) {
         throw Error(source + ": " + error.what());
     }

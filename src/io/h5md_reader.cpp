@@ -99,7 +99,7 @@ struct H5mdReader::Impl {
     Vector masses;
     std::int64_t particle_count = 0;
     OpenSeries position, velocity, temperature;
-    std::optional<OpenSeries> force;
+    std::optional<OpenSeries> image, force;
     hsize_t frames = 0;
 
     [[noreturn]] void fail(const std::string& what) const { throw Error("H5MD file '" + path + "': " + what); }
@@ -169,6 +169,7 @@ void H5mdReader::Impl::open_particles() {
     velocity = open_series(file.get(), "particles/all/velocity");
     temperature = open_series(file.get(), "particles/all/temperature");
     if (hdf5::path_exists(file.get(), "particles/all/force")) force = open_series(file.get(), "particles/all/force");
+    if (hdf5::path_exists(file.get(), "particles/all/image")) image = open_series(file.get(), "particles/all/image");
 
     const std::vector<hsize_t> shape = hdf5::dataset_dims(position.value.get());
     if (shape.size() != 3 || static_cast<int>(shape[2]) != box.dim)
@@ -184,6 +185,7 @@ void H5mdReader::Impl::open_particles() {
     check_shape(velocity, "velocity", true);
     check_shape(temperature, "temperature", false);
     if (force) check_shape(*force, "force", true);
+    if (image) check_shape(*image, "image", true);
 
     if (!hdf5::path_exists(file.get(), "particles/all/mass")) fail("no /particles/all/mass");
     Handle mass = hdf5::open_dataset(file.get(), "particles/all/mass");
@@ -195,6 +197,7 @@ void H5mdReader::Impl::open_particles() {
 
     frames = std::min({complete_entries(position), complete_entries(velocity), complete_entries(temperature)});
     if (force) frames = std::min(frames, complete_entries(*force));
+    if (image) frames = std::min(frames, complete_entries(*image));
 }
 
 H5mdReader::H5mdReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
@@ -250,6 +253,11 @@ H5mdFrame H5mdReader::read_frame(std::int64_t index) const {
             return values;
         };
         frame.positions = read_matrix(impl_->position, d, "position");
+        if (impl_->image) {  // stored wrapped into the box: unwrap = wrapped + image * edge
+            const Matrix image = read_matrix(*impl_->image, d, "image");
+            for (Eigen::Index axis = 0; axis < d; ++axis)
+                frame.positions.row(axis) += image.row(axis) * impl_->box.length(static_cast<int>(axis));
+        }
         frame.velocities = read_matrix(impl_->velocity, d, "velocity");
         frame.temperatures = read_matrix(impl_->temperature, 1, "temperature").transpose();
         if (impl_->force) frame.forces = read_matrix(*impl_->force, d, "force");

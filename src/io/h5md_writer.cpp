@@ -1,7 +1,11 @@
 #include "mesotherm/io/h5md_writer.hpp"
 #include "mesotherm/version.hpp"
 
+#include <pwd.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -47,7 +51,13 @@ Handle chunked_dataset(hid_t group, const char* name, hid_t file_type, const std
         std::string("cannot create dataset '") + name + "'");
 }
 
-Series create_series(hid_t parent, const std::string& name, const std::vector<hsize_t>& entry_shape) {
+/// Writes the H5MD `unit` attribute of @p object (mesotherm's reduced units, docs/output.md).
+void write_unit(hid_t object, const char* unit) {
+    if (unit != nullptr) hdf5::write_attribute(object, "unit", std::string(unit));
+}
+
+Series create_series(hid_t parent, const std::string& name, const std::vector<hsize_t>& entry_shape,
+                     const char* unit = nullptr, bool integer_values = false) {
     Series series;
     series.group = hdf5::create_group(parent, name);
     series.entry_shape = entry_shape;
@@ -57,8 +67,14 @@ Series create_series(hid_t parent, const std::string& name, const std::vector<hs
     series.step = chunked_dataset(series.group.get(), "step", H5T_STD_I64LE, {}, 256, H5T_NATIVE_INT64, &step_fill);
     series.time = chunked_dataset(series.group.get(), "time", H5T_IEEE_F64LE, {}, 256, H5T_NATIVE_DOUBLE, &value_fill);
     const hsize_t value_chunk = entry_shape.empty() ? 256 : 1;
-    series.value = chunked_dataset(series.group.get(), "value", H5T_IEEE_F64LE, entry_shape, value_chunk,
-                                   H5T_NATIVE_DOUBLE, &value_fill);
+    const std::int32_t integer_fill = 0;
+    series.value = integer_values
+                       ? chunked_dataset(series.group.get(), "value", H5T_STD_I32LE, entry_shape, value_chunk,
+                                         H5T_NATIVE_INT32, &integer_fill)
+                       : chunked_dataset(series.group.get(), "value", H5T_IEEE_F64LE, entry_shape, value_chunk,
+                                         H5T_NATIVE_DOUBLE, &value_fill);
+    write_unit(series.time.get(), "tau");
+    write_unit(series.value.get(), unit);
     return series;
 }
 
@@ -88,6 +104,11 @@ void write_value_and_time(Series& series, double time, const double* value) {
     write_entry(series.time.get(), series.entries + 1, {}, H5T_NATIVE_DOUBLE, &time);
 }
 
+void write_value_and_time(Series& series, double time, const std::int32_t* value) {
+    write_entry(series.value.get(), series.entries + 1, series.entry_shape, H5T_NATIVE_INT32, value);
+    write_entry(series.time.get(), series.entries + 1, {}, H5T_NATIVE_DOUBLE, &time);
+}
+
 /// Phase two: the step, which commits the entry.
 void commit_step(Series& series, std::int64_t step) {
     write_entry(series.step.get(), series.entries + 1, {}, H5T_NATIVE_INT64, &step);
@@ -102,6 +123,36 @@ const double* dense_data(const ConstMatrixRef& values, Matrix& copy) {
     return copy.data();
 }
 
+/// Positions on periodic axes folded into [lo, hi), with the H5MD image (box lengths
+/// subtracted per axis) so that unwrapped = wrapped + image * edge.
+void wrap_into_box(const Box& box, Matrix& x, std::vector<std::int32_t>& image) {
+    image.assign(static_cast<std::size_t>(x.size()), 0);
+    for (Eigen::Index i = 0; i < x.cols(); ++i)
+        for (int axis = 0; axis < box.dim; ++axis) {
+            if (box.boundary[axis] != Boundary::Periodic) continue;
+            const double edge = box.length(axis);
+            const double shift = std::floor((x(axis, i) - box.lo[axis]) / edge);
+            if (shift == 0.0) continue;
+            double wrapped = x(axis, i) - shift * edge;
+            if (wrapped >= box.lo[axis] + edge) wrapped -= edge;  // rounding at the upper face
+            x(axis, i) = wrapped;
+            image[static_cast<std::size_t>(i * box.dim + axis)] = static_cast<std::int32_t>(shift);
+        }
+}
+
+bool any_periodic(const Box& box) {
+    for (int axis = 0; axis < box.dim; ++axis)
+        if (box.boundary[axis] == Boundary::Periodic) return true;
+    return false;
+}
+
+/// Energies (every observable mesotherm writes) are in V0; other names get no unit.
+const char* observable_unit(const std::string& name) {
+    const std::string suffix = "_energy";
+    const bool energy = name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+    return energy || name == "reservoir_heat" || name == "prescribed_work" || name == "external_work" ? "V0" : nullptr;
+}
+
 std::string boundary_name(Boundary boundary) { return boundary == Boundary::Periodic ? "periodic" : "none"; }
 
 std::string file_stem_name(const std::string& path) {
@@ -110,6 +161,13 @@ std::string file_stem_name(const std::string& path) {
 }
 
 }  // namespace
+
+std::string default_author() {
+    if (const char* user = std::getenv("USER"); user != nullptr && *user != '\0') return user;
+    if (const passwd* entry = ::getpwuid(::geteuid()); entry != nullptr && entry->pw_name != nullptr)
+        return entry->pw_name;
+    return "unknown";
+}
 
 struct H5mdWriter::Impl {
     std::string path;
@@ -121,6 +179,7 @@ struct H5mdWriter::Impl {
     Handle observables;      // /observables
     Handle parameters;       // /parameters
     Series position, velocity, temperature;
+    std::optional<Series> image;  // present when an axis is periodic
     std::optional<Series> force;
     std::map<std::string, Series> observable_series;
     std::vector<double> frame_times;
@@ -166,7 +225,7 @@ void H5mdWriter::Impl::write_fixed_parts(const Vector& masses) {
     Handle h5md = hdf5::create_group(file.get(), "h5md");
     hdf5::write_attribute(h5md.get(), "version", std::vector<int>{1, 1});
     Handle author = hdf5::create_group(h5md.get(), "author");
-    hdf5::write_attribute(author.get(), "name", options.author);
+    hdf5::write_attribute(author.get(), "name", options.author.empty() ? default_author() : options.author);
     Handle creator = hdf5::create_group(h5md.get(), "creator");
     hdf5::write_attribute(creator.get(), "name", std::string("mesotherm"));
     hdf5::write_attribute(creator.get(), "version", version());
@@ -174,7 +233,7 @@ void H5mdWriter::Impl::write_fixed_parts(const Vector& masses) {
     Handle particles_root = hdf5::create_group(file.get(), "particles");
     particles = hdf5::create_group(particles_root.get(), "all");
     Handle box_group = hdf5::create_group(particles.get(), "box");
-    hdf5::write_attribute(box_group.get(), "dimension", std::vector<int>{dim});
+    hdf5::write_attribute(box_group.get(), "dimension", std::int64_t{dim});  // H5MD: a scalar
     std::vector<std::string> boundary;
     std::vector<double> edges, lower;
     for (int axis = 0; axis < dim; ++axis) {
@@ -187,12 +246,22 @@ void H5mdWriter::Impl::write_fixed_parts(const Vector& masses) {
     hdf5::write_double_dataset(box_group.get(), "edges", axis_dims, edges.data());
     hdf5::write_double_dataset(box_group.get(), "lower_corner", axis_dims, lower.data());
     hdf5::write_double_dataset(particles.get(), "mass", {static_cast<hsize_t>(particle_count)}, masses.data());
+    for (const char* name : {"box/edges", "box/lower_corner"}) {
+        Handle dataset = hdf5::checked_dataset(H5Dopen2(particles.get(), name, H5P_DEFAULT),
+                                               std::string("cannot open '") + name + "'");
+        write_unit(dataset.get(), "r0");
+    }
+    {
+        Handle dataset = hdf5::checked_dataset(H5Dopen2(particles.get(), "mass", H5P_DEFAULT), "cannot open 'mass'");
+        write_unit(dataset.get(), "m0");
+    }
 
     const auto n = static_cast<hsize_t>(particle_count);
     const auto d = static_cast<hsize_t>(dim);
-    position = create_series(particles.get(), "position", {n, d});
-    velocity = create_series(particles.get(), "velocity", {n, d});
-    temperature = create_series(particles.get(), "temperature", {n});
+    position = create_series(particles.get(), "position", {n, d}, "r0");
+    if (any_periodic(box)) image = create_series(particles.get(), "image", {n, d}, nullptr, true);
+    velocity = create_series(particles.get(), "velocity", {n, d}, "r0 tau-1");
+    temperature = create_series(particles.get(), "temperature", {n}, "theta");
     observables = hdf5::create_group(file.get(), "observables");
     parameters = hdf5::create_group(file.get(), "parameters");
     Handle solver = hdf5::create_group(parameters.get(), "solver");
@@ -286,15 +355,19 @@ void H5mdWriter::append_frame(std::int64_t step, double time, const ConstMatrixR
     impl.guarded([&] {
         if (first_frame && forces != nullptr)
             impl.force = create_series(impl.particles.get(), "force",
-                                       {static_cast<hsize_t>(n), static_cast<hsize_t>(d)});
+                                       {static_cast<hsize_t>(n), static_cast<hsize_t>(d)}, "V0 r0-1");
         // D x N column-major is exactly the [N][D] row-major layout of one H5MD entry.
-        Matrix x_copy, v_copy;
-        write_value_and_time(impl.position, time, dense_data(x, x_copy));
+        Matrix x_copy = x, v_copy;
+        std::vector<std::int32_t> image;
+        if (impl.image) wrap_into_box(impl.box, x_copy, image);
+        write_value_and_time(impl.position, time, x_copy.data());
+        if (impl.image) write_value_and_time(*impl.image, time, image.data());
         write_value_and_time(impl.velocity, time, dense_data(v, v_copy));
         write_value_and_time(impl.temperature, time, T.data());  // a vector Ref is always dense
         if (impl.force) write_value_and_time(*impl.force, time, forces->data());
         impl.flush_file();
         commit_step(impl.position, step);
+        if (impl.image) commit_step(*impl.image, step);
         commit_step(impl.velocity, step);
         commit_step(impl.temperature, step);
         if (impl.force) commit_step(*impl.force, step);
@@ -316,7 +389,9 @@ void H5mdWriter::append_observables(std::int64_t step, double time, const std::m
         for (const auto& [name, value] : values) {
             auto found = impl.observable_series.find(name);
             if (found == impl.observable_series.end())
-                found = impl.observable_series.emplace(name, create_series(impl.observables.get(), name, {})).first;
+                found = impl.observable_series
+                            .emplace(name, create_series(impl.observables.get(), name, {}, observable_unit(name)))
+                            .first;
             write_value_and_time(found->second, time, &value);
         }
         impl.flush_file();
@@ -358,6 +433,7 @@ void H5mdWriter::close() {
     }
     // Close every object before the file so H5Fclose really releases it.
     impl.force.reset();
+    impl.image.reset();
     impl.observable_series.clear();
     impl.position = Series{};
     impl.velocity = Series{};

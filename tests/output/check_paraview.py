@@ -25,14 +25,19 @@ def pvbatch_command():
     pvbatch = shutil.which("pvbatch")
     if pvbatch is None:
         fail("pvbatch not found: install Debian's paraview (scripts/install-deps)")
-    command = [pvbatch, "--force-offscreen-rendering"]
-    # Debian's ParaView renders through X; without a display, run it under a virtual one.
-    if not os.environ.get("DISPLAY"):
-        xvfb_run = shutil.which("xvfb-run")
-        if xvfb_run is None:
-            fail("no DISPLAY and no xvfb-run: install Debian's xvfb (scripts/install-deps)")
-        command = [xvfb_run, "-a", "-s", "-screen 0 1024x768x24 +extension GLX"] + command
-    return command
+    return [pvbatch, "--force-offscreen-rendering"]
+
+
+def under_a_display():
+    """Debian's ParaView renders through X: without a display, run this whole check (every
+    pvbatch call) under one virtual X server, so the calls cannot race for display numbers."""
+    if os.environ.get("DISPLAY"):
+        return
+    xvfb_run = shutil.which("xvfb-run")
+    if xvfb_run is None:
+        fail("no DISPLAY and no xvfb-run: install Debian's xvfb (scripts/install-deps)")
+    command = [xvfb_run, "-a", "-s", "-screen 0 1024x768x24 +extension GLX", sys.executable] + sys.argv
+    sys.exit(subprocess.run(command).returncode)
 
 
 def compare(h5_path, npz_path):
@@ -65,6 +70,7 @@ def compare(h5_path, npz_path):
 
 
 def main():
+    under_a_display()
     cli, work = sys.argv[1], sys.argv[2]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
@@ -75,8 +81,14 @@ def main():
                        stdout=subprocess.DEVNULL)
         for stem in (case, case + ".checkpoint"):
             xmf, png, npz = (os.path.join(work, stem + suffix) for suffix in (".xmf", ".png", ".npz"))
-            result = subprocess.run(pvbatch + [os.path.join(HERE, "paraview_read.py"), xmf, png, npz],
-                                    stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            # pvbatch under Xvfb now and then aborts creating its GLX window (a signal, before it
+            # reads anything); such a crash is retried, a failed check (exit 1) is not.
+            for attempt in range(3):
+                result = subprocess.run(pvbatch + [os.path.join(HERE, "paraview_read.py"), xmf, png, npz],
+                                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+                if result.returncode >= 0 or "CreateAWindow" not in result.stdout:
+                    break
+                print("check_paraview: pvbatch aborted creating its window on %s; retrying" % xmf)
             if result.returncode != 0 or not os.path.exists(npz):
                 print(result.stdout[-3000:])
                 fail("pvbatch failed on %s (exit %d)" % (xmf, result.returncode))

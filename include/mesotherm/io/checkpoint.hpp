@@ -35,6 +35,8 @@ struct CheckpointData {
     std::string case_text;                          ///< the case file (TOML)
     std::map<std::string, double> extra;            ///< named reals, e.g. accumulated energy flows
     std::map<std::string, std::int64_t> counters;   ///< named counts, e.g. solver statistics
+    std::map<std::string, double> observables;      ///< written as /observables (one entry each); not read back
+    std::string author;                             ///< /h5md/author name; empty: the login name
 };
 
 /// Options of write_checkpoint.

@@ -54,9 +54,13 @@ using SolverStatistic = std::variant<std::int64_t, double>;
 /// Solver statistics by name (stored as attributes of /parameters/solver).
 using SolverStatistics = std::map<std::string, SolverStatistic>;
 
+/// The login name of the user running the process ($USER, else the password database, else
+/// "unknown"): the default H5MD author.
+std::string default_author();
+
 /// Options of an H5MD output file.
 struct H5mdWriterOptions {
-    std::string author = "unknown";     ///< /h5md/author name
+    std::string author;                 ///< /h5md/author name; empty: the login name (default_author())
     bool write_xdmf = true;             ///< keep the ParaView sidecar `<stem>.xmf` up to date
     std::string case_text;              ///< written to /parameters/case at creation when non-empty
 };
