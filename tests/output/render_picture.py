@@ -1,3 +1,5 @@
+# Renders the picture of docs/output.md: a sidecar frame in ParaView, Point Gaussian, coloured by T.
+#   pvbatch render_picture.py SIDECAR.xmf PICTURE.png [FRAME]   (under xvfb-run without a display)
 import os, sys
 from paraview.simple import *
 r = OpenDataFile(os.path.abspath(sys.argv[1]))
