@@ -9,6 +9,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 
 import h5py
 import numpy
@@ -28,16 +29,28 @@ def pvbatch_command():
     return [pvbatch, "--force-offscreen-rendering"]
 
 
-def under_a_display():
-    """Debian's ParaView renders through X: without a display, run this whole check (every
-    pvbatch call) under one virtual X server, so the calls cannot race for display numbers."""
+def start_a_display():
+    """Debian's ParaView renders through X: without a display, start a private Xvfb (in its own
+    session, stopped by its pid at the end) for every pvbatch call of this check. Returns it."""
     if os.environ.get("DISPLAY"):
-        return
-    xvfb_run = shutil.which("xvfb-run")
-    if xvfb_run is None:
-        fail("no DISPLAY and no xvfb-run: install Debian's xvfb (scripts/install-deps)")
-    command = [xvfb_run, "-a", "-s", "-screen 0 1024x768x24 +extension GLX", sys.executable] + sys.argv
-    sys.exit(subprocess.run(command).returncode)
+        return None
+    xvfb = shutil.which("Xvfb")
+    if xvfb is None:
+        fail("no DISPLAY and no Xvfb: install Debian's xvfb (scripts/install-deps)")
+    for number in range(100 + os.getpid() % 400, 1000):
+        if os.path.exists("/tmp/.X%d-lock" % number) or os.path.exists("/tmp/.X11-unix/X%d" % number):
+            continue
+        server = subprocess.Popen([xvfb, ":%d" % number, "-screen", "0", "1024x768x24", "+extension", "GLX",
+                                   "-nolisten", "tcp"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                  start_new_session=True)
+        for _ in range(100):
+            if os.path.exists("/tmp/.X11-unix/X%d" % number) or server.poll() is not None:
+                break
+            time.sleep(0.1)
+        if server.poll() is None:
+            os.environ["DISPLAY"] = ":%d" % number
+            return server
+    fail("could not start Xvfb")
 
 
 def compare(h5_path, npz_path):
@@ -70,8 +83,16 @@ def compare(h5_path, npz_path):
 
 
 def main():
-    under_a_display()
-    cli, work = sys.argv[1], sys.argv[2]
+    server = start_a_display()
+    try:
+        check_all(sys.argv[1], sys.argv[2])
+    finally:
+        if server is not None:
+            server.terminate()
+            server.wait()
+
+
+def check_all(cli, work):
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     pvbatch = pvbatch_command()
