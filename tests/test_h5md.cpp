@@ -456,6 +456,45 @@ TEST_F(H5mdTest, XdmfSidecarPointsAtExistingDatasetsWithTheRightShape) {
     }
 }
 
+TEST_F(H5mdTest, PeriodicPositionsAreStoredInTheBoxWithTheirImage) {
+    // make_box(3): x in [-1.5, 4.5) and z in [2, 9.5) periodic, y free.
+    const std::string path = file("wrapped.h5");
+    Matrix x(3, 3);
+    x.col(0) << -1.5 - 0.5 * 6.0, -4.0, 2.0 + 7.5 * 2.25;  // one box below in x, outside free y, 2 above in z
+    x.col(1) << 4.5 + 1.25 * 6.0, 3.0, 5.0;               // 2.25 box lengths above lo in x
+    x.col(2) << 0.5, 20.0, 9.5;                            // on the upper z face: wraps to 2
+    const Matrix v = Matrix::Zero(3, 3);
+    const Vector T = Vector::Ones(3);
+    {
+        H5mdWriter writer(path, make_box(3), masses_for(3));
+        writer.append_frame(0, 0.0, x, v, T);
+        writer.close();
+    }
+    const hid_t file_id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(file_id, 0);
+    std::vector<double> stored(9);
+    std::vector<int> image(9);
+    const hid_t position = H5Dopen2(file_id, "/particles/all/position/value", H5P_DEFAULT);
+    const hid_t image_set = H5Dopen2(file_id, "/particles/all/image/value", H5P_DEFAULT);
+    ASSERT_GE(position, 0);
+    ASSERT_GE(image_set, 0);
+    H5Dread(position, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, stored.data());
+    H5Dread(image_set, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, image.data());
+    H5Dclose(position);
+    H5Dclose(image_set);
+    H5Fclose(file_id);
+    EXPECT_EQ(image, (std::vector<int>{-1, 0, 2, 2, 0, 0, 0, 0, 1}));
+    const Box box = make_box(3);
+    for (int i = 0; i < 3; ++i)
+        for (int axis : {0, 2}) {
+            EXPECT_GE(stored[i * 3 + axis], box.lo[axis]) << i << " " << axis;
+            EXPECT_LT(stored[i * 3 + axis], box.hi[axis]) << i << " " << axis;
+        }
+    EXPECT_EQ(stored[1], -4.0);  // free axis untouched
+    EXPECT_EQ(stored[8], 2.0);
+    EXPECT_TRUE(same_positions(H5mdReader(path).read_frame(0).positions, x));
+}
+
 TEST_F(H5mdTest, SidecarFollowsTheRunWhileItIsWritten) {
     const std::string path = file("live.h5");
     const Trajectory t = random_trajectory(2, 4, 40, 3);
