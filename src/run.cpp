@@ -102,7 +102,8 @@ class RunRecorder {
 public:
     RunRecorder(Simulation& sim, const RunOptions& options, const std::string& case_text, std::int64_t first_step)
         : sim_(sim), options_(options), case_text_(case_text), first_step_(first_step),
-          writer_(options.output, sim.model().system().box(), sim.model().system().masses(), writer_options(case_text)),
+          writer_(options.output, sim.model().system().box(), sim.model().system().masses(),
+                  writer_options(case_text, options.author)),
           output_identity_(identity_of_output()) {}
 
     std::int64_t step_number() const { return first_step_ + sim_.stats().steps; }
@@ -140,7 +141,10 @@ public:
     }
 
     void write_checkpoint_now() {
-        write_checkpoint(options_.checkpoint_path(), make_checkpoint(sim_, case_text_, step_number()));
+        CheckpointData data = make_checkpoint(sim_, case_text_, step_number());
+        data.author = options_.author;
+        data.observables = observables(sim_.energy(), sim_.flows());
+        write_checkpoint(options_.checkpoint_path(), data);
     }
 
     void finish() {
@@ -170,9 +174,10 @@ private:
             throw Error(fmt::format("run.output '{}' was replaced by another file during the run", options_.output));
     }
 
-    static H5mdWriterOptions writer_options(const std::string& case_text) {
+    static H5mdWriterOptions writer_options(const std::string& case_text, const std::string& author) {
         H5mdWriterOptions o;
         o.case_text = case_text;
+        o.author = author;
         return o;
     }
 

@@ -16,6 +16,7 @@
 #include <functional>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <limits>
 #include <random>
 #include <regex>
@@ -103,6 +104,14 @@ void write_trajectory(const std::string& path, const Box& box, const Trajectory&
 
 bool same(const Matrix& a, const Matrix& b) {
     return a.rows() == b.rows() && a.cols() == b.cols() && (a.array() == b.array()).all();
+}
+
+/// Positions read back: stored wrapped into the box on periodic axes and unwrapped by the
+/// reader (wrapped + image * edge), so equal to the written ones up to rounding of that sum.
+bool same_positions(const Matrix& read, const Matrix& written) {
+    if (read.rows() != written.rows() || read.cols() != written.cols()) return false;
+    const double scale = std::max(1.0, written.cwiseAbs().maxCoeff());
+    return ((read - written).cwiseAbs().array() <= 8 * std::numeric_limits<double>::epsilon() * scale).all();
 }
 
 std::string message_of(const std::function<void()>& action) {
@@ -243,7 +252,7 @@ TEST_F(H5mdTest, FramesObservablesAndParametersReadBackExactly) {
                 const H5mdFrame frame = reader.read_frame(k);
                 EXPECT_EQ(frame.step, t.steps[k]);
                 EXPECT_EQ(frame.time, t.times[k]);
-                EXPECT_TRUE(same(frame.positions, t.x[k])) << "frame " << k;
+                EXPECT_TRUE(same_positions(frame.positions, t.x[k])) << "frame " << k;
                 EXPECT_TRUE(same(frame.velocities, t.v[k])) << "frame " << k;
                 EXPECT_TRUE(same(frame.temperatures, t.T[k])) << "frame " << k;
                 ASSERT_EQ(frame.forces.has_value(), forces);
@@ -251,7 +260,7 @@ TEST_F(H5mdTest, FramesObservablesAndParametersReadBackExactly) {
                     EXPECT_TRUE(same(*frame.forces, t.f[k]));
                 }
             }
-            EXPECT_TRUE(same(reader.read_frame(-1).positions, t.x.back()));
+            EXPECT_TRUE(same_positions(reader.read_frame(-1).positions, t.x.back()));
             EXPECT_EQ(reader.observable_names(), (std::vector<std::string>{"kinetic_energy", "total_energy"}));
             const H5mdObservable kinetic = reader.observable("kinetic_energy");
             EXPECT_EQ(kinetic.steps, t.steps);
@@ -339,7 +348,8 @@ TEST_F(H5mdTest, ReaderCountsOnlyCommittedFrames) {
         H5Dclose(dataset);
         H5Fclose(file_id);
     };
-    const std::vector<std::string> series{"position", "velocity", "temperature"};
+    // make_box is periodic along x, so positions come with their H5MD image series.
+    const std::vector<std::string> series{"position", "image", "velocity", "temperature"};
     // value and time of frame 3 grown in every series, no step yet: still 3 frames.
     for (const auto& name : series) {
         grow("/particles/all/" + name + "/value", 4, h5md_unwritten_step);
@@ -351,6 +361,7 @@ TEST_F(H5mdTest, ReaderCountsOnlyCommittedFrames) {
     EXPECT_EQ(H5mdReader(path).frame_count(), 3);
     // position and velocity committed, temperature not: the frame is incomplete, still 3.
     grow("/particles/all/position/step", 4, 1000);
+    grow("/particles/all/image/step", 4, 1000);
     grow("/particles/all/velocity/step", 4, 1000);
     EXPECT_EQ(H5mdReader(path).frame_count(), 3);
     EXPECT_EQ(H5mdReader(path).steps().size(), 3u);
@@ -397,24 +408,38 @@ TEST_F(H5mdTest, XdmfSidecarPointsAtExistingDatasetsWithTheRightShape) {
         EXPECT_EQ(count("Name=\"force\""), static_cast<std::size_t>(frames));
         EXPECT_EQ(count("Name=\"mass\""), static_cast<std::size_t>(frames));
 
-        // Every heavy-data reference names an existing dataset with exactly the stated dims.
+        // Every heavy-data reference names an existing dataset. A whole dataset states its own
+        // dims; a frame selection "path|start:stride:count:dims" states the dims of one entry
+        // and the dataset's full dims after the last ':'.
         const hid_t file_id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
         ASSERT_GE(file_id, 0);
-        const std::regex heavy("Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):([^<]+)</DataItem>");
-        std::size_t references = 0;
+        const std::regex heavy("Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):([^<|]+)(\\|[^<]*)?</DataItem>");
+        auto dims_in = [](const std::string& text) {
+            std::stringstream stated(text);
+            std::vector<hsize_t> dims;
+            for (hsize_t extent; stated >> extent;) dims.push_back(extent);
+            return dims;
+        };
+        std::size_t references = 0, selections = 0;
         for (auto it = std::sregex_iterator(xml.begin(), xml.end(), heavy); it != std::sregex_iterator(); ++it) {
             ++references;
             EXPECT_EQ((*it)[2].str(), "movie" + std::to_string(dim) + ".h5");
             const std::string dataset = (*it)[3].str();
             ASSERT_TRUE(exists(file_id, dataset)) << dataset;
-            std::stringstream stated((*it)[1].str());
-            std::vector<hsize_t> dims;
-            for (hsize_t extent; stated >> extent;) dims.push_back(extent);
-            EXPECT_EQ(dims, dims_of(file_id, dataset)) << dataset;
+            const std::vector<hsize_t> full = dims_of(file_id, dataset);
+            if (!(*it)[4].matched || (*it)[4].length() == 0) {
+                EXPECT_EQ(dims_in((*it)[1].str()), full) << dataset;
+                continue;
+            }
+            ++selections;
+            const std::string selection = (*it)[4].str().substr(1);
+            EXPECT_EQ(dims_in((*it)[1].str()), std::vector<hsize_t>(full.begin() + 1, full.end())) << dataset;
+            EXPECT_EQ(dims_in(selection.substr(selection.rfind(':') + 1)), full) << dataset;
         }
         EXPECT_EQ(references, static_cast<std::size_t>(frames) * 5);  // geometry, T, v, f, mass
-        // Hyperslab selections: "start stride count" for each frame k is "k 0 [0]  1 1 [1]  1 n [d]".
-        const std::string last_slab = dim == 2 ? "19 0 0  1 1 1  1 6 2" : "19 0 0  1 1 1  1 6 3";
+        EXPECT_EQ(selections, static_cast<std::size_t>(frames) * 4);
+        // Frame selections: "start:stride:count:dims" for frame k is "k 0 [0]:1 1 [1]:1 n [d]:F n [d]".
+        const std::string last_slab = dim == 2 ? "|19 0 0:1 1 1:1 6 2:20 6 2" : "|19 0 0:1 1 1:1 6 3:20 6 3";
         EXPECT_NE(xml.find(last_slab), std::string::npos);
         EXPECT_NE(xml.find("<Time Value=\"" + [&] {
             std::ostringstream s;
@@ -429,6 +454,45 @@ TEST_F(H5mdTest, XdmfSidecarPointsAtExistingDatasetsWithTheRightShape) {
         EXPECT_EQ(read_text(xmf_path), xml);
         EXPECT_FALSE(fs::exists(xmf_path + ".tmp-" + std::to_string(::getpid())));
     }
+}
+
+TEST_F(H5mdTest, PeriodicPositionsAreStoredInTheBoxWithTheirImage) {
+    // make_box(3): x in [-1.5, 4.5) and z in [2, 9.5) periodic, y free.
+    const std::string path = file("wrapped.h5");
+    Matrix x(3, 3);
+    x.col(0) << -1.5 - 0.5 * 6.0, -4.0, 2.0 + 7.5 * 2.25;  // one box below in x, outside free y, 2 above in z
+    x.col(1) << 4.5 + 1.25 * 6.0, 3.0, 5.0;               // 2.25 box lengths above lo in x
+    x.col(2) << 0.5, 20.0, 9.5;                            // on the upper z face: wraps to 2
+    const Matrix v = Matrix::Zero(3, 3);
+    const Vector T = Vector::Ones(3);
+    {
+        H5mdWriter writer(path, make_box(3), masses_for(3));
+        writer.append_frame(0, 0.0, x, v, T);
+        writer.close();
+    }
+    const hid_t file_id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(file_id, 0);
+    std::vector<double> stored(9);
+    std::vector<int> image(9);
+    const hid_t position = H5Dopen2(file_id, "/particles/all/position/value", H5P_DEFAULT);
+    const hid_t image_set = H5Dopen2(file_id, "/particles/all/image/value", H5P_DEFAULT);
+    ASSERT_GE(position, 0);
+    ASSERT_GE(image_set, 0);
+    H5Dread(position, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, stored.data());
+    H5Dread(image_set, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, image.data());
+    H5Dclose(position);
+    H5Dclose(image_set);
+    H5Fclose(file_id);
+    EXPECT_EQ(image, (std::vector<int>{-1, 0, 2, 2, 0, 0, 0, 0, 1}));
+    const Box box = make_box(3);
+    for (int i = 0; i < 3; ++i)
+        for (int axis : {0, 2}) {
+            EXPECT_GE(stored[i * 3 + axis], box.lo[axis]) << i << " " << axis;
+            EXPECT_LT(stored[i * 3 + axis], box.hi[axis]) << i << " " << axis;
+        }
+    EXPECT_EQ(stored[1], -4.0);  // free axis untouched
+    EXPECT_EQ(stored[8], 2.0);
+    EXPECT_TRUE(same_positions(H5mdReader(path).read_frame(0).positions, x));
 }
 
 TEST_F(H5mdTest, SidecarFollowsTheRunWhileItIsWritten) {
@@ -463,7 +527,7 @@ TEST_F(H5mdTest, ReadStateRejectsNonFiniteValuesNamingTheQuantity) {
     write_trajectory(path, make_box(3), t, false);
 
     const H5mdState good = read_state(path, 0);
-    EXPECT_TRUE(same(good.frame.positions, t.x[0]));
+    EXPECT_TRUE(same_positions(good.frame.positions, t.x[0]));
     EXPECT_TRUE(same(good.masses, masses_for(8)));
 
     const std::string temperature_error = message_of([&] { read_state(path, 1); });
