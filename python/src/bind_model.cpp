@@ -122,7 +122,9 @@ is the one a simulation integrates. Every method takes the time t (a float) and 
 the IMEX part of f: 'full' (default), 'explicit' or 'implicit'.
 
 With scipy: ``solve_ivp(model.rhs, (0, t), model.initial_state(), method="BDF",
-jac=model.jacobian)``.)")
+jac=model.jacobian)``. An external integrator has no accepted-step hook, so every call first
+refreshes the neighbour list for y when a particle moved more than half the skin (C++ hosts do
+this in step_accepted; see Model.prepare_state in docs/library.md).)")
         .def(py::init([](const System& system, const ModelOptions& options) {
                  ModelHandle h;
                  h.owned = std::make_unique<Model>(system, options);
@@ -148,6 +150,7 @@ jac=model.jacobian)``.)")
             [](const ModelHandle& h, double t, const py::object& y, const std::string& part) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.rhs: y");
+                model.prepare_state(state.data());  // the list follows any state Python hands in
                 py::array_t<double> ydot(static_cast<py::ssize_t>(state.size()));
                 model.rhs(time_argument(t, "Model.rhs: t"), state.data(), ydot.mutable_data(), parse_rhs_part(part));
                 return ydot;
@@ -158,6 +161,7 @@ jac=model.jacobian)``.)")
             [](const ModelHandle& h, double t, const py::object& y, const std::string& part) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.jacobian: y");
+                model.prepare_state(state.data());  // the list follows any state Python hands in
                 CsrMatrix jac;
                 model.jacobian(time_argument(t, "Model.jacobian: t"), state.data(), parse_rhs_part(part), jac);
                 return csr_matrix(jac);
@@ -169,6 +173,7 @@ jac=model.jacobian)``.)")
             [](const ModelHandle& h, double t, const py::object& y, const py::object& v, const std::string& part) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.jacobian_times_vector: y");
+                model.prepare_state(state.data());  // the list follows any state Python hands in
                 const Vector direction = state_argument(model, v, "Model.jacobian_times_vector: v");
                 py::array_t<double> jv(static_cast<py::ssize_t>(state.size()));
                 model.jacobian_times_vector(time_argument(t, "Model.jacobian_times_vector: t"), state.data(),
@@ -182,6 +187,7 @@ jac=model.jacobian)``.)")
             [](const ModelHandle& h, double t, const py::object& y) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.energy: y");
+                model.prepare_state(state.data());  // the list follows any state Python hands in
                 return model.energy(time_argument(t, "Model.energy: t"), state.data());
             },
             py::arg("t"), py::arg("y"), "Total energy H(y) = kinetic + potential + thermal.")
@@ -190,6 +196,7 @@ jac=model.jacobian)``.)")
             [](const ModelHandle& h, const py::object& y) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.energy_parts: y");
+                model.prepare_state(state.data());  // the list follows any state Python hands in
                 return model.energy_parts(state.data());
             },
             py::arg("y"), "Kinetic, potential and thermal energy and the dissipation rate at y (EnergyParts).")
@@ -198,6 +205,7 @@ jac=model.jacobian)``.)")
             [](const ModelHandle& h, const py::object& y) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.total_forces: y");
+                model.prepare_state(state.data());  // the list follows any state Python hands in
                 return copy_particles(model.total_forces(state.data()));
             },
             py::arg("y"), "Force on every particle at y (conservative + dissipative + external), (N, D).")
@@ -206,6 +214,7 @@ jac=model.jacobian)``.)")
             [](const ModelHandle& h, double t, const py::object& y) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.step_accepted: y");
+                model.prepare_state(state.data());  // the list follows any state Python hands in
                 model.step_accepted(time_argument(t, "Model.step_accepted: t"), state.data());
             },
             py::arg("t"), py::arg("y"),
@@ -215,6 +224,7 @@ jac=model.jacobian)``.)")
             [](const ModelHandle& h, double t, const py::object& y) {
                 Model& model = h.get();
                 const Vector state = state_argument(model, y, "Model.reset_flows: y");
+                model.prepare_state(state.data());  // the list follows any state Python hands in
                 model.reset_flows(time_argument(t, "Model.reset_flows: t"), state.data());
             },
             py::arg("t"), py::arg("y"), "Restart the flow accounting at (t, y).")
