@@ -495,6 +495,21 @@ TEST_F(H5mdTest, PeriodicPositionsAreStoredInTheBoxWithTheirImage) {
     EXPECT_TRUE(same_positions(H5mdReader(path).read_frame(0).positions, x));
 }
 
+TEST_F(H5mdTest, APositionJustBelowThePeriodicFaceKeepsAConsistentImage) {
+    // x = lo - 1e-17: folding rounds it onto the upper face, so it must come back to lo with
+    // image 0, not stay at lo with image -1 (that read back one whole edge off).
+    const std::string path = file("face.h5");
+    Matrix x(3, 1);
+    x.col(0) << -1.5 - 1e-17, 0.0, 2.0 - 1e-16;
+    {
+        H5mdWriter writer(path, make_box(3), masses_for(1));
+        writer.append_frame(0, 0.0, x, Matrix::Zero(3, 1), Vector::Ones(1));
+        writer.close();
+    }
+    const Matrix back = H5mdReader(path).read_frame(0).positions;
+    EXPECT_LT((back - x).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST_F(H5mdTest, SidecarFollowsTheRunWhileItIsWritten) {
     const std::string path = file("live.h5");
     const Trajectory t = random_trajectory(2, 4, 40, 3);

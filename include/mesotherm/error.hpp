@@ -15,6 +15,14 @@ public:
     explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+/// A trial state the model refuses because the step moved a particle too far (beyond half the
+/// neighbour skin): recoverable, a smaller step helps. For a fixed-step method it is a blow-up.
+class StepTooLarge : public Error {
+public:
+    /// An error whose what() is @p message.
+    explicit StepTooLarge(const std::string& message) : Error(message) {}
+};
+
 /// A programming error inside mesotherm (a violated invariant, a Jacobian entry outside its
 /// pattern): not caused by the input or by a too-large step, so a solver must not retry.
 class InternalError : public Error {

@@ -96,6 +96,11 @@ private:
         ++rhs_evaluations_;
         try {
             problem_.rhs(t, y.data(), out.data(), RhsPart::Full);
+        } catch (const StepTooLarge& e) {
+            // A fixed step cannot be retried smaller: one step carried a particle past the skin.
+            throw Error(fmt::format("verlet failed at t = {}: cause: blow-up: rhs at t = {}: {} (dt = {} is too large "
+                                    "or the motion is unstable)",
+                                    t_, t, e.what(), options_.dt));
         } catch (const std::exception& e) {
             throw Error(fmt::format("verlet failed at t = {}: cause: rhs at t = {}: {}", t_, t, e.what()));
         }

@@ -131,10 +131,13 @@ void wrap_into_box(const Box& box, Matrix& x, std::vector<std::int32_t>& image) 
         for (int axis = 0; axis < box.dim; ++axis) {
             if (box.boundary[axis] != Boundary::Periodic) continue;
             const double edge = box.length(axis);
-            const double shift = std::floor((x(axis, i) - box.lo[axis]) / edge);
+            double shift = std::floor((x(axis, i) - box.lo[axis]) / edge);
             if (shift == 0.0) continue;
             double wrapped = x(axis, i) - shift * edge;
-            if (wrapped >= box.lo[axis] + edge) wrapped -= edge;  // rounding at the upper face
+            if (wrapped >= box.lo[axis] + edge) {  // rounding landed on the upper face: one more edge
+                wrapped -= edge;
+                shift += 1.0;
+            }
             x(axis, i) = wrapped;
             image[static_cast<std::size_t>(i * box.dim + axis)] = static_cast<std::int32_t>(shift);
         }

@@ -50,8 +50,9 @@ void require_free_space(const std::string& path, std::uint64_t bytes) {
     const auto slash = path.find_last_of('/');
     const std::string directory = slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
     struct statvfs status {};
-    if (::statvfs(directory.c_str(), &status) != 0)
-        throw Error("cannot query the free space of '" + directory + "': " + std::strerror(errno));
+    // A directory that cannot be queried (missing, no permission) is left to the write itself,
+    // which then fails naming its own cause ("cannot create the file: ...").
+    if (::statvfs(directory.c_str(), &status) != 0) return;
     const std::uint64_t free_bytes = static_cast<std::uint64_t>(status.f_bavail) * status.f_frsize;
     const std::uint64_t needed = bytes + close_reserve_bytes;
     if (free_bytes >= needed) return;

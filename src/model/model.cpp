@@ -197,7 +197,7 @@ void Model::Impl::evaluate(double t, const double* y, RhsPart part) {
     const double moved = neighbors.max_displacement(system.box(), x);
     if (!(moved <= 0.5 * neighbors.skin())) {
         ++counters.skin_violations;
-        throw Error("model: the trial state moved a particle " + std::to_string(moved) +
+        throw StepTooLarge("model: the trial state moved a particle " + std::to_string(moved) +
                     " since the neighbour list was built, more than half the skin (" +
                     std::to_string(0.5 * neighbors.skin()) + "): the step must be smaller");
     }
