@@ -34,6 +34,12 @@ struct OutputBuffers {
     void reset(int dim, int particles);
 };
 
+/// Which outputs of one term enter the derivative of a part (the Jacobian and the product read the same).
+struct DerivativeChannels {
+    bool force = false, heat = false, gradient = false, position = false;
+    bool any() const { return force || heat || gradient || position; }
+};
+
 using SparseColumnMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, std::int64_t>;
 
 struct Model::Impl {
@@ -119,6 +125,8 @@ struct Model::Impl {
     FlowRates flow_rates(double t, const double* y);
     /// Rebuilds the neighbour list when the next step could carry a particle beyond half the skin.
     void update_neighbors_between_steps(const double* y);
+    /// The outputs of @p term whose derivatives belong to @p part.
+    DerivativeChannels derivative_channels(const Term& term, RhsPart part) const;
     /// Builds the two-hop Jacobian pattern for the current neighbour list.
     void rebuild_pattern();
     /// The Jacobian of f_part at (t, y) into the cache (reused when the same point is asked again).

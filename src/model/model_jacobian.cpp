@@ -41,25 +41,25 @@ public:
     const Vector* force_scale = nullptr;
     const Vector* heat_scale = nullptr;
     const Vector* gradient_scale = nullptr;
-    bool force_on = false, heat_on = false, gradient_on = false, position_on = false;
+    DerivativeChannels on;
 
     void add(Output out, Block var, int i, int j, const double* block) override {
         double scale = 1.0;
         switch (out) {
         case Output::Force:
-            if (!force_on) return;
+            if (!on.force) return;
             scale = (*force_scale)[i];
             break;
         case Output::Heat:
-            if (!heat_on) return;
+            if (!on.heat) return;
             scale = (*heat_scale)[i];
             break;
         case Output::TemperatureGradient:
-            if (!gradient_on) return;
+            if (!on.gradient) return;
             scale = (*gradient_scale)[i];
             break;
         case Output::PositionRate:
-            if (!position_on) return;
+            if (!on.position) return;
             break;
         }
         if (scale == 0.0) return;
@@ -91,6 +91,17 @@ private:
 };
 
 }  // namespace
+
+DerivativeChannels Model::Impl::derivative_channels(const Term& term, RhsPart part) const {
+    const TermParts p = term.parts();
+    const bool heat = heat_in_part[static_cast<int>(part)];
+    DerivativeChannels on;
+    on.force = belongs_to(p.force, part);
+    on.heat = heat && belongs_to(p.heat, part);
+    on.gradient = options.heat.closure == HeatClosure::Consistent && heat && p.temperature_gradient;
+    on.position = belongs_to(p.position_rate, part);
+    return on;
+}
 
 void Model::Impl::rebuild_pattern() {
     const int n = layout.particles, dim = layout.dim;
@@ -135,8 +146,6 @@ const CsrMatrix& Model::Impl::assemble(double t, const double* y, RhsPart part) 
     std::fill(jac.values.begin(), jac.values.end(), 0.0);
 
     const int n = layout.particles;
-    const bool consistent = options.heat.closure == HeatClosure::Consistent;
-    const bool heat = heat_in_part[static_cast<int>(part)];
     force_scale.resize(n);
     heat_scale.resize(n);
     gradient_scale.resize(n);
@@ -154,12 +163,8 @@ const CsrMatrix& Model::Impl::assemble(double t, const double* y, RhsPart part) 
     const std::vector<char>& needed = evaluated_for[static_cast<int>(part)];
     for (std::size_t k = 0; k < terms.size(); ++k) {
         if (!needed[k]) continue;
-        const TermParts p = terms[k]->parts();
-        sink.force_on = belongs_to(p.force, part);
-        sink.heat_on = heat && belongs_to(p.heat, part);
-        sink.gradient_on = consistent && heat && p.temperature_gradient;
-        sink.position_on = belongs_to(p.position_rate, part);
-        if (sink.force_on || sink.heat_on || sink.gradient_on || sink.position_on) terms[k]->add_jacobian(state, sink);
+        sink.on = derivative_channels(*terms[k], part);
+        if (sink.on.any()) terms[k]->add_jacobian(state, sink);
     }
 
     jacobian_state.assign(y, y + size);
@@ -192,10 +197,7 @@ void Model::jacobian_times_vector(double t, const double* y, const double* v, do
     const bool heat = m.heat_in_part[static_cast<int>(part)];
     for (std::size_t k = 0; k < m.terms.size(); ++k) {
         if (!needed[k]) continue;
-        const TermParts p = m.terms[k]->parts();
-        const bool used = belongs_to(p.force, part) || (heat && belongs_to(p.heat, part)) ||
-                          (consistent && heat && p.temperature_gradient) || belongs_to(p.position_rate, part);
-        if (!used) continue;
+        if (!m.derivative_channels(*m.terms[k], part).any()) continue;
         TermOutputs d = m.outputs_for(*m.terms[k], part, m.products);
         m.terms[k]->apply_jacobian(state, direction, d);
     }
