@@ -61,6 +61,9 @@ endif()
 if(MESOTHERM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED CONFIG)
+  # ctest -j2 runs two tests at once on CI's two cores, so each test gets one OpenMP thread; the
+  # thread tests (tests/test_threads.cpp) set their own counts.
+  set(MESOTHERM_TEST_ENVIRONMENT OMP_NUM_THREADS=1)
   add_subdirectory(tests)
   if(MESOTHERM_PYTHON)
     add_subdirectory(tests/python)

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "mesotherm/error.hpp"
+#include "threading.hpp"
 
 namespace mesotherm {
 namespace {
@@ -163,7 +164,7 @@ void NeighborList::build(const Box& box, const ConstMatrixRef& positions) {
 
     // Two passes over the particles, each owning its row: count, then fill and sort.
     full_offsets_.assign(n + 1, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         std::int64_t count = 0;
         for_each_close(box, grid, cells, positions, i, range2, [&](int) { ++count; });
@@ -171,7 +172,7 @@ void NeighborList::build(const Box& box, const ConstMatrixRef& positions) {
     }
     for (int i = 0; i < n; ++i) full_offsets_[i + 1] += full_offsets_[i];
     full_indices_.resize(full_offsets_[n]);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         std::int64_t next = full_offsets_[i];
         for_each_close(box, grid, cells, positions, i, range2, [&](int j) { full_indices_[next++] = j; });
@@ -180,7 +181,7 @@ void NeighborList::build(const Box& box, const ConstMatrixRef& positions) {
 
     // The reverse of entry (i, j) is the entry (j, i): found in j's sorted row.
     reverse_entries_.resize(full_indices_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         for (std::int64_t e = full_offsets_[i]; e < full_offsets_[i + 1]; ++e) {
             const int j = full_indices_[e];

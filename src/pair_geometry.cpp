@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "mesotherm/error.hpp"
+#include "threading.hpp"
 
 namespace mesotherm {
 namespace {
@@ -27,7 +28,7 @@ bool fill(const Box& box, const NeighborList& list, const ConstMatrixRef& x, dou
     const double* positions = x.data();
     const int n = static_cast<int>(x.cols());
     bool distinct = true;
-#pragma omp parallel for schedule(static) reduction(&& : distinct)
+#pragma omp parallel for schedule(static) if (worth_threading(n)) reduction(&& : distinct)
     for (int i = 0; i < n; ++i) {
         const double* xi = positions + std::int64_t(i) * Dim;
         for (std::int64_t e = offsets[i]; e < offsets[i + 1]; ++e) {

@@ -1,5 +1,6 @@
 # One GoogleTest executable per tests/test_*.cpp; shared helpers live in tests/support/.
 include(GoogleTest)
+
 file(GLOB MESOTHERM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 file(GLOB MESOTHERM_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
 add_library(mesotherm_test_support STATIC ${MESOTHERM_TEST_SUPPORT})
@@ -15,7 +16,7 @@ foreach(source ${MESOTHERM_TEST_SOURCES})
     target_compile_definitions(${name} PRIVATE MESOTHERM_CLI_PATH="$<TARGET_FILE:mesotherm_cli>")
     add_dependencies(${name} mesotherm_cli)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
 endforeach()
 
 # Real tools read the output (tests/output/): ParaView's default reader (pvbatch), H5MD 1.1
@@ -25,9 +26,9 @@ if(TARGET mesotherm_cli)
   add_test(NAME output.paraview_reads_sidecars
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_paraview.py
       $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-paraview)
-  set_tests_properties(output.paraview_reads_sidecars PROPERTIES TIMEOUT 300)
+  set_tests_properties(output.paraview_reads_sidecars PROPERTIES TIMEOUT 300 ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
   add_test(NAME output.h5md_conformance
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_h5md.py
       $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-h5md)
-  set_tests_properties(output.h5md_conformance PROPERTIES TIMEOUT 300)
+  set_tests_properties(output.h5md_conformance PROPERTIES TIMEOUT 300 ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
 endif()

@@ -25,11 +25,7 @@ struct Outcome {
     std::string out;
 };
 
-fs::path scratch() {
-    const fs::path dir = fs::path(::testing::TempDir()) / ("mesotherm_compare_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path scratch() { return mesotherm::testing::process_scratch("mesotherm_compare_"); }
 
 Outcome run_cli(const std::vector<std::string>& args) {
     const fs::path out = scratch() / "stdout";

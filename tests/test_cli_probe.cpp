@@ -37,8 +37,7 @@ std::string quoted(const std::string& word) { return mesotherm::testing::shell_q
 
 // Runs the built CLI with @p args, capturing stdout and stderr separately.
 Outcome run_cli(const std::vector<std::string>& args) {
-    const fs::path dir = fs::path(::testing::TempDir()) / ("mesotherm_cli_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    const fs::path dir = mesotherm::testing::process_scratch("mesotherm_cli_");
     const fs::path out = dir / "stdout", err = dir / "stderr";
     std::string command = quoted(MESOTHERM_CLI_PATH);
     for (const std::string& arg : args) command += " " + quoted(arg);
@@ -195,7 +194,7 @@ std::string fcc_case_with_example_potential() {
     const std::string text = slurp(example);
     const std::size_t start = text.find("[potential]");
     const std::size_t end = text.find("\n[", start + 1);
-    const fs::path path = fs::path(::testing::TempDir()) / ("mesotherm_probe_fcc_" + std::to_string(::getpid()) + ".toml");
+    const fs::path path = mesotherm::testing::process_scratch("mesotherm_cli_") / "probe_fcc.toml";
     std::ofstream file(path);
     file << "[system]\nlattice = \"fcc\"\ncells = [3, 3, 3]\n\n" << text.substr(start, end - start) << "\n";
     return path.string();

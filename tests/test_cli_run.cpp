@@ -50,16 +50,8 @@ struct Outcome {
 
 using mesotherm::testing::slurp;
 
-fs::path scratch_root() { return fs::path(::testing::TempDir()) / ("mesotherm_run_" + std::to_string(::getpid())); }
+fs::path scratch_root() { return mesotherm::testing::process_scratch("mesotherm_run_"); }
 
-// Removes this process's scratch files once all tests ran (kept when one failed, to look at).
-class ScratchCleanup : public ::testing::Environment {
-public:
-    void TearDown() override {
-        if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(scratch_root());
-    }
-};
-const auto* const scratch_cleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
 
 // A fresh directory per test.
 fs::path scratch(const std::string& name) {

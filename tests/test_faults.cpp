@@ -51,16 +51,7 @@ struct Outcome {
     std::string err;
 };
 
-fs::path scratch_root() { return fs::path(::testing::TempDir()) / ("mesotherm_faults_" + std::to_string(::getpid())); }
-
-// Removes this process's scratch files once all tests passed (kept after a failure).
-class ScratchCleanup : public ::testing::Environment {
-public:
-    void TearDown() override {
-        if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(scratch_root());
-    }
-};
-const auto* const scratch_cleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+fs::path scratch_root() { return mesotherm::testing::process_scratch("mesotherm_faults_"); }
 
 fs::path scratch(const std::string& name) {
     const fs::path dir = scratch_root() / name;

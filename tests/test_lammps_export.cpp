@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_files.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/lammps_export.hpp"
 #include "mesotherm/neighbors.hpp"
@@ -29,7 +30,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch_root() { return fs::path(::testing::TempDir()) / ("mesotherm_lammps_" + std::to_string(::getpid())); }
+fs::path scratch_root() { return mesotherm::testing::process_scratch("mesotherm_lammps_"); }
 
 fs::path scratch_dir(const std::string& name) {
     const fs::path dir = scratch_root() / name;
@@ -37,21 +38,7 @@ fs::path scratch_dir(const std::string& name) {
     return dir;
 }
 
-// The exported tables are 1.5 MB each: remove this run's files when every test passed.
-class ScratchCleanup : public ::testing::Environment {
-public:
-    void TearDown() override {
-        if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(scratch_root());
-    }
-};
-const auto* const cleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
-
-std::string slurp(const fs::path& path) {
-    std::ifstream file(path);
-    std::ostringstream text;
-    text << file.rdbuf();
-    return text.str();
-}
+using mesotherm::testing::slurp;
 
 // Ostermeyer pair with linear mixing at T = 0.4 Tc: alpha, beta and s are all non-trivial.
 PotentialParams mixed_params() {

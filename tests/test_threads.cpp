@@ -1,22 +1,25 @@
 // Owner-computes loops give the same bits for any thread count: whole trajectories with 1, 2 and
-// 3 OpenMP threads are identical, for an implicit viscous, conducting run and for Verlet.
+// 3 OpenMP threads are identical, for an implicit viscous, conducting run and for Verlet. The slab
+// is just large enough that the per-particle loops really run on a team (threading.hpp).
 
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
 #include <cstring>
+#include <initializer_list>
 #include <vector>
 
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
+#include "threading.hpp"
 
 namespace mesotherm {
 namespace {
 
 System hot_floor_slab() {
     LatticeSpec spec = testing::small_spec(2, 6, false);
-    spec.cells = {10, 6, 1};
+    spec.cells = {32, 17, 1};
     System s = testing::disordered_crystal(spec, 0.05, 21, 0.1, 0.3, 0.1);
     Region floor;
     floor.hi[1] = s.box().lo[1] + 1.0;
@@ -41,20 +44,24 @@ ModelOptions viscous_conducting() {
     return o;
 }
 
-std::vector<double> final_state(int threads, const ModelOptions& model, const IntegratorOptions& integrator) {
+std::vector<double> final_state(int threads, const ModelOptions& model, const IntegratorOptions& integrator,
+                                double end_time) {
     const int before = omp_get_max_threads();
     omp_set_num_threads(threads);
     Simulation sim(hot_floor_slab(), model, integrator);
-    sim.advance_to(1.0);
+    EXPECT_GE(sim.layout().particles, min_particles_for_threads) << "too small to be threaded";
+    sim.advance_to(end_time);
     omp_set_num_threads(before);
     const double* y = sim.state();
     return std::vector<double>(y, y + sim.layout().size());
 }
 
-void expect_identical_for_any_thread_count(const ModelOptions& model, const IntegratorOptions& integrator) {
-    const std::vector<double> one = final_state(1, model, integrator);
-    for (int threads : {2, 3}) {
-        const std::vector<double> many = final_state(threads, model, integrator);
+// Compares 1 thread with each of @p counts.
+void expect_identical_for_thread_counts(std::initializer_list<int> counts, const ModelOptions& model,
+                                        const IntegratorOptions& integrator, double end_time) {
+    const std::vector<double> one = final_state(1, model, integrator, end_time);
+    for (int threads : counts) {
+        const std::vector<double> many = final_state(threads, model, integrator, end_time);
         ASSERT_EQ(many.size(), one.size());
         EXPECT_EQ(std::memcmp(many.data(), one.data(), sizeof(double) * one.size()), 0)
             << threads << " threads changed the trajectory";
@@ -65,7 +72,7 @@ TEST(Threads, ImplicitViscousConductingRunIsBitwiseTheSameForAnyThreadCount) {
     IntegratorOptions o;
     o.method = Method::CvodeBdf;
     o.rtol = 1e-6;
-    expect_identical_for_any_thread_count(viscous_conducting(), o);
+    expect_identical_for_thread_counts({3}, viscous_conducting(), o, 0.02);  // 3: an uneven split
 }
 
 TEST(Threads, GmresRunIsBitwiseTheSameForAnyThreadCount) {
@@ -73,7 +80,7 @@ TEST(Threads, GmresRunIsBitwiseTheSameForAnyThreadCount) {
     o.method = Method::CvodeBdf;
     o.linear_solver = LinearSolver::Gmres;
     o.rtol = 1e-6;
-    expect_identical_for_any_thread_count(viscous_conducting(), o);
+    expect_identical_for_thread_counts({3}, viscous_conducting(), o, 0.02);  // 3: an uneven split
 }
 
 TEST(Threads, VerletRunIsBitwiseTheSameForAnyThreadCount) {
@@ -82,7 +89,7 @@ TEST(Threads, VerletRunIsBitwiseTheSameForAnyThreadCount) {
     IntegratorOptions o;
     o.method = Method::Verlet;
     o.dt = 0.005;
-    expect_identical_for_any_thread_count(model, o);
+    expect_identical_for_thread_counts({2, 3}, model, o, 0.5);
 }
 
 }  // namespace

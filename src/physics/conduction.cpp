@@ -6,6 +6,7 @@
 #include "mesotherm/error.hpp"
 #include "mesotherm/pair_geometry.hpp"
 #include "mesotherm/physics/velocity_gradient.hpp"
+#include "threading.hpp"
 
 namespace mesotherm {
 
@@ -49,7 +50,7 @@ void add_conduction(const HeatParams& params, double r0, const PairGeometry& pai
     // Psi(r) = bump(r) / bump(r0): the bump's normalisation once, not per bond.
     const double conductance = params.conductivity / compact_bump(r0, support);
     const int n = pairs.particles;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         double q = 0.0;
         for (std::int64_t e = pairs.offsets[i]; e < pairs.offsets[i + 1]; ++e) {

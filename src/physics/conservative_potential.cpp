@@ -5,6 +5,7 @@
 
 #include "mesotherm/error.hpp"
 #include "mesotherm/pair_geometry.hpp"
+#include "threading.hpp"
 
 namespace mesotherm {
 namespace {
@@ -38,7 +39,7 @@ void evaluate_kernel(const PotentialParams& params, const PairPotential& pair, c
     const int n = g.particles;
     const double pair_cutoff = pair.cutoff();
     const double kernel_radius = kernel.radius();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         w.alpha[i] = pair_weight(params, T[i]);
         w.scale[i] = attraction_scale(params, T[i]);
@@ -51,7 +52,7 @@ void evaluate_kernel(const PotentialParams& params, const PairPotential& pair, c
         w.embed[i] = many.evaluate(density);
         w.embed_slope[i] = (1.0 - w.alpha[i].value) * w.embed[i].first;
     }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         const TemperatureFactor alpha_i = w.alpha[i];
         const TemperatureFactor s_i = w.scale[i];

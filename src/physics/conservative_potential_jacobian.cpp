@@ -8,6 +8,7 @@
 
 #include "mesotherm/error.hpp"
 #include "mesotherm/physics/conservative_potential.hpp"
+#include "threading.hpp"
 
 namespace mesotherm {
 namespace {
@@ -143,7 +144,7 @@ void apply_product(const BondFunctions& f, const PairGeometry& g, const Conserva
     const int n = g.particles;
     const double kernel_radius = f.kernel.radius();
     w.density_change.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         double dn = 0.0;
         for (std::int64_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
@@ -157,7 +158,7 @@ void apply_product(const BondFunctions& f, const PairGeometry& g, const Conserva
         }
         w.density_change[i] = (1.0 - cw.alpha[i].value) * cw.embed[i].second * dn;  // dG_i
     }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         Vec<Dim> force = Vec<Dim>::Zero();
         double gradient = -cw.alpha[i].second * cw.embed[i].value * dT[i];

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mesotherm/error.hpp"
+#include "threading.hpp"
 
 namespace mesotherm {
 namespace {
@@ -99,7 +100,7 @@ void evaluate(const DissipationParams& p, HeatingMode heating, const GradientSte
     fit(out.heating, n);
     fit(out.stress, Dim * Dim, n);
     fit(out.forces, Dim, n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         const double chi = st.confidence[i];
         Eigen::Map<Mat<Dim>> sigma_out(out.stress.col(i).data());
@@ -119,7 +120,7 @@ void evaluate(const DissipationParams& p, HeatingMode heating, const GradientSte
         out.per_particle[i] = w[i] * chi * Q;
         sigma_out = rheology.stress(S);
     }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int k = 0; k < n; ++k) {
         Vec<Dim> P = Vec<Dim>::Zero();
         const double weight_k = w[k] * st.confidence[k];

@@ -3,6 +3,7 @@
 #include "mesotherm/error.hpp"
 #include "mesotherm/physics/mixing.hpp"
 #include "mesotherm/physics/pair_potential.hpp"
+#include "threading.hpp"
 
 namespace mesotherm {
 
@@ -24,7 +25,7 @@ void particle_energy_jacobian(const ConservativePotential& potential, const Pair
     jac.d_position.setZero();
     jac.d_temperature.setZero();
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         const TemperatureFactor alpha = work.alpha[i];
         const EmbeddingValue embedding = work.embed[i];

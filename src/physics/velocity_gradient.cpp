@@ -7,6 +7,7 @@
 
 #include "mesotherm/error.hpp"
 #include "mesotherm/pair_geometry.hpp"
+#include "threading.hpp"
 
 namespace mesotherm {
 
@@ -39,7 +40,7 @@ void collect_neighbours(const PairGeometry& g, GradientStencil& st) {
     const std::int64_t capacity = g.entries();
     st.offsets.resize(n + 1);
     st.offsets[0] = 0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         std::int64_t count = 0;
         for (std::int64_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) count += g.distance[e] < st.support;
@@ -54,7 +55,7 @@ void collect_neighbours(const PairGeometry& g, GradientStencil& st) {
     fit(st.displacement, Dim, capacity);
     fit(st.weight, capacity);
     fit(st.weight_slope, capacity);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         std::int64_t c = st.offsets[i];
         for (std::int64_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
@@ -73,7 +74,7 @@ void collect_neighbours(const PairGeometry& g, GradientStencil& st) {
         }
     }
     // Distances are symmetric to the bit, so (j, i) is in j's stencil whenever (i, j) is in i's.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i)
         for (std::int64_t c = st.offsets[i]; c < st.offsets[i + 1]; ++c)
             st.reverse[c] = st.stencil_entry[g.reverse[st.list_entry[c]]];
@@ -90,7 +91,7 @@ void fit_moments(const DissipationParams& params, GradientStencil& st) {
     using Mat = Eigen::Matrix<double, Dim, Dim>;
     using Vec = Eigen::Matrix<double, Dim, 1>;
     const double band = params.isotropy_full - params.isotropy_floor;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(st.particles))
     for (int i = 0; i < st.particles; ++i) {
         Mat A = Mat::Zero();
         for (std::int64_t e = st.offsets[i]; e < st.offsets[i + 1]; ++e) {

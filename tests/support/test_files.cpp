@@ -1,10 +1,39 @@
 #include "support/test_files.hpp"
 
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace mesotherm::testing {
+namespace {
+
+class ScratchCleanup : public ::testing::Environment {
+public:
+    explicit ScratchCleanup(std::filesystem::path dir) : dir_(std::move(dir)) {}
+    void TearDown() override {
+        if (!::testing::UnitTest::GetInstance()->Failed()) std::filesystem::remove_all(dir_);
+    }
+
+private:
+    std::filesystem::path dir_;
+};
+
+}  // namespace
+
+std::filesystem::path process_scratch(const std::string& prefix) {
+    static std::map<std::string, std::filesystem::path> made;
+    auto found = made.find(prefix);
+    if (found != made.end()) return found->second;
+    const std::filesystem::path dir =
+        std::filesystem::path(::testing::TempDir()) / (prefix + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    ::testing::AddGlobalTestEnvironment(new ScratchCleanup(dir));
+    return made.emplace(prefix, dir).first->second;
+}
 
 std::string slurp(const std::filesystem::path& path) {
     std::ifstream file(path);

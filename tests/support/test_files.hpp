@@ -7,6 +7,10 @@
 
 namespace mesotherm::testing {
 
+/// This test process's own scratch directory, `<gtest TempDir>/<prefix><pid>`, created on the
+/// first call. It is removed when the process's tests end and all passed (kept after a failure).
+std::filesystem::path process_scratch(const std::string& prefix);
+
 /// The whole content of @p path ("" when it cannot be read).
 std::string slurp(const std::filesystem::path& path);
 

@@ -2,6 +2,7 @@
 
 #include "mesotherm/physics/conduction.hpp"
 #include "mesotherm/physics/velocity_gradient.hpp"
+#include "threading.hpp"
 
 namespace mesotherm {
 namespace {
@@ -11,7 +12,7 @@ template <int Dim>
 void conduction_product(double conductance, double support, const PairGeometry& g, const double* T,
                         const double* dx, const double* dT, double* dheat) {
     const int n = g.particles;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         double q = 0.0;
         for (std::int64_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
