@@ -64,6 +64,41 @@ TEST(Terms, AHostTermEntersTheRhsOfItsOwnPart) {
                 0.5 * 2.5 * 0.03 * 0.03 * s.size(), 1e-12);
 }
 
+// Couples the first and the last particle of a crystal: far more than two neighbour hops apart.
+class FarCoupling final : public Term {
+public:
+    const char* name() const override { return "far coupling"; }
+    TermParts parts() const override {
+        TermParts p;
+        p.force = SplitPart::Explicit;
+        return p;
+    }
+    void evaluate(const TermState&, TermOutputs&) override {}
+    void add_jacobian(const TermState& state, JacobianSink& sink) override {
+        const double block[4] = {1.0, 0.0, 0.0, 1.0};
+        sink.add(Output::Force, Block::Position, 0, int(state.x.cols()) - 1, block);
+    }
+    void apply_jacobian(const TermState&, const TermDirection&, TermOutputs&) override {}
+};
+
+TEST(Terms, AJacobianBlockOutsideThePatternIsANamedError) {
+    const System s = testing::disordered_crystal(testing::small_spec(2, 10, false), 0.05, 7, 0.2, 0.4, 0.2);
+    ModelOptions o = viscous_conducting();
+    Model model(s, o);
+    auto far = std::make_unique<FarCoupling>();
+    model.add_term(std::move(far));
+    const Vector y = model.initial_state();
+    CsrMatrix jac;
+    try {
+        model.jacobian(0.0, y.data(), RhsPart::Full, jac);
+        ADD_FAILURE() << "no error for a block outside the pattern";
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("outside the two-hop pattern"), std::string::npos) << what;
+        EXPECT_NE(what.find("particle " + std::to_string(s.size() - 1)), std::string::npos) << what;
+    }
+}
+
 TEST(Terms, AHostTermPassesTheJacobianCheck) {
     for (SplitPart part : {SplitPart::Explicit, SplitPart::Implicit}) {
         const System s = tethered_crystal();

@@ -34,6 +34,18 @@ struct OutputBuffers {
     void reset(int dim, int particles);
 };
 
+/// For each particle, the particles within two neighbour-list hops (itself included), sorted: the
+/// columns its v and T rows of the Jacobian pattern hold, and so the slot of any coupling (i, j).
+struct TwoHopNeighbourhoods {
+    std::vector<std::int64_t> start;   // N + 1
+    std::vector<int> members;
+
+    void build(const NeighborList& list, int particles);
+    /// Position of @p j among the members of @p i, or -1.
+    std::int64_t position(int i, int j) const;
+    std::int64_t size(int i) const { return start[i + 1] - start[i]; }
+};
+
 /// Which outputs of one term enter the derivative of a part (the Jacobian and the product read the same).
 struct DerivativeChannels {
     bool force = false, heat = false, gradient = false, position = false;
@@ -85,6 +97,7 @@ struct Model::Impl {
 
     // Jacobian.
     CsrMatrix pattern;
+    TwoHopNeighbourhoods hoods;           // the particles each v and T row of the pattern couples to
     std::int64_t pattern_built_at = -1;   // neighbour build count the pattern belongs to
     CsrMatrix cached_jacobian;
     Vector force_scale, heat_scale, gradient_scale;   // row scales of the last assembly

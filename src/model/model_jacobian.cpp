@@ -9,26 +9,34 @@
 #include "model/model_impl.hpp"
 
 namespace mesotherm {
-namespace {
 
-/// Particles within two neighbour-list hops of each particle (itself included), sorted.
-std::vector<std::vector<int>> two_hop_neighbourhoods(const NeighborList& list, int n) {
+void TwoHopNeighbourhoods::build(const NeighborList& list, int particles) {
     const auto& off = list.full_offsets();
     const auto& idx = list.full_indices();
-    std::vector<std::vector<int>> hood(n);
-    for (int i = 0; i < n; ++i) {
-        std::vector<int>& h = hood[i];
-        h.push_back(i);
+    start.assign(1, 0);
+    members.clear();
+    std::vector<int> hood;
+    for (int i = 0; i < particles; ++i) {
+        hood.assign(1, i);
         for (std::int64_t a = off[i]; a < off[i + 1]; ++a) {
             const int j = idx[a];
-            h.push_back(j);
-            for (std::int64_t b = off[j]; b < off[j + 1]; ++b) h.push_back(idx[b]);
+            hood.push_back(j);
+            for (std::int64_t b = off[j]; b < off[j + 1]; ++b) hood.push_back(idx[b]);
         }
-        std::sort(h.begin(), h.end());
-        h.erase(std::unique(h.begin(), h.end()), h.end());
+        std::sort(hood.begin(), hood.end());
+        hood.erase(std::unique(hood.begin(), hood.end()), hood.end());
+        members.insert(members.end(), hood.begin(), hood.end());
+        start.push_back(std::int64_t(members.size()));
     }
-    return hood;
 }
+
+std::int64_t TwoHopNeighbourhoods::position(int i, int j) const {
+    const auto first = members.begin() + start[i], last = members.begin() + start[i + 1];
+    const auto it = std::lower_bound(first, last, j);
+    return (it != last && *it == j) ? std::int64_t(it - first) : -1;
+}
+
+namespace {
 
 /// Scales physics blocks into rows of d y'/d y: Force rows by 1/m_i into v_i, Heat rows by
 /// 1/c_i into T_i, TemperatureGradient rows (consistent closure) by -P_i/c_i^2 into T_i,
@@ -36,7 +44,8 @@ std::vector<std::vector<int>> two_hop_neighbourhoods(const NeighborList& list, i
 /// channel switched off drops the block (an output the requested part excludes).
 class ScatterSink final : public JacobianSink {
 public:
-    ScatterSink(const StateLayout& layout, CsrMatrix& jac) : layout_(layout), jac_(jac) {}
+    ScatterSink(const StateLayout& layout, const TwoHopNeighbourhoods& hoods, CsrMatrix& jac)
+        : layout_(layout), hoods_(hoods), jac_(jac) {}
 
     const Vector* force_scale = nullptr;
     const Vector* heat_scale = nullptr;
@@ -63,30 +72,42 @@ public:
             break;
         }
         if (scale == 0.0) return;
-        const bool vector_rows = out == Output::Force || out == Output::PositionRate;
-        const int rows = vector_rows ? layout_.dim : 1;
-        const int cols = var == Block::Temperature ? 1 : layout_.dim;
-        const Block row_block = out == Output::Force          ? Block::Velocity
-                                : out == Output::PositionRate ? Block::Position
-                                                              : Block::Temperature;
-        for (int c = 0; c < cols; ++c) {
-            const std::int64_t col = layout_.index(var, j, c);
-            for (int r = 0; r < rows; ++r) {
-                const double value = block[c * rows + r];
-                if (value == 0.0) continue;
-                const std::int64_t row = layout_.index(row_block, i, r);
-                const std::int64_t k = jac_.find(row, col);
-                if (k < 0) {
-                    throw Error("model: Jacobian entry (" + std::to_string(row) + ", " + std::to_string(col) +
-                                ") lies outside the two-hop pattern");
-                }
-                jac_.values[k] += scale * value;
-            }
+        if (out == Output::PositionRate) return add_position_rate(var, i, j, block);
+        // A v or T row of particle i holds [x of hood(i)][v of hood(i)][T of hood(i)]: one search
+        // for j per block gives the slot of every entry.
+        const std::int64_t slot = hoods_.position(i, j);
+        if (slot < 0) outside_pattern(out, var, i, j);
+        const int dim = layout_.dim;
+        const std::int64_t hood = hoods_.size(i);
+        const int rows = out == Output::Force ? dim : 1;
+        const int cols = var == Block::Temperature ? 1 : dim;
+        const std::int64_t segment = var == Block::Position ? 0 : var == Block::Velocity ? hood * dim : 2 * hood * dim;
+        const Block row_block = out == Output::Force ? Block::Velocity : Block::Temperature;
+        for (int r = 0; r < rows; ++r) {
+            double* row = jac_.values.data() + jac_.row_start[layout_.index(row_block, i, r)] + segment + slot * cols;
+            for (int c = 0; c < cols; ++c) row[c] += scale * block[c * rows + r];
         }
     }
 
 private:
+    // An x row holds v_i alone (x' = v).
+    void add_position_rate(Block var, int i, int j, const double* block) {
+        if (var != Block::Velocity || i != j) outside_pattern(Output::PositionRate, var, i, j);
+        const int dim = layout_.dim;
+        for (int r = 0; r < dim; ++r)
+            for (int c = 0; c < dim; ++c)
+                if (c != r && block[c * dim + r] != 0.0) outside_pattern(Output::PositionRate, var, i, j);
+        for (int r = 0; r < dim; ++r) jac_.values[jac_.row_start[layout_.index(Block::Position, i, r)]] += block[r * dim + r];
+    }
+
+    [[noreturn]] static void outside_pattern(Output out, Block var, int i, int j) {
+        throw Error("model: a Jacobian block (output " + std::to_string(static_cast<int>(out)) + " of particle " +
+                    std::to_string(i) + ", variable block " + std::to_string(static_cast<int>(var)) +
+                    " of particle " + std::to_string(j) + ") lies outside the two-hop pattern");
+    }
+
     const StateLayout& layout_;
+    const TwoHopNeighbourhoods& hoods_;
     CsrMatrix& jac_;
 };
 
@@ -105,7 +126,7 @@ DerivativeChannels Model::Impl::derivative_channels(const Term& term, RhsPart pa
 
 void Model::Impl::rebuild_pattern() {
     const int n = layout.particles, dim = layout.dim;
-    const auto hood = two_hop_neighbourhoods(neighbors, n);
+    hoods.build(neighbors, n);
     pattern = CsrMatrix{};
     pattern.rows = pattern.cols = layout.size();
     pattern.row_start.assign(1, 0);
@@ -119,9 +140,9 @@ void Model::Impl::rebuild_pattern() {
     // v and T rows: every variable of every particle within two hops, in column order.
     auto add_full_row = [&](int i) {
         for (Block b : {Block::Position, Block::Velocity, Block::Temperature})
-            for (int j : hood[i])
+            for (std::int64_t m = hoods.start[i]; m < hoods.start[i + 1]; ++m)
                 for (int c = 0; c < (b == Block::Temperature ? 1 : dim); ++c)
-                    pattern.col_index.push_back(layout.index(b, j, c));
+                    pattern.col_index.push_back(layout.index(b, hoods.members[m], c));
         pattern.row_start.push_back(pattern.nonzeros());
     };
     for (int i = 0; i < n; ++i)
@@ -155,7 +176,7 @@ const CsrMatrix& Model::Impl::assemble(double t, const double* y, RhsPart part) 
         heat_scale[i] = held_temperature[i] ? 0.0 : 1.0 / c;
         gradient_scale[i] = held_temperature[i] ? 0.0 : -outputs.heat[i] / (c * c);
     }
-    ScatterSink sink(layout, jac);
+    ScatterSink sink(layout, hoods, jac);
     sink.force_scale = &force_scale;
     sink.heat_scale = &heat_scale;
     sink.gradient_scale = &gradient_scale;
