@@ -141,7 +141,7 @@ TEST(StiffViscousCase, ImplicitMethodsNeedAHundredTimesFewerStepsThanStableVerle
     IntegratorOptions reference_options = method_options(Method::CvodeBdf, 1e-10);
     Simulation reference(small_crystal(0.0), model, reference_options);
     reference.advance_to(t_end);
-    for (Method method : {Method::CvodeBdf, Method::ArkodeImex}) {
+    for (Method method : {Method::CvodeBdf, Method::ArkodeImex, Method::ArkodeDirk}) {
         IntegratorOptions o = method_options(method, 1e-6);
         Simulation sim(small_crystal(0.0), model, o);
         sim.advance_to(t_end);

@@ -33,6 +33,13 @@ public:
             description_ += " (fixed step)";
         }
         check(ARKStepSetMaxNumSteps(solver_memory_, options.max_steps), "ARKStepSetMaxNumSteps");
+        if (!imex_) {
+            // ARKODE's default 4th-order DIRK (SDIRK-5-3-4) fails its error test repeatedly on
+            // stiff viscous cases, whatever h; this ESDIRK (also 4th order, L-stable, stiffly
+            // accurate, stage order 2) does not (docs/comparing.md, "arkode-dirk on stiff cases").
+            check(ARKStepSetTableNum(solver_memory_, ARKODE_ESDIRK436L2SA_6_3_4, ARKODE_ERK_NONE),
+                  "ARKStepSetTableNum");
+        }
 
         const LinearSolver kind = resolve_linear_solver(options.linear_solver, problem.size());
         build_linear_solver(kind, imex_ ? RhsPart::Implicit : RhsPart::Full);
