@@ -27,6 +27,7 @@ public:
     double nan_after = std::numeric_limits<double>::infinity();  ///< f is NaN for t > this
     std::chrono::milliseconds evaluation_time{0};                ///< each rhs call sleeps this long
     bool entry_outside_pattern = false;  ///< later Jacobians move an entry without a new version
+    bool pattern_without_diagonal = false;  ///< offers jacobian_pattern() (the direct path) lacking diagonals
     std::atomic<int> evaluations{0};
 
     StateLayout layout() const override { return {2, 1}; }
@@ -56,6 +57,14 @@ public:
         jv[4] = 0.0;
     }
     std::int64_t pattern_version() const override { return 0; }
+    const CsrMatrix* jacobian_pattern() override {
+        if (!pattern_without_diagonal) return nullptr;
+        jacobian(0.0, nullptr, RhsPart::Full, offered_);
+        return &offered_;
+    }
+    void jacobian_values(double, const double*, RhsPart, double* values) override {
+        std::copy(offered_.values.begin(), offered_.values.end(), values);
+    }
     void preconditioner_setup(double, const double*, double, RhsPart) override {}
     void preconditioner_solve(const double* r, double* z) override { std::copy(r, r + 5, z); }
     void step_accepted(double, const double*) override {}
@@ -65,6 +74,7 @@ public:
 
 private:
     int jacobians = 0;
+    CsrMatrix offered_;
 };
 
 const double start[5] = {1.0, 0.0, 0.0, 1.0, 0.5};
@@ -184,6 +194,22 @@ TEST(Faults, JacobianEntryOutsideItsPatternIsUnrecoverableAndNotRetried) {
         // Unrecoverable: SUNDIALS gave up at the first failure instead of retrying with
         // smaller steps (a recoverable failure would have been retried up to 10 times).
         EXPECT_NE(what.find("unrecoverable"), std::string::npos) << what;
+        EXPECT_LE(integrator->stats().failed_steps, 1) << what;
+    }
+}
+
+TEST(Faults, DirectPatternWithoutTheDiagonalIsUnrecoverable) {
+    // KLU factorises I - gamma J in the problem's own pattern: it must hold every diagonal.
+    Oscillator problem;
+    problem.pattern_without_diagonal = true;
+    auto integrator = Integrator::create(problem, options_for(Method::CvodeBdf, LinearSolver::Klu), 0.0, start);
+    try {
+        integrator->advance_to(1.0);
+        ADD_FAILURE() << "a pattern without its diagonal went unnoticed";
+    } catch (const Error& error) {
+        const std::string what = error.what();
+        EXPECT_NE(what.find("internal error"), std::string::npos) << what;
+        EXPECT_NE(what.find("lacks the diagonal of row 0"), std::string::npos) << what;
         EXPECT_LE(integrator->stats().failed_steps, 1) << what;
     }
 }

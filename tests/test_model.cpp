@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "mesotherm/error.hpp"
@@ -120,6 +122,30 @@ TEST_P(ModelJacobian, MatrixFreeProductIsTheJacobianTimesTheVector) {
         model.rhs(0.0, ym.data(), fm.data(), part);
         const Vector difference = (fp - fm) / (2.0 * h);
         EXPECT_LT((product - difference).cwiseAbs().maxCoeff(), 1e-6 * scale) << "part " << int(part);
+    }
+}
+
+TEST_P(ModelJacobian, ValuesWrittenIntoThePatternAreTheJacobian) {
+    // The sparse solvers' path: values straight into a buffer laid out as jacobian_pattern(),
+    // which holds every diagonal entry, equal to the copied jacobian().
+    const ModelCase c = GetParam();
+    Model model(system_for(c), options_for(c));
+    const Vector y = model.initial_state();
+    const CsrMatrix* pattern = model.jacobian_pattern();
+    ASSERT_NE(pattern, nullptr);
+    for (std::int64_t r = 0; r < pattern->rows; ++r) {
+        const auto first = pattern->col_index.begin() + pattern->row_start[r];
+        const auto last = pattern->col_index.begin() + pattern->row_start[r + 1];
+        ASSERT_TRUE(std::binary_search(first, last, r)) << "no diagonal in row " << r;
+    }
+    for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
+        CsrMatrix jac;
+        model.jacobian(0.0, y.data(), part, jac);
+        std::vector<double> values(static_cast<std::size_t>(pattern->nonzeros()), std::nan(""));
+        model.jacobian_values(0.0, y.data(), part, values.data());
+        EXPECT_EQ(jac.row_start, pattern->row_start);
+        EXPECT_EQ(jac.col_index, pattern->col_index);
+        EXPECT_EQ(jac.values, values) << "part " << int(part);
     }
 }
 

@@ -93,6 +93,8 @@ public:
     void jacobian(double t, const double* y, RhsPart part, CsrMatrix& jac) override;
     void jacobian_times_vector(double t, const double* y, const double* v, double* jv, RhsPart part) override;
     std::int64_t pattern_version() const override;
+    const CsrMatrix* jacobian_pattern() override;
+    void jacobian_values(double t, const double* y, RhsPart part, double* values) override;
     void preconditioner_setup(double t, const double* y, double gamma, RhsPart part) override;
     void preconditioner_solve(const double* r, double* z) override;
     void step_accepted(double t, const double* y) override;

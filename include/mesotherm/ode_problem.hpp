@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "mesotherm/error.hpp"
 #include "mesotherm/sparse.hpp"
 #include "mesotherm/state_layout.hpp"
 
@@ -43,6 +44,16 @@ public:
                                        RhsPart part) = 0;
     /// Increments whenever the sparsity pattern of the Jacobian changes (neighbour rebuild).
     virtual std::int64_t pattern_version() const = 0;
+
+    /// Optional fast path for sparse direct solvers, which then hold no copy of the Jacobian:
+    /// the pattern of jacobian() for the current pattern_version() (row starts and columns,
+    /// every diagonal entry included; values unused), or null when the problem has none.
+    virtual const CsrMatrix* jacobian_pattern() { return nullptr; }
+    /// With a jacobian_pattern(): writes d f_part / dy at (t, y) into values[k] for entry k
+    /// of that pattern (pattern.nonzeros() values).
+    virtual void jacobian_values(double /*t*/, const double* /*y*/, RhsPart /*part*/, double* /*values*/) {
+        throw InternalError("jacobian_values() called on a problem without a jacobian_pattern()");
+    }
 
     /// Prepares a solve of (I - gamma J_part) z = r, with J_part approximated by its exact
     /// velocity-velocity and temperature-temperature blocks (x block: identity coupling).

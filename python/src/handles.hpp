@@ -59,6 +59,10 @@ public:
         model_.jacobian_times_vector(t, y, v, jv, part);
     }
     std::int64_t pattern_version() const override { return model_.pattern_version(); }
+    const CsrMatrix* jacobian_pattern() override { return model_.jacobian_pattern(); }
+    void jacobian_values(double t, const double* y, RhsPart part, double* values) override {
+        model_.jacobian_values(t, y, part, values);
+    }
     void preconditioner_setup(double t, const double* y, double gamma, RhsPart part) override {
         model_.preconditioner_setup(t, y, gamma, part);
     }

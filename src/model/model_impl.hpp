@@ -96,10 +96,10 @@ struct Model::Impl {
     ModelCounters counters;
 
     // Jacobian.
-    CsrMatrix pattern;
+    CsrMatrix pattern;                    // the one copy of the pattern; its values stay empty
     TwoHopNeighbourhoods hoods;           // the particles each v and T row of the pattern couples to
     std::int64_t pattern_built_at = -1;   // neighbour build count the pattern belongs to
-    CsrMatrix cached_jacobian;
+    std::vector<double> cached_values;    // the Jacobian at (jacobian_time, jacobian_state), for jacobian() and the preconditioner
     Vector force_scale, heat_scale, gradient_scale;   // row scales of the last assembly
     std::vector<double> jacobian_state;
     double jacobian_time = 0.0;
@@ -142,8 +142,12 @@ struct Model::Impl {
     DerivativeChannels derivative_channels(const Term& term, RhsPart part) const;
     /// Builds the two-hop Jacobian pattern for the current neighbour list.
     void rebuild_pattern();
-    /// The Jacobian of f_part at (t, y) into the cache (reused when the same point is asked again).
-    const CsrMatrix& assemble(double t, const double* y, RhsPart part);
+    /// The pattern for the current neighbour list (rebuilt when the list was).
+    const CsrMatrix& current_pattern();
+    /// Writes the Jacobian of f_part at (t, y) into @p values (entries of the pattern).
+    void assemble_into(double t, const double* y, RhsPart part, double* values);
+    /// The Jacobian values of f_part at (t, y), cached (reused when the same point is asked again).
+    const std::vector<double>& assemble(double t, const double* y, RhsPart part);
 };
 
 }  // namespace mesotherm

@@ -44,8 +44,8 @@ namespace {
 /// channel switched off drops the block (an output the requested part excludes).
 class ScatterSink final : public JacobianSink {
 public:
-    ScatterSink(const StateLayout& layout, const TwoHopNeighbourhoods& hoods, CsrMatrix& jac)
-        : layout_(layout), hoods_(hoods), jac_(jac) {}
+    ScatterSink(const StateLayout& layout, const TwoHopNeighbourhoods& hoods, const CsrMatrix& pattern, double* values)
+        : layout_(layout), hoods_(hoods), pattern_(pattern), values_(values) {}
 
     const Vector* force_scale = nullptr;
     const Vector* heat_scale = nullptr;
@@ -84,20 +84,21 @@ public:
         const std::int64_t segment = var == Block::Position ? 0 : var == Block::Velocity ? hood * dim : 2 * hood * dim;
         const Block row_block = out == Output::Force ? Block::Velocity : Block::Temperature;
         for (int r = 0; r < rows; ++r) {
-            double* row = jac_.values.data() + jac_.row_start[layout_.index(row_block, i, r)] + segment + slot * cols;
+            double* row = values_ + pattern_.row_start[layout_.index(row_block, i, r)] + segment + slot * cols;
             for (int c = 0; c < cols; ++c) row[c] += scale * block[c * rows + r];
         }
     }
 
 private:
-    // An x row holds v_i alone (x' = v).
+    // An x row holds x_i (a structural zero: the diagonal) and v_i (x' = v).
     void add_position_rate(Block var, int i, int j, const double* block) {
         if (var != Block::Velocity || i != j) outside_pattern(Output::PositionRate, var, i, j);
         const int dim = layout_.dim;
         for (int r = 0; r < dim; ++r)
             for (int c = 0; c < dim; ++c)
                 if (c != r && block[c * dim + r] != 0.0) outside_pattern(Output::PositionRate, var, i, j);
-        for (int r = 0; r < dim; ++r) jac_.values[jac_.row_start[layout_.index(Block::Position, i, r)]] += block[r * dim + r];
+        for (int r = 0; r < dim; ++r)
+            values_[pattern_.row_start[layout_.index(Block::Position, i, r)] + 1] += block[r * dim + r];
     }
 
     [[noreturn]] static void outside_pattern(Output out, Block var, int i, int j) {
@@ -108,7 +109,8 @@ private:
 
     const StateLayout& layout_;
     const TwoHopNeighbourhoods& hoods_;
-    CsrMatrix& jac_;
+    const CsrMatrix& pattern_;
+    double* values_;
 };
 
 }  // namespace
@@ -131,9 +133,11 @@ void Model::Impl::rebuild_pattern() {
     pattern.rows = pattern.cols = layout.size();
     pattern.row_start.assign(1, 0);
     pattern.row_start.reserve(layout.size() + 1);
-    // x rows: dx_i/dt = v_i only.
+    // x rows: dx_i/dt = v_i only, and the diagonal (a structural zero) so that the pattern is
+    // the one sparse direct solvers factorise, I - gamma J.
     for (int i = 0; i < n; ++i)
         for (int a = 0; a < dim; ++a) {
+            pattern.col_index.push_back(layout.index(Block::Position, i, a));
             pattern.col_index.push_back(layout.index(Block::Velocity, i, a));
             pattern.row_start.push_back(pattern.nonzeros());
         }
@@ -148,23 +152,21 @@ void Model::Impl::rebuild_pattern() {
     for (int i = 0; i < n; ++i)
         for (int a = 0; a < dim; ++a) add_full_row(i);
     for (int i = 0; i < n; ++i) add_full_row(i);
-    pattern.values.assign(pattern.nonzeros(), 0.0);
+    pattern.values.clear();
+    pattern.values.shrink_to_fit();
     pattern_built_at = neighbors.build_count();
 }
 
-const CsrMatrix& Model::Impl::assemble(double t, const double* y, RhsPart part) {
-    const std::size_t size = static_cast<std::size_t>(layout.size());
-    if (jacobian_part == static_cast<int>(part) && jacobian_time == t && jacobian_build == neighbors.build_count() &&
-        std::memcmp(jacobian_state.data(), y, sizeof(double) * size) == 0) {
-        return cached_jacobian;
-    }
-    jacobian_part = -1;
+const CsrMatrix& Model::Impl::current_pattern() {
+    if (pattern_built_at != neighbors.build_count()) rebuild_pattern();
+    return pattern;
+}
+
+void Model::Impl::assemble_into(double t, const double* y, RhsPart part, double* values) {
     evaluate(t, y, part);
     ++counters.jacobians;
-    if (pattern_built_at != neighbors.build_count()) rebuild_pattern();
-    CsrMatrix& jac = cached_jacobian;
-    if (jac.row_start != pattern.row_start || jac.col_index != pattern.col_index) jac = pattern;
-    std::fill(jac.values.begin(), jac.values.end(), 0.0);
+    const CsrMatrix& pat = current_pattern();
+    std::fill(values, values + pat.nonzeros(), 0.0);
 
     const int n = layout.particles;
     force_scale.resize(n);
@@ -176,7 +178,7 @@ const CsrMatrix& Model::Impl::assemble(double t, const double* y, RhsPart part) 
         heat_scale[i] = held_temperature[i] ? 0.0 : 1.0 / c;
         gradient_scale[i] = held_temperature[i] ? 0.0 : -outputs.heat[i] / (c * c);
     }
-    ScatterSink sink(layout, hoods, jac);
+    ScatterSink sink(layout, hoods, pat, values);
     sink.force_scale = &force_scale;
     sink.heat_scale = &heat_scale;
     sink.gradient_scale = &gradient_scale;
@@ -187,21 +189,41 @@ const CsrMatrix& Model::Impl::assemble(double t, const double* y, RhsPart part) 
         sink.on = derivative_channels(*terms[k], part);
         if (sink.on.any()) terms[k]->add_jacobian(state, sink);
     }
+}
 
+const std::vector<double>& Model::Impl::assemble(double t, const double* y, RhsPart part) {
+    const std::size_t size = static_cast<std::size_t>(layout.size());
+    if (jacobian_part == static_cast<int>(part) && jacobian_time == t && jacobian_build == neighbors.build_count() &&
+        std::memcmp(jacobian_state.data(), y, sizeof(double) * size) == 0) {
+        return cached_values;
+    }
+    jacobian_part = -1;
+    cached_values.resize(static_cast<std::size_t>(current_pattern().nonzeros()));
+    assemble_into(t, y, part, cached_values.data());
     jacobian_state.assign(y, y + size);
     jacobian_time = t;
     jacobian_part = static_cast<int>(part);
     jacobian_build = neighbors.build_count();
-    return jac;
+    return cached_values;
 }
 
 void Model::jacobian(double t, const double* y, RhsPart part, CsrMatrix& jac) {
-    const CsrMatrix& assembled = impl_->assemble(t, y, part);
-    if (jac.row_start != assembled.row_start || jac.col_index != assembled.col_index) {
-        jac = assembled;
-    } else {
-        jac.values = assembled.values;
+    const std::vector<double>& values = impl_->assemble(t, y, part);
+    const CsrMatrix& pat = impl_->pattern;
+    if (jac.row_start != pat.row_start || jac.col_index != pat.col_index) {
+        jac.rows = pat.rows;
+        jac.cols = pat.cols;
+        jac.row_start = pat.row_start;
+        jac.col_index = pat.col_index;
     }
+    jac.values = values;
+}
+
+const CsrMatrix* Model::jacobian_pattern() { return &impl_->current_pattern(); }
+
+void Model::jacobian_values(double t, const double* y, RhsPart part, double* values) {
+    // Straight into the solver's matrix: no cached copy (a sparse solver asks once per setup).
+    impl_->assemble_into(t, y, part, values);
 }
 
 void Model::jacobian_times_vector(double t, const double* y, const double* v, double* jv, RhsPart part) {

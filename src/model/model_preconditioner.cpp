@@ -9,14 +9,16 @@
 namespace mesotherm {
 namespace {
 
-/// I - gamma * (the square block of @p jac starting at @p offset with @p size rows).
-SparseColumnMatrix shifted_block(const CsrMatrix& jac, std::int64_t offset, std::int64_t size, double gamma) {
+/// I - gamma * (the square block starting at @p offset with @p size rows of the Jacobian with
+/// pattern @p jac and @p values).
+SparseColumnMatrix shifted_block(const CsrMatrix& jac, const std::vector<double>& values, std::int64_t offset,
+                                 std::int64_t size, double gamma) {
     std::vector<Eigen::Triplet<double, std::int64_t>> entries;
     for (std::int64_t r = 0; r < size; ++r) {
         entries.emplace_back(r, r, 1.0);
         for (std::int64_t k = jac.row_start[offset + r]; k < jac.row_start[offset + r + 1]; ++k) {
             const std::int64_t c = jac.col_index[k] - offset;
-            if (c >= 0 && c < size && jac.values[k] != 0.0) entries.emplace_back(r, c, -gamma * jac.values[k]);
+            if (c >= 0 && c < size && values[k] != 0.0) entries.emplace_back(r, c, -gamma * values[k]);
         }
     }
     SparseColumnMatrix m(size, size);
@@ -35,12 +37,14 @@ void factor(Eigen::SparseLU<SparseColumnMatrix>& solver, const SparseColumnMatri
 
 void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPart part) {
     Impl& m = *impl_;
-    const CsrMatrix& jac = m.assemble(t, y, part);
+    const std::vector<double>& values = m.assemble(t, y, part);
+    const CsrMatrix& jac = m.pattern;
     const StateLayout& L = m.layout;
     factor(m.velocity_solver,
-           shifted_block(jac, L.offset(Block::Velocity), L.block_size(Block::Velocity), gamma), "velocity");
+           shifted_block(jac, values, L.offset(Block::Velocity), L.block_size(Block::Velocity), gamma), "velocity");
     factor(m.temperature_solver,
-           shifted_block(jac, L.offset(Block::Temperature), L.block_size(Block::Temperature), gamma), "temperature");
+           shifted_block(jac, values, L.offset(Block::Temperature), L.block_size(Block::Temperature), gamma),
+           "temperature");
     // Without x' = v in the part the x block of P is the identity.
     const bool kinematics = part == RhsPart::Full ||
                             (part == RhsPart::Implicit) == m.options.implicit_kinematics;

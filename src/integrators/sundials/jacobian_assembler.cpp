@@ -14,7 +14,64 @@ namespace mesotherm {
 JacobianAssembler::JacobianAssembler(OdeProblem& problem, RhsPart part, SUNLinearSolver klu)
     : problem_(problem), part_(part), klu_(klu) {}
 
+namespace {
+
+/// Throws InternalError unless @p pattern is a well-formed n x n CSR pattern with sorted
+/// columns and every diagonal entry present (what KLU factorises as I - gamma J).
+void require_factorisable_pattern(const CsrMatrix& pattern, std::int64_t n) {
+    require_invariant(pattern.rows == n && pattern.cols == n &&
+                          static_cast<std::int64_t>(pattern.row_start.size()) == n + 1 &&
+                          pattern.row_start.front() == 0 && pattern.row_start.back() == pattern.nonzeros(),
+                      fmt::format("the problem's Jacobian pattern is malformed ({} x {}, {} row starts, {} columns; "
+                                  "expected {} x {})",
+                                  pattern.rows, pattern.cols, pattern.row_start.size(), pattern.nonzeros(), n, n));
+    for (std::int64_t r = 0; r < n; ++r) {
+        const std::int64_t first = pattern.row_start[r], last = pattern.row_start[r + 1];
+        require_invariant(first <= last, fmt::format("the problem's Jacobian row starts decrease at row {}", r));
+        bool diagonal = false;
+        for (std::int64_t k = first; k < last; ++k) {
+            const std::int64_t c = pattern.col_index[k];
+            require_invariant(c >= 0 && c < n && (k == first || c > pattern.col_index[k - 1]),
+                              fmt::format("the problem's Jacobian pattern has column {} out of order or range in row {}",
+                                          c, r));
+            diagonal = diagonal || c == r;
+        }
+        require_invariant(diagonal, fmt::format("the problem's Jacobian pattern lacks the diagonal of row {}", r));
+    }
+}
+
+}  // namespace
+
 void JacobianAssembler::assemble(double t, const double* y, SUNMatrix target) {
+    if (SUNMatGetID(target) != SUNMATRIX_DENSE) {
+        if (const CsrMatrix* pattern = problem_.jacobian_pattern()) return assemble_direct(t, y, *pattern, target);
+    }
+    assemble_copied(t, y, target);
+}
+
+void JacobianAssembler::assemble_direct(double t, const double* y, const CsrMatrix& pattern, SUNMatrix target) {
+    require_invariant(SUNSparseMatrix_SparseType(target) == CSR_MAT, "the KLU matrix must be CSR");
+    const bool pattern_changed = direct_version_ != problem_.pattern_version();
+    if (pattern_changed) {
+        require_factorisable_pattern(pattern, problem_.size());
+        direct_version_ = problem_.pattern_version();
+    }
+    const auto nnz = static_cast<sunindextype>(pattern.nonzeros());
+    if (SUNSparseMatrix_NNZ(target) < nnz)
+        require(SUNSparseMatrix_Reallocate(target, nnz) == 0,
+                fmt::format("could not grow the sparse Jacobian to {} nonzeros", nnz));
+    // SUNDIALS zeroes the whole matrix, pattern included, before each Jacobian call.
+    std::copy(pattern.row_start.begin(), pattern.row_start.end(), SUNSparseMatrix_IndexPointers(target));
+    std::copy(pattern.col_index.begin(), pattern.col_index.end(), SUNSparseMatrix_IndexValues(target));
+    problem_.jacobian_values(t, y, part_, SUNSparseMatrix_Data(target));
+    if (pattern_changed && klu_ != nullptr) {
+        require(SUNLinSol_KLUReInit(klu_, target, nnz, SUNKLU_REINIT_PARTIAL) == 0,
+                "SUNLinSol_KLUReInit failed after a Jacobian pattern change");
+        ++symbolic_analyses_;
+    }
+}
+
+void JacobianAssembler::assemble_copied(double t, const double* y, SUNMatrix target) {
     problem_.jacobian(t, y, part_, jacobian_);
     const std::int64_t n = problem_.size();
     // A malformed Jacobian is a bug in the problem, not a hard step: InternalError, so the

@@ -14,12 +14,13 @@
 
 namespace mesotherm {
 
-/// Converts problem.jacobian() into the matrix SUNDIALS factorises.
+/// Converts the problem's Jacobian into the matrix SUNDIALS factorises.
 ///
-/// For a sparse target the SUNDIALS pattern is the problem's pattern plus the diagonal
-/// (SUNMatScaleAddI would otherwise reallocate the matrix behind KLU's back). The merged
-/// pattern, and KLU's symbolic analysis, are redone only when problem.pattern_version()
-/// changes; otherwise only values are copied.
+/// For a sparse target and a problem with a jacobian_pattern() (diagonal included), the values
+/// are written by the problem straight into the SUNDIALS matrix: no copy of the Jacobian is
+/// held here. Otherwise the SUNDIALS pattern is jacobian()'s pattern plus the diagonal
+/// (SUNMatScaleAddI would otherwise reallocate the matrix behind KLU's back). The pattern, and
+/// KLU's symbolic analysis, are redone only when problem.pattern_version() changes.
 class JacobianAssembler {
 public:
     /// @p klu: the KLU solver to re-initialise on pattern changes (null for dense targets).
@@ -33,6 +34,8 @@ public:
     void reset_counters() { symbolic_analyses_ = 0; }
 
 private:
+    void assemble_direct(double t, const double* y, const CsrMatrix& pattern, SUNMatrix target);
+    void assemble_copied(double t, const double* y, SUNMatrix target);
     void assemble_dense(SUNMatrix target) const;
     void assemble_sparse(SUNMatrix target);
     void rebuild_merged_pattern();
@@ -48,6 +51,7 @@ private:
     std::vector<sunindextype> merged_row_start_;
     std::vector<sunindextype> merged_columns_;
     std::vector<std::int64_t> merged_position_;  ///< problem entry k goes to merged entry position_[k]
+    std::int64_t direct_version_ = -1;         ///< pattern version last checked on the direct path
     std::int64_t symbolic_analyses_ = 0;
 };
 
