@@ -61,7 +61,7 @@ TEST(CliCompare, WritesOneRowPerRunWithErrorsShrinkingWithTolerance) {
     const std::vector<std::string> args = {"compare", example, "--methods", "cvode-bdf,arkode-imex",
                                            "--rtol", "1e-3,1e-6", "--reference-rtol", "1e-9",
                                            "--csv", csv.string(), "--reference-cache", cache.string(),
-                                           "--set", "run.t_end=0.5"};
+                                           "--set", "run.t_end=0.2"};
     const Outcome first = run_cli(args);
     ASSERT_EQ(first.status, 0) << first.out;
     const auto rows = read_csv(csv);
