@@ -275,8 +275,10 @@ TEST(Model, StrainRateFieldOfASimpleShearIsItsRate) {
     EXPECT_GT(inside, 5);
 }
 
-TEST(Model, PreconditionerSolvesItsOwnBlockSystem) {
-    const ModelCase c{2, true, MixingMode::Linear, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Local, false};
+TEST_P(ModelJacobian, PreconditionerSolvesItsOwnBlockSystem) {
+    // The preconditioner assembles its vv and TT blocks on its own (the terms skip position
+    // couplings for it): they must be those of the full Jacobian, in every configuration.
+    const ModelCase c = GetParam();
     Model model(system_for(c), options_for(c));
     const Vector y = model.initial_state();
     const double gamma = 0.05;

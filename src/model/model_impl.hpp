@@ -98,6 +98,7 @@ struct Model::Impl {
     // Jacobian.
     CsrMatrix pattern;                    // the one copy of the pattern; its values stay empty
     TwoHopNeighbourhoods hoods;           // the particles each v and T row of the pattern couples to
+    std::int64_t hoods_built_at = -1;     // neighbour build count the hoods belong to
     std::int64_t pattern_built_at = -1;   // neighbour build count the pattern belongs to
     std::vector<double> cached_values;    // the Jacobian at (jacobian_time, jacobian_state), for jacobian() and the preconditioner
     Vector force_scale, heat_scale, gradient_scale;   // row scales of the last assembly
@@ -106,6 +107,8 @@ struct Model::Impl {
     int jacobian_part = -1;
     std::int64_t jacobian_build = -1;
 
+    CsrMatrix velocity_block, temperature_block;   // I - gamma J_vv and I - gamma J_TT, on the hoods
+    std::int64_t blocks_built_at = -1;              // neighbour build count their patterns belong to
     Eigen::SparseLU<SparseColumnMatrix> velocity_solver;
     Eigen::SparseLU<SparseColumnMatrix> temperature_solver;
     double preconditioner_gamma = 0.0;
@@ -142,8 +145,12 @@ struct Model::Impl {
     DerivativeChannels derivative_channels(const Term& term, RhsPart part) const;
     /// Builds the two-hop Jacobian pattern for the current neighbour list.
     void rebuild_pattern();
+    /// The two-hop neighbourhoods for the current neighbour list (rebuilt when the list was).
+    const TwoHopNeighbourhoods& current_hoods();
     /// The pattern for the current neighbour list (rebuilt when the list was).
     const CsrMatrix& current_pattern();
+    /// Row scales of d y'/d y for the evaluated state: 1/m_i, 1/c_i, -P_i/c_i^2 (0 for held rows).
+    void update_row_scales();
     /// Writes the Jacobian of f_part at (t, y) into @p values (entries of the pattern).
     void assemble_into(double t, const double* y, RhsPart part, double* values);
     /// The Jacobian values of f_part at (t, y), cached (reused when the same point is asked again).

@@ -128,7 +128,7 @@ DerivativeChannels Model::Impl::derivative_channels(const Term& term, RhsPart pa
 
 void Model::Impl::rebuild_pattern() {
     const int n = layout.particles, dim = layout.dim;
-    hoods.build(neighbors, n);
+    current_hoods();
     pattern = CsrMatrix{};
     pattern.rows = pattern.cols = layout.size();
     pattern.row_start.assign(1, 0);
@@ -157,17 +157,20 @@ void Model::Impl::rebuild_pattern() {
     pattern_built_at = neighbors.build_count();
 }
 
+const TwoHopNeighbourhoods& Model::Impl::current_hoods() {
+    if (hoods_built_at != neighbors.build_count()) {
+        hoods.build(neighbors, layout.particles);
+        hoods_built_at = neighbors.build_count();
+    }
+    return hoods;
+}
+
 const CsrMatrix& Model::Impl::current_pattern() {
     if (pattern_built_at != neighbors.build_count()) rebuild_pattern();
     return pattern;
 }
 
-void Model::Impl::assemble_into(double t, const double* y, RhsPart part, double* values) {
-    evaluate(t, y, part);
-    ++counters.jacobians;
-    const CsrMatrix& pat = current_pattern();
-    std::fill(values, values + pat.nonzeros(), 0.0);
-
+void Model::Impl::update_row_scales() {
     const int n = layout.particles;
     force_scale.resize(n);
     heat_scale.resize(n);
@@ -178,6 +181,15 @@ void Model::Impl::assemble_into(double t, const double* y, RhsPart part, double*
         heat_scale[i] = held_temperature[i] ? 0.0 : 1.0 / c;
         gradient_scale[i] = held_temperature[i] ? 0.0 : -outputs.heat[i] / (c * c);
     }
+}
+
+void Model::Impl::assemble_into(double t, const double* y, RhsPart part, double* values) {
+    evaluate(t, y, part);
+    ++counters.jacobians;
+    const CsrMatrix& pat = current_pattern();
+    std::fill(values, values + pat.nonzeros(), 0.0);
+
+    update_row_scales();
     ScatterSink sink(layout, hoods, pat, values);
     sink.force_scale = &force_scale;
     sink.heat_scale = &heat_scale;

@@ -1,4 +1,5 @@
-// Block preconditioner of the model: exact velocity-velocity and temperature-temperature blocks.
+// Block preconditioner of the model: exact velocity-velocity and temperature-temperature blocks,
+// assembled on their own (the terms skip every position coupling for it).
 //
 // P = [[I, -gamma I, 0], [0, I - gamma J_vv, 0], [0, 0, I - gamma J_TT]] is block upper
 // triangular, so P z = r is solved by two sparse LU solves and one update of the x block.
@@ -9,21 +10,88 @@
 namespace mesotherm {
 namespace {
 
-/// I - gamma * (the square block starting at @p offset with @p size rows of the Jacobian with
-/// pattern @p jac and @p values).
-SparseColumnMatrix shifted_block(const CsrMatrix& jac, const std::vector<double>& values, std::int64_t offset,
-                                 std::int64_t size, double gamma) {
-    std::vector<Eigen::Triplet<double, std::int64_t>> entries;
-    for (std::int64_t r = 0; r < size; ++r) {
-        entries.emplace_back(r, r, 1.0);
-        for (std::int64_t k = jac.row_start[offset + r]; k < jac.row_start[offset + r + 1]; ++k) {
-            const std::int64_t c = jac.col_index[k] - offset;
-            if (c >= 0 && c < size && values[k] != 0.0) entries.emplace_back(r, c, -gamma * values[k]);
+/// The pattern of a block whose row r of particle i = r / width couples to every member j of
+/// hood(i), @p width columns each (velocity block: width D, temperature block: 1).
+void build_block_pattern(const TwoHopNeighbourhoods& hoods, int particles, int width, CsrMatrix& block) {
+    block.rows = block.cols = std::int64_t(particles) * width;
+    block.row_start.assign(1, 0);
+    block.col_index.clear();
+    for (int i = 0; i < particles; ++i)
+        for (int r = 0; r < width; ++r) {
+            for (std::int64_t m = hoods.start[i]; m < hoods.start[i + 1]; ++m)
+                for (int c = 0; c < width; ++c) block.col_index.push_back(std::int64_t(hoods.members[m]) * width + c);
+            block.row_start.push_back(block.nonzeros());
         }
+    block.values.assign(block.col_index.size(), 0.0);
+}
+
+/// Adds -gamma times the velocity-velocity blocks (force rows, scaled by 1/m_i) and the
+/// temperature-temperature blocks (heat rows by 1/c_i, dE/dT rows by -P_i/c_i^2) of d f / dy
+/// into their patterns, and tells the terms that nothing else is wanted, so they skip the
+/// position couplings.
+class StiffBlockSink final : public JacobianSink {
+public:
+    /// Row scales of d y'/d y: 1/m_i, 1/c_i and -P_i/c_i^2 (0 for held rows).
+    struct RowScales {
+        const Vector& force;
+        const Vector& heat;
+        const Vector& gradient;
+    };
+
+    StiffBlockSink(int dim, double gamma, RowScales scales, const TwoHopNeighbourhoods& hoods, CsrMatrix& velocity,
+                   CsrMatrix& temperature)
+        : dim_(dim), gamma_(gamma), scales_(scales), hoods_(hoods), velocity_(velocity), temperature_(temperature) {}
+
+    DerivativeChannels on;
+
+    bool wants(Output out, Block var) const override {
+        switch (out) {
+        case Output::Force: return on.force && var == Block::Velocity;
+        case Output::Heat: return on.heat && var == Block::Temperature;
+        case Output::TemperatureGradient: return on.gradient && var == Block::Temperature;
+        case Output::PositionRate: return false;
+        }
+        return false;
     }
-    SparseColumnMatrix m(size, size);
-    m.setFromTriplets(entries.begin(), entries.end());
-    return m;
+
+    void add(Output out, Block var, int i, int j, const double* block) override {
+        if (!wants(out, var)) return;
+        const std::int64_t slot = hoods_.position(i, j);
+        require_invariant(slot >= 0, "preconditioner: a coupling lies outside the two-hop neighbourhood");
+        if (out == Output::Force) {
+            const double scale = -gamma_ * scales_.force[i];
+            for (int r = 0; r < dim_; ++r) {
+                double* row = velocity_.values.data() + velocity_.row_start[std::int64_t(i) * dim_ + r] + slot * dim_;
+                for (int c = 0; c < dim_; ++c) row[c] += scale * block[c * dim_ + r];
+            }
+            return;
+        }
+        const double scale = -gamma_ * (out == Output::Heat ? scales_.heat[i] : scales_.gradient[i]);
+        temperature_.values[temperature_.row_start[i] + slot] += scale * block[0];
+    }
+
+private:
+    int dim_;
+    double gamma_;
+    RowScales scales_;
+    const TwoHopNeighbourhoods& hoods_;
+    CsrMatrix& velocity_;
+    CsrMatrix& temperature_;
+};
+
+/// Adds the identity to @p block (every row holds its diagonal: i is in hood(i)).
+void add_identity(const TwoHopNeighbourhoods& hoods, int width, CsrMatrix& block) {
+    for (std::int64_t row = 0; row < block.rows; ++row) {
+        const int i = static_cast<int>(row / width);
+        block.values[block.row_start[row] + hoods.position(i, i) * width + row % width] += 1.0;
+    }
+}
+
+/// The column matrix SparseLU factorises, from a CSR block.
+SparseColumnMatrix column_matrix(const CsrMatrix& block) {
+    const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, std::int64_t>> rows(
+        block.rows, block.cols, block.nonzeros(), block.row_start.data(), block.col_index.data(), block.values.data());
+    return SparseColumnMatrix(rows);
 }
 
 void factor(Eigen::SparseLU<SparseColumnMatrix>& solver, const SparseColumnMatrix& m, const char* block) {
@@ -37,14 +105,30 @@ void factor(Eigen::SparseLU<SparseColumnMatrix>& solver, const SparseColumnMatri
 
 void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPart part) {
     Impl& m = *impl_;
-    const std::vector<double>& values = m.assemble(t, y, part);
-    const CsrMatrix& jac = m.pattern;
-    const StateLayout& L = m.layout;
-    factor(m.velocity_solver,
-           shifted_block(jac, values, L.offset(Block::Velocity), L.block_size(Block::Velocity), gamma), "velocity");
-    factor(m.temperature_solver,
-           shifted_block(jac, values, L.offset(Block::Temperature), L.block_size(Block::Temperature), gamma),
-           "temperature");
+    m.evaluate(t, y, part);
+    m.update_row_scales();
+    const int n = m.layout.particles, dim = m.layout.dim;
+    const TwoHopNeighbourhoods& hoods = m.current_hoods();
+    if (m.blocks_built_at != m.neighbors.build_count()) {
+        build_block_pattern(hoods, n, dim, m.velocity_block);
+        build_block_pattern(hoods, n, 1, m.temperature_block);
+        m.blocks_built_at = m.neighbors.build_count();
+    }
+    std::fill(m.velocity_block.values.begin(), m.velocity_block.values.end(), 0.0);
+    std::fill(m.temperature_block.values.begin(), m.temperature_block.values.end(), 0.0);
+    StiffBlockSink sink(dim, gamma, {m.force_scale, m.heat_scale, m.gradient_scale}, hoods, m.velocity_block,
+                        m.temperature_block);
+    const TermState state = m.state_at(t, y);
+    const std::vector<char>& needed = m.evaluated_for[static_cast<int>(part)];
+    for (std::size_t k = 0; k < m.terms.size(); ++k) {
+        if (!needed[k]) continue;
+        sink.on = m.derivative_channels(*m.terms[k], part);
+        if (sink.on.force || sink.on.heat || sink.on.gradient) m.terms[k]->add_jacobian(state, sink);
+    }
+    add_identity(hoods, dim, m.velocity_block);
+    add_identity(hoods, 1, m.temperature_block);
+    factor(m.velocity_solver, column_matrix(m.velocity_block), "velocity");
+    factor(m.temperature_solver, column_matrix(m.temperature_block), "temperature");
     // Without x' = v in the part the x block of P is the identity.
     const bool kinematics = part == RhsPart::Full ||
                             (part == RhsPart::Implicit) == m.options.implicit_kinematics;

@@ -89,6 +89,7 @@ void add_conduction_jacobian(const HeatParams& params, double r0, const Box& box
                              const ConstMatrixRef& positions, const ConstVectorRef& temperatures,
                              const NeighborList& neighbors, JacobianSink& sink) {
     const double support = params.radius * r0;
+    const bool position_blocks_wanted = sink.wants(Output::Heat, Block::Position);
     for_each_bond(params, r0, box, positions, temperatures, neighbors,
                   [&](int i, int j, const Vec3& d, double r) {
                       // flux f = kappa Psi(r) (T_j - T_i) enters Q_i with +, Q_j with -.
@@ -98,6 +99,7 @@ void add_conduction_jacobian(const HeatParams& params, double r0, const Box& box
                       sink.add(Output::Heat, Block::Temperature, i, i, &minus);
                       sink.add(Output::Heat, Block::Temperature, j, i, &plus);
                       sink.add(Output::Heat, Block::Temperature, j, j, &minus);
+                      if (!position_blocks_wanted) return;
                       const double slope = params.conductivity *
                                            conduction_kernel_derivative(r, support, r0) *
                                            (temperatures[j] - temperatures[i]) / r;

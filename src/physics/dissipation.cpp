@@ -289,6 +289,8 @@ void jacobian(const DissipationParams& p, HeatingMode heating, const GradientSte
     Matrix& dD_dv = work.velocity_derivative;
     if (dD_dv.rows() != Dim || dD_dv.cols() != st.particles) dD_dv.resize(Dim, st.particles);
     dD_dv.setZero();
+    const bool position_blocks_wanted =
+        sink.wants(Output::Force, Block::Position) || sink.wants(Output::Heat, Block::Position);
     for (int i = 0; i < st.particles; ++i) {
         if (st.confidence[i] <= 0.0 || w[i] <= 0.0) continue;
         const double weight = w[i] * st.confidence[i];
@@ -314,6 +316,7 @@ void jacobian(const DissipationParams& p, HeatingMode heating, const GradientSte
                 }
             }
         }
+        if (!position_blocks_wanted) continue;
         position_blocks<Dim>(p, heating, st, local, v, w[i], i, blocks);
         for (int s = 0; s < members; ++s)
             for (int t = 0; t < members; ++t) {

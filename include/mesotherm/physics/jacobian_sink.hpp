@@ -26,6 +26,9 @@ public:
     virtual ~JacobianSink() = default;
     /// Adds @p block = d out_i / d var_j (rows(out) x cols(var), column major) to the Jacobian.
     virtual void add(Output out, Block var, int i, int j, const double* block) = 0;
+    /// False when blocks d out / d var are dropped anyway: a physics routine may then skip
+    /// computing them (a preconditioner needs only the velocity and temperature couplings).
+    virtual bool wants(Output /*out*/, Block /*var*/) const { return true; }
 };
 
 }  // namespace mesotherm

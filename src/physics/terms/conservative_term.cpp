@@ -17,7 +17,11 @@ void ConservativeTerm::evaluate(const TermState& state, TermOutputs& out) {
 }
 
 void ConservativeTerm::add_jacobian(const TermState& state, JacobianSink& sink) {
-    potential_.add_jacobian(state.pairs, work_, scratch_, sink);
+    // Conservative forces and dE/dT depend on x and T only: nothing for a velocity-only sink.
+    const bool wanted = sink.wants(Output::Force, Block::Position) || sink.wants(Output::Force, Block::Temperature) ||
+                        sink.wants(Output::TemperatureGradient, Block::Position) ||
+                        sink.wants(Output::TemperatureGradient, Block::Temperature);
+    if (wanted) potential_.add_jacobian(state.pairs, work_, scratch_, sink);
 }
 
 void ConservativeTerm::apply_jacobian(const TermState& state, const TermDirection& direction, TermOutputs& d) {

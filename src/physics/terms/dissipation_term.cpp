@@ -41,7 +41,12 @@ void DissipationTerm::evaluate(const TermState& state, TermOutputs& out) {
 
 void DissipationTerm::add_jacobian(const TermState& state, JacobianSink& sink) {
     add_dissipation_jacobian(params_, heating_, stencil_, state.v, weights_, scratch_, sink);
-    if (params_.weight == DissipationWeight::PotentialShare) add_weight_dependence(state, sink);
+    // The weights |e_i| depend on x and T only.
+    const bool weight_blocks_wanted = sink.wants(Output::Force, Block::Position) ||
+                                      sink.wants(Output::Force, Block::Temperature) ||
+                                      sink.wants(Output::Heat, Block::Position) ||
+                                      sink.wants(Output::Heat, Block::Temperature);
+    if (params_.weight == DissipationWeight::PotentialShare && weight_blocks_wanted) add_weight_dependence(state, sink);
 }
 
 void DissipationTerm::add_weight_dependence(const TermState& state, JacobianSink& sink) {
