@@ -20,6 +20,7 @@
 
 #include "support/test_files.hpp"
 #include "mesotherm/error.hpp"
+#include "mesotherm/io/h5md_writer.hpp"
 #include "mesotherm/io/lammps_export.hpp"
 #include "mesotherm/neighbors.hpp"
 #include "mesotherm/physics/conservative_potential.hpp"
@@ -409,6 +410,93 @@ TEST(ExportCommand, WritesTablesAndDataFromACaseAndRejectsBadInput) {
         EXPECT_EQ(std::count(outcome.err.begin(), outcome.err.end(), '\n'), 1) << outcome.err;
         EXPECT_EQ(outcome.err.rfind("mesotherm: error: ", 0), 0u) << outcome.err;
     }
+}
+// The rows of section @p name ("Atoms # atomic", "Velocities") of a LAMMPS data file, split into numbers.
+std::vector<std::vector<double>> data_section(const std::string& data, const std::string& name) {
+    std::vector<std::vector<double>> rows;
+    const std::size_t at = data.find("\n" + name + "\n\n");
+    if (at == std::string::npos) return rows;
+    std::istringstream in(data.substr(at + name.size() + 3));
+    std::string line;
+    while (std::getline(in, line) && !line.empty()) {
+        std::istringstream fields(line);
+        std::vector<double> row;
+        for (double value; fields >> value;) row.push_back(value);
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+}
+
+// A case whose system.initial_state is a disordered, moving crystal with temperatures 0.3 .. 0.5:
+// export writes that state (not the default lattice at T = 0) and warns, once, that the tables
+// hold one temperature; probe takes the same state's temperature.
+TEST(ExportCommand, WritesTheInitialStateAndWarnsThatTablesHoldOneTemperature) {
+    const fs::path dir = scratch_dir("cli_initial_state");
+    System state = disordered(2, true);
+    const int n = state.size();
+    for (int i = 0; i < n; ++i) state.temperatures()[i] = 0.3 + 0.2 * i / (n - 1);
+    {
+        H5mdWriter writer((dir / "state.h5").string(), state.box(), state.masses(), {"test", false, ""});
+        writer.append_frame(0, 0.0, state.positions(), state.velocities(), state.temperatures());
+        writer.close();
+    }
+    std::ofstream((dir / "case.toml").string()) << "[system]\ninitial_state = \"state.h5\"\n";
+    const std::string files = " --potential '" + (dir / "p.eam.alloy").string() + "' --data '" +
+                              (dir / "s.data").string() + "'";
+    const std::string export_case = "export lammps '" + (dir / "case.toml").string() + "'" + files;
+
+    const Outcome varied = run_cli(export_case);
+    ASSERT_EQ(varied.status, 0) << varied.err;
+    const std::vector<std::string> warning = lines_of(varied.err);
+    ASSERT_EQ(warning.size(), 1u) << varied.err;
+    EXPECT_EQ(warning[0].rfind("mesotherm: warning: ", 0), 0u) << warning[0];
+    EXPECT_NE(warning[0].find("[0.3, 0.5]"), std::string::npos) << warning[0];
+    EXPECT_NE(warning[0].find("eam/alloy"), std::string::npos) << warning[0];
+    EXPECT_NE(warning[0].find("T = 0.4 (their mean)"), std::string::npos) << warning[0];
+
+    const std::string data = slurp(dir / "s.data");
+    EXPECT_NE(data.find(std::to_string(n) + " atoms\n"), std::string::npos);
+    const auto atoms = data_section(data, "Atoms # atomic");
+    const auto velocities = data_section(data, "Velocities");
+    ASSERT_EQ(atoms.size(), static_cast<std::size_t>(n));
+    ASSERT_EQ(velocities.size(), static_cast<std::size_t>(n));
+    double position_error = 0.0, velocity_error = 0.0;
+    for (int i = 0; i < n; ++i) {
+        for (int a = 0; a < 2; ++a) {
+            const double unwrapped = atoms[i][2 + a] + atoms[i][5 + a] * state.box().length(a);
+            position_error = std::max(position_error, std::abs(unwrapped - state.positions()(a, i)));
+            velocity_error = std::max(velocity_error, std::abs(velocities[i][1 + a] - state.velocities()(a, i)));
+        }
+    }
+    EXPECT_LT(position_error, 1e-12);
+    EXPECT_EQ(velocity_error, 0.0);
+    EXPECT_GT(state.velocities().cwiseAbs().maxCoeff(), 0.0) << "the state moves, so a zero velocity would show";
+
+    // Uniform temperatures (system.temperature overrides the state's): no warning, tables at that T.
+    const Outcome uniform = run_cli(export_case + " --set system.temperature=0.35");
+    ASSERT_EQ(uniform.status, 0) << uniform.err;
+    EXPECT_EQ(uniform.err, "");
+    EXPECT_NE(uniform.out.find("(T = 0.35)"), std::string::npos) << uniform.out;
+
+    // --temperature with varied particles: the warning names the option.
+    const Outcome given = run_cli(export_case + " --temperature 0.45");
+    ASSERT_EQ(given.status, 0) << given.err;
+    EXPECT_NE(given.err.find("T = 0.45 (--temperature)"), std::string::npos) << given.err;
+
+    // probe builds the same System: its default temperature is the state's.
+    const Outcome probe = run_cli("probe '" + (dir / "case.toml").string() + "' --json");
+    ASSERT_EQ(probe.status, 0) << probe.err;
+    const std::size_t at = probe.out.find("\"temperature\": ");
+    ASSERT_NE(at, std::string::npos) << probe.out;
+    EXPECT_NEAR(std::stod(probe.out.substr(at + 15)), 0.4, 1e-12) << probe.out;
+    EXPECT_EQ(lines_of(probe.err).size(), 1u) << probe.err;
 }
 #endif
 

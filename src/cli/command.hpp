@@ -60,6 +60,25 @@ inline Case parse_case_input(const std::string& text, const std::string& name,
     }
 }
 
+/// build_system(@p c), turning every mesotherm::Error into an InputError: the one way a
+/// command gets the initial System of a case (lattice or initial_state frame, masses,
+/// temperatures, velocities, groups).
+inline System build_system_input(const Case& c) {
+    try {
+        return build_system(c);
+    } catch (const Error& error) {
+        throw InputError(error.what());
+    }
+}
+
+/// The one temperature at which a command evaluates the potential of @p system (tables of
+/// `export lammps`, the lattice of `probe`): @p given when set (it must be >= 0, else an
+/// InputError naming --temperature), otherwise the particles' temperature when uniform, else
+/// their mean. When the particles' temperatures are not all equal, prints one line
+/// "mesotherm: warning: ..." on stderr saying that @p what (e.g. "an eam/alloy table") holds
+/// one temperature for all particles (uniform_temperature.cpp).
+double uniform_temperature(const Case& c, const System& system, const double* given, const std::string& what);
+
 /// @p value as a TOML string literal, for building `--set key="value"` overrides.
 std::string toml_string(const std::string& value);
 

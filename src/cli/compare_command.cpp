@@ -71,13 +71,7 @@ int run_compare(CompareArguments args) {
     }
     if (!(args.reference_rtol > 0.0)) throw InputError("--reference-rtol must be positive");
     if (args.repeats < 1) throw InputError("--repeats must be at least 1");
-    const System system = [&] {
-        try {
-            return build_system(c);
-        } catch (const Error& e) {
-            throw InputError(e.what());
-        }
-    }();
+    const System system = build_system_input(c);
     if (args.csv.empty()) args.csv = "results/" + stem_of(c.name) + "-compare.csv";
     if (args.reference_cache.empty()) args.reference_cache = "results/" + stem_of(c.name) + "-reference.h5";
     for (const std::string& path : {args.csv, args.reference_cache, args.plot}) {

@@ -1,5 +1,5 @@
 // `mesotherm export lammps CASE.toml --potential F --data F`: the case's potential at uniform T
-// as an eam/alloy table and its crystal as a LAMMPS data file (docs/lammps.md).
+// as an eam/alloy table and its initial state (lattice or initial_state frame) as a LAMMPS data file (docs/lammps.md).
 #include "export_command.hpp"
 
 #include <cmath>
@@ -27,21 +27,10 @@ struct ExportOptions {
 
 int run_export_lammps(const ExportOptions& options) {
     const Case exported = load_case_input(options.case_path, options.overrides);
-    double temperature = exported.system.temperature;
-    if (options.temperature_given) {
-        if (!std::isfinite(options.temperature) || options.temperature < 0.0)
-            throw InputError(fmt::format("--temperature: must be >= 0, got {}", options.temperature));
-        temperature = options.temperature;
-    }
-    System system = [&] {
-        try {
-            return System::from_lattice(exported.system.lattice);
-        } catch (const Error& error) {
-            throw InputError(error.what());
-        }
-    }();
-    system.set_uniform_mass(exported.system.mass);
-    system.set_uniform_temperature(temperature);
+    // The case's real initial state: lattice or initial_state frame, masses, velocities.
+    const System system = build_system_input(exported);
+    const double temperature = uniform_temperature(
+        exported, system, options.temperature_given ? &options.temperature : nullptr, "an eam/alloy table");
 
     LammpsExportOptions export_options;
     export_options.comment = exported.name + (exported.overrides.empty() ? "" : " (with --set overrides)") +
@@ -67,8 +56,8 @@ Command add_export_command(CLI::App& program) {
     CLI::App* exporter = program.add_subcommand("export", "Write a case in another program's formats");
     exporter->require_subcommand(1);
     CLI::App* lammps = exporter->add_subcommand(
-        "lammps", "The case's potential at uniform T as a LAMMPS eam/alloy (setfl) file and its [system] crystal "
-                  "as an atom_style atomic data file (units lj)");
+        "lammps", "The case's potential at uniform T as a LAMMPS eam/alloy (setfl) file and its initial state "
+                  "(lattice or system.initial_state) as an atom_style atomic data file (units lj)");
     lammps->add_option("case", options->case_path, "case file (TOML)")->required();
     lammps->add_option("--potential", options->potential_path, "setfl file to write (FILE.eam.alloy)")->required();
     lammps->add_option("--data", options->data_path, "LAMMPS data file to write (FILE.data)")->required();
@@ -78,7 +67,7 @@ Command add_export_command(CLI::App& program) {
             options->temperature = value;
             options->temperature_given = true;
         },
-        "uniform temperature of the tables (default: the case's system.temperature)");
+        "uniform temperature of the tables (default: the initial state's, their mean when they differ)");
     lammps->add_option("--set", options->overrides,
                        "override a case-file key: section.key=value (value in TOML; repeatable)")
         ->expected(1)

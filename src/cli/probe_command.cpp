@@ -18,7 +18,7 @@ namespace {
 
 struct ProbeOptions {
     std::string case_path;
-    double temperature = -1.0;  ///< negative: not given, use the case's [system] temperature
+    double temperature = 0.0;  ///< used when temperature_given
     bool temperature_given = false;
     bool json = false;
     std::vector<std::string> overrides;
@@ -64,12 +64,9 @@ std::string format_table(const Case& probed, const ProbeResult& result) {
 
 int run_probe(const ProbeOptions& options) {
     const Case probed = load_case_input(options.case_path, options.overrides);
-    double temperature = probed.system.temperature;
-    if (options.temperature_given) {
-        if (!std::isfinite(options.temperature) || options.temperature < 0.0)
-            throw InputError(fmt::format("--temperature: must be >= 0, got {}", options.temperature));
-        temperature = options.temperature;
-    }
+    const System system = build_system_input(probed);
+    const double temperature = uniform_temperature(
+        probed, system, options.temperature_given ? &options.temperature : nullptr, "probe's perfect lattice");
     const ProbeResult result = probe_potential(probed.potential, probed.system.dimension, temperature);
     std::cout << (options.json ? format_json(result) : format_table(probed, result));
     return exit_success;
@@ -89,7 +86,7 @@ Command add_probe_command(CLI::App& program) {
             options->temperature = value;
             options->temperature_given = true;
         },
-        "uniform temperature (default: the case's system.temperature)");
+        "uniform temperature (default: the initial state's, their mean when they differ)");
     probe->add_flag("--json", options->json, "print one JSON object instead of a table");
     probe->add_option("--set", options->overrides,
                       "override a case-file key: section.key=value (value in TOML; repeatable)")
