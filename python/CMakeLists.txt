@@ -1,6 +1,6 @@
-# The `mesotherm` Python package: the pybind11 extension mesotherm/_core plus __init__.py,
-# laid out in <build>/python/ so that PYTHONPATH=<build>/python finds it, and installed into
-# the prefix's site-packages (MESOTHERM_PYTHON_INSTALL_DIR).
+# The `mesotherm` Python package: the pybind11 extension mesotherm/_core plus __init__.py and
+# the pure-Python mdanalysis.py, laid out in <build>/python/ so that PYTHONPATH=<build>/python
+# finds it, and installed into the prefix's site-packages (MESOTHERM_PYTHON_INSTALL_DIR).
 pybind11_add_module(mesotherm_python MODULE NO_EXTRAS
   src/module.cpp src/convert.cpp src/names.cpp src/bind_system.cpp src/bind_options.cpp
   src/bind_model.cpp src/bind_simulation.cpp src/bind_case.cpp src/bind_h5md.cpp)
@@ -11,6 +11,7 @@ set_target_properties(mesotherm_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${MESOTHERM_PYTHON_PACKAGE_DIR})
 configure_file(mesotherm/__init__.py ${MESOTHERM_PYTHON_PACKAGE_DIR}/__init__.py COPYONLY)
+configure_file(mesotherm/mdanalysis.py ${MESOTHERM_PYTHON_PACKAGE_DIR}/mdanalysis.py COPYONLY)
 
 # Relative to the install prefix: Debian's python3 searches <prefix>/lib/python3.X/dist-packages
 # for /usr/local (its "posix_local" scheme), others <prefix>/lib/python3.X/site-packages.
@@ -26,4 +27,4 @@ if(NOT DEFINED MESOTHERM_PYTHON_INSTALL_DIR)
     "Where `cmake --install` puts the mesotherm Python package, relative to the prefix")
 endif()
 install(TARGETS mesotherm_python LIBRARY DESTINATION ${MESOTHERM_PYTHON_INSTALL_DIR}/mesotherm OPTIONAL)
-install(FILES mesotherm/__init__.py DESTINATION ${MESOTHERM_PYTHON_INSTALL_DIR}/mesotherm)
+install(FILES mesotherm/__init__.py mesotherm/mdanalysis.py DESTINATION ${MESOTHERM_PYTHON_INSTALL_DIR}/mesotherm)

@@ -31,4 +31,11 @@ if(TARGET mesotherm_cli)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_h5md.py
       $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-h5md)
   set_tests_properties(output.h5md_conformance PROPERTIES TIMEOUT 300 ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
+  if(TARGET mesotherm_python)  # mesotherm.mdanalysis lives in the Python package
+    add_test(NAME output.mdanalysis_reads_3d
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_mdanalysis.py
+        $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-mdanalysis)
+    set_tests_properties(output.mdanalysis_reads_3d PROPERTIES TIMEOUT 300
+      ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT};PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+  endif()
 endif()

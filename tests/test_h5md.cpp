@@ -288,8 +288,10 @@ TEST_F(H5mdTest, LayoutFollowsH5md11) {
     EXPECT_EQ(int_attribute(file_id, "/particles/all/box", "dimension"), (std::vector<int>{dim}));
     EXPECT_EQ(string_attribute(file_id, "/particles/all/box", "boundary"),
               (std::vector<std::string>{"periodic", "none", "periodic"}));
-    EXPECT_EQ(dims_of(file_id, "/particles/all/box/edges"), (std::vector<hsize_t>{dim}));
+    EXPECT_EQ(dims_of(file_id, "/particles/all/box/edges/value"), (std::vector<hsize_t>{frames, dim, dim}));
+    EXPECT_EQ(dims_of(file_id, "/particles/all/box/edges/step"), (std::vector<hsize_t>{frames}));
     EXPECT_EQ(dims_of(file_id, "/particles/all/box/lower_corner"), (std::vector<hsize_t>{dim}));
+    EXPECT_EQ(dims_of(file_id, "/particles/all/box/upper_corner"), (std::vector<hsize_t>{dim}));
     EXPECT_EQ(dims_of(file_id, "/particles/all/mass"), (std::vector<hsize_t>{n}));
 
     for (const char* name : {"position", "velocity", "force"}) {
@@ -348,8 +350,9 @@ TEST_F(H5mdTest, ReaderCountsOnlyCommittedFrames) {
         H5Dclose(dataset);
         H5Fclose(file_id);
     };
-    // make_box is periodic along x, so positions come with their H5MD image series.
-    const std::vector<std::string> series{"position", "image", "velocity", "temperature"};
+    // make_box is periodic along x, so positions come with their H5MD image series; the box
+    // edges are a series of their own.
+    const std::vector<std::string> series{"box/edges", "position", "image", "velocity", "temperature"};
     // value and time of frame 3 grown in every series, no step yet: still 3 frames.
     for (const auto& name : series) {
         grow("/particles/all/" + name + "/value", 4, h5md_unwritten_step);
@@ -360,6 +363,7 @@ TEST_F(H5mdTest, ReaderCountsOnlyCommittedFrames) {
     for (const auto& name : series) grow("/particles/all/" + name + "/step", 4, h5md_unwritten_step);
     EXPECT_EQ(H5mdReader(path).frame_count(), 3);
     // position and velocity committed, temperature not: the frame is incomplete, still 3.
+    grow("/particles/all/box/edges/step", 4, 1000);
     grow("/particles/all/position/step", 4, 1000);
     grow("/particles/all/image/step", 4, 1000);
     grow("/particles/all/velocity/step", 4, 1000);

@@ -99,7 +99,7 @@ struct H5mdReader::Impl {
     Vector masses;
     std::int64_t particle_count = 0;
     OpenSeries position, velocity, temperature;
-    std::optional<OpenSeries> image, force;
+    std::optional<OpenSeries> image, force, edges;  // edges: a time-dependent box
     hsize_t frames = 0;
 
     [[noreturn]] void fail(const std::string& what) const { throw Error("H5MD file '" + path + "': " + what); }
@@ -146,20 +146,30 @@ void H5mdReader::Impl::read_box() {
     box.dim = dimension[0];
     const std::vector<std::string> boundary = hdf5::read_string_attribute(box_group.get(), "boundary");
     if (static_cast<int>(boundary.size()) != box.dim) fail("box boundary has the wrong number of axes");
-    if (hdf5::path_exists(box_group.get(), "edges/value")) fail("a time-dependent box is not supported");
-    Handle edges_dataset = hdf5::open_dataset(box_group.get(), "edges");
-    const std::vector<double> edges = hdf5::read_doubles(edges_dataset.get());
-    if (static_cast<int>(edges.size()) != box.dim) fail("box edges must hold one length per axis");
     std::vector<double> lower(static_cast<std::size_t>(box.dim), 0.0);
     if (hdf5::path_exists(box_group.get(), "lower_corner")) {
         Handle lower_dataset = hdf5::open_dataset(box_group.get(), "lower_corner");
         lower = hdf5::read_doubles(lower_dataset.get());
         if (static_cast<int>(lower.size()) != box.dim) fail("box lower_corner must hold one value per axis");
     }
+    // mesotherm's files keep the fixed upper corner (their edges are time-dependent, for
+    // MDAnalysis); other fixed boxes have edges as one dataset.
+    std::vector<double> upper(lower);
+    if (hdf5::path_exists(box_group.get(), "upper_corner")) {
+        Handle upper_dataset = hdf5::open_dataset(box_group.get(), "upper_corner");
+        upper = hdf5::read_doubles(upper_dataset.get());
+        if (static_cast<int>(upper.size()) != box.dim) fail("box upper_corner must hold one value per axis");
+    } else {
+        if (hdf5::path_exists(box_group.get(), "edges/value")) fail("a time-dependent box is not supported");
+        Handle edges_dataset = hdf5::open_dataset(box_group.get(), "edges");
+        const std::vector<double> edges = hdf5::read_doubles(edges_dataset.get());
+        if (static_cast<int>(edges.size()) != box.dim) fail("box edges must hold one length per axis");
+        for (int axis = 0; axis < box.dim; ++axis) upper[axis] = lower[axis] + edges[axis];
+    }
     for (int axis = 0; axis < box.dim; ++axis) {
         box.boundary[axis] = parse_boundary(boundary[axis]);
         box.lo[axis] = lower[axis];
-        box.hi[axis] = lower[axis] + edges[axis];
+        box.hi[axis] = upper[axis];
     }
     box.validate();
 }
@@ -170,6 +180,8 @@ void H5mdReader::Impl::open_particles() {
     temperature = open_series(file.get(), "particles/all/temperature");
     if (hdf5::path_exists(file.get(), "particles/all/force")) force = open_series(file.get(), "particles/all/force");
     if (hdf5::path_exists(file.get(), "particles/all/image")) image = open_series(file.get(), "particles/all/image");
+    if (hdf5::path_exists(file.get(), "particles/all/box/edges/value"))
+        edges = open_series(file.get(), "particles/all/box/edges");
 
     const std::vector<hsize_t> shape = hdf5::dataset_dims(position.value.get());
     if (shape.size() != 3 || static_cast<int>(shape[2]) != box.dim)
@@ -198,6 +210,7 @@ void H5mdReader::Impl::open_particles() {
     frames = std::min({complete_entries(position), complete_entries(velocity), complete_entries(temperature)});
     if (force) frames = std::min(frames, complete_entries(*force));
     if (image) frames = std::min(frames, complete_entries(*image));
+    if (edges) frames = std::min(frames, complete_entries(*edges));
 }
 
 H5mdReader::H5mdReader(const std::string& path) : impl_(std::make_unique<Impl>()) {

@@ -181,6 +181,8 @@ struct H5mdWriter::Impl {
     Handle particles;        // /particles/all
     Handle observables;      // /observables
     Handle parameters;       // /parameters
+    Series edges;            // /particles/all/box/edges, one entry per frame
+    Matrix edge_matrix;      // its (fixed) value: diag(box lengths)
     Series position, velocity, temperature;
     std::optional<Series> image;  // present when an axis is periodic
     std::optional<Series> force;
@@ -238,22 +240,28 @@ void H5mdWriter::Impl::write_fixed_parts(const Vector& masses) {
     Handle box_group = hdf5::create_group(particles.get(), "box");
     hdf5::write_attribute(box_group.get(), "dimension", std::int64_t{dim});  // H5MD: a scalar
     std::vector<std::string> boundary;
-    std::vector<double> edges, lower;
+    std::vector<double> lower, upper;
     for (int axis = 0; axis < dim; ++axis) {
         boundary.push_back(boundary_name(box.boundary[axis]));
-        edges.push_back(box.length(axis));
         lower.push_back(box.lo[axis]);
+        upper.push_back(box.hi[axis]);
     }
     hdf5::write_attribute(box_group.get(), "boundary", boundary);
+    // The fixed corners (mesotherm extensions): the exact box, there before the first frame.
     const std::vector<hsize_t> axis_dims{static_cast<hsize_t>(dim)};
-    hdf5::write_double_dataset(box_group.get(), "edges", axis_dims, edges.data());
     hdf5::write_double_dataset(box_group.get(), "lower_corner", axis_dims, lower.data());
+    hdf5::write_double_dataset(box_group.get(), "upper_corner", axis_dims, upper.data());
     hdf5::write_double_dataset(particles.get(), "mass", {static_cast<hsize_t>(particle_count)}, masses.data());
-    for (const char* name : {"box/edges", "box/lower_corner"}) {
+    for (const char* name : {"box/lower_corner", "box/upper_corner"}) {
         Handle dataset = hdf5::checked_dataset(H5Dopen2(particles.get(), name, H5P_DEFAULT),
                                                std::string("cannot open '") + name + "'");
         write_unit(dataset.get(), "r0");
     }
+    // The edges as a time-dependent D x D matrix (rows: the edge vectors), one entry per frame:
+    // the form MDAnalysis reads (docs/output.md); the box itself never changes.
+    edges = create_series(box_group.get(), "edges", {static_cast<hsize_t>(dim), static_cast<hsize_t>(dim)}, "r0");
+    edge_matrix = Matrix::Zero(dim, dim);
+    for (int axis = 0; axis < dim; ++axis) edge_matrix(axis, axis) = box.length(axis);
     {
         Handle dataset = hdf5::checked_dataset(H5Dopen2(particles.get(), "mass", H5P_DEFAULT), "cannot open 'mass'");
         write_unit(dataset.get(), "m0");
@@ -365,12 +373,14 @@ void H5mdWriter::append_frame(std::int64_t step, double time, const ConstMatrixR
         Matrix x_copy = x, v_copy;
         std::vector<std::int32_t> image;
         if (impl.image) wrap_into_box(impl.box, x_copy, image);
+        write_value_and_time(impl.edges, time, impl.edge_matrix.data());
         write_value_and_time(impl.position, time, x_copy.data());
         if (impl.image) write_value_and_time(*impl.image, time, image.data());
         write_value_and_time(impl.velocity, time, dense_data(v, v_copy));
         write_value_and_time(impl.temperature, time, T.data());  // a vector Ref is always dense
         if (impl.force) write_value_and_time(*impl.force, time, forces->data());
         impl.flush_file();
+        commit_step(impl.edges, step);
         commit_step(impl.position, step);
         if (impl.image) commit_step(*impl.image, step);
         commit_step(impl.velocity, step);
@@ -442,6 +452,7 @@ void H5mdWriter::close() {
     impl.force.reset();
     impl.image.reset();
     impl.observable_series.clear();
+    impl.edges = Series{};
     impl.position = Series{};
     impl.velocity = Series{};
     impl.temperature = Series{};

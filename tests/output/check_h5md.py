@@ -69,13 +69,22 @@ def check_particles(f, where, frames_expected):
     boundary = [text(b) for b in box.attrs["boundary"]]
     require(len(boundary) == dim and all(b in ("periodic", "none") for b in boundary),
             where + ": box boundary must hold 'periodic' or 'none' per axis")
-    edges = box["edges"]
-    require(isinstance(edges, h5py.Dataset) and edges.shape == (dim,) and numpy.all(edges[:] > 0),
-            where + ": fixed box edges must be float[D] > 0")
-    require(text(edges.attrs.get("unit", b"")) == "r0", where + ": box edges need unit 'r0'")
     lower = box["lower_corner"][:]
+    upper = box["upper_corner"][:]
+    require(lower.shape == (dim,) and upper.shape == (dim,) and numpy.all(upper > lower),
+            where + ": the fixed corners (mesotherm extension) must be float[D], upper > lower")
+    for corner in ("lower_corner", "upper_corner"):
+        require(text(box[corner].attrs.get("unit", b"")) == "r0", where + ": box %s needs unit 'r0'" % corner)
+    # Time-dependent edges (the form MDAnalysis reads): a D x D matrix per frame, rows the edge vectors.
+    edge_step, edge_time, edges = check_time_dependent(box["edges"], where, "r0")
+    require(edges.shape[1:] == (dim, dim), where + ": box edges/value must be [F][D][D]")
+    require(numpy.array_equal(edges[:], numpy.broadcast_to(numpy.diag(upper - lower), edges.shape)),
+            where + ": box edges must be diag(upper_corner - lower_corner) in every frame")
+    edges = upper - lower
 
     step, time, position = check_time_dependent(particles["position"], where, "r0")
+    require(numpy.array_equal(edge_step, step) and numpy.array_equal(edge_time, time),
+            where + ": box edges must have the steps and times of position")
     frames, n = position.shape[0], position.shape[1]
     require(frames == frames_expected, "%s: %d frames, expected %d" % (where, frames, frames_expected))
     require(position.shape == (frames, n, dim), where + ": position/value must be [F][N][D]")
@@ -93,8 +102,8 @@ def check_particles(f, where, frames_expected):
         s, t, image = check_time_dependent(particles["image"], where, None, integer=True)
         require(numpy.array_equal(s, step) and image.shape == (frames, n, dim), where + ": image must match position")
         image = image[:]
-        inside = (x[:, :, periodic] >= lower[periodic]) & (x[:, :, periodic] < lower[periodic] + edges[:][periodic])
-        require(inside.all(), where + ": positions on periodic axes must lie in [lower_corner, lower_corner + edges)")
+        inside = (x[:, :, periodic] >= lower[periodic]) & (x[:, :, periodic] < upper[periodic])
+        require(inside.all(), where + ": positions on periodic axes must lie in [lower_corner, upper_corner)")
         require(not image[:, :, ~periodic].any(), where + ": image must be 0 on non-periodic axes")
     else:
         require("image" not in particles, where + ": image without a periodic axis")

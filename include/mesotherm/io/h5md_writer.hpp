@@ -9,8 +9,9 @@
 ///         creator                name = "mesotherm", version
 ///     /particles/all
 ///         box                    dimension (int), boundary ("periodic" | "none", per axis)
-///             edges              double[D]   (fixed box)
+///             edges              step, time, value double[F][D][D] (diag(hi - lo), every frame)
 ///             lower_corner       double[D]   (mesotherm extension: the box's lower corner)
+///             upper_corner       double[D]   (mesotherm extension: the box's upper corner)
 ///         mass                   double[N]   (fixed)
 ///         position  velocity     step int64[F], time double[F], value double[F][N][D]
 ///         temperature            step, time, value double[F][N]
