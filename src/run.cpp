@@ -113,12 +113,26 @@ public:
         const Vector T = sim_.temperatures();
         Matrix forces;
         if (options_.write_forces) forces = sim_.model().total_forces(sim_.state());
-        writer_.append_frame(step_number(), sim_.time(), x, v, T, options_.write_forces ? &forces : nullptr);
+        const std::vector<ParticleScalarField> fields = particle_scalars();
+        writer_.append_frame(step_number(), sim_.time(), x, v, T, options_.write_forces ? &forces : nullptr,
+                             &fields);
         const EnergyParts energy = sim_.energy();
         writer_.append_observables(step_number(), sim_.time(), observables(energy, sim_.flows()));
         writer_.flush();
         require_output_in_place();
         return energy;
+    }
+
+    /// The `[run] fields` of the current state, in the order given.
+    std::vector<ParticleScalarField> particle_scalars() {
+        std::vector<ParticleScalarField> scalars;
+        if (options_.fields.empty()) return scalars;
+        const ParticleFields fields = sim_.model().particle_fields(sim_.state());
+        for (const std::string& name : options_.fields) {
+            const ParticleFieldInfo& info = *find_particle_field(name);  // validated by RunOptions
+            scalars.push_back({info.name, info.unit, fields.*info.member});
+        }
+        return scalars;
     }
 
     /// After a solver failure or a blow-up: checkpoints @p good, finishes the file and
@@ -199,6 +213,16 @@ void RunOptions::validate() const {
     require(!output.empty(), "run.output must name a file");
     require(checkpoint_path() != output, "run.checkpoint must differ from run.output");
     require(progress_reports_per_frame >= 1, "progress reports per frame must be at least 1");
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+        if (find_particle_field(fields[k]) == nullptr) {
+            std::string known;
+            for (const ParticleFieldInfo& info : particle_field_catalog())
+                known += std::string(known.empty() ? "" : ", ") + info.name;
+            throw Error("run.fields: unknown field '" + fields[k] + "' (known: " + known + ")");
+        }
+        for (std::size_t j = 0; j < k; ++j)
+            require(fields[j] != fields[k], "run.fields: '" + fields[k] + "' is listed twice");
+    }
 }
 
 std::string RunOptions::checkpoint_path() const {

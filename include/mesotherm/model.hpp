@@ -4,6 +4,8 @@
 ///        f(t, y) with y = [x, v, T], its explicit/implicit split, the exact Jacobian and the energy.
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "mesotherm/model_options.hpp"
 #include "mesotherm/ode_problem.hpp"
@@ -55,6 +57,20 @@ struct ParticleFields {
     Vector heating_power;      ///< heat into particle i: dissipative heating q_i plus conduction Q_i
     Vector strain_rate;        ///< |S_i| (Frobenius norm of the local strain-rate tensor; 0 without dissipation)
 };
+
+/// One field of ParticleFields as outputs name it (`[run] fields`, H5MD, ParaView).
+struct ParticleFieldInfo {
+    const char* name;                     ///< "phase", "potential_energy", ...
+    const char* unit;                     ///< H5MD unit string in reduced units ("" when dimensionless)
+    Vector ParticleFields::*member;       ///< where the values are
+};
+
+/// Every output field of ParticleFields: phase (the pair weight alpha), potential_energy,
+/// density, heating_power, strain_rate.
+const std::vector<ParticleFieldInfo>& particle_field_catalog();
+
+/// The catalog entry named @p name, or nullptr when there is none.
+const ParticleFieldInfo* find_particle_field(const std::string& name);
 
 /// The model of THEORY.md: a sum of Terms (conservative forces, dissipation with its heating,
 /// conduction, loads, kinematics, and any a host adds) over one System, with group conditions.

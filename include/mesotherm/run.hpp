@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/simulation.hpp"
@@ -21,6 +22,9 @@ struct RunOptions {
     double checkpoint_interval = 0.0;   ///< time between checkpoints; 0: only at the end or on a stop
     std::string checkpoint;             ///< checkpoint file; empty: `<output stem>.checkpoint.h5`
     bool write_forces = false;          ///< add /particles/all/force to every frame
+    /// Per-particle fields added to every frame as /particles/all/<name> (names of
+    /// particle_field_catalog(): phase, potential_energy, density, heating_power, strain_rate).
+    std::vector<std::string> fields;
     std::string author;                 ///< H5MD author of outputs and checkpoints; empty: the login name
     int progress_reports_per_frame = 4; ///< how often between frames hooks.on_progress is called
 

@@ -234,6 +234,9 @@ void bind_run_options(py::module_& m) {
     MESOTHERM_NUMBER(c, RunOptions, checkpoint_interval, "Time between checkpoints; 0: only at the end or on a stop.");
     MESOTHERM_VALUE(c, RunOptions, checkpoint, "Checkpoint file; '' means <output stem>.checkpoint.h5.");
     c.def_readwrite("forces", &RunOptions::write_forces, "Also store the force on every particle in each frame.");
+    MESOTHERM_VALUE(c, RunOptions, fields,
+                    "Per-particle fields stored in each frame: any of 'phase', 'potential_energy', 'density', "
+                    "'heating_power', 'strain_rate' (docs/output.md).");
     MESOTHERM_VALUE(c, RunOptions, progress_reports_per_frame, "Progress reports between two frames (default 4).");
 }
 

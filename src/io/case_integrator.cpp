@@ -47,6 +47,7 @@ void read_run_section(SectionReader& section, Case& result) {
         section.real("checkpoint_interval", defaults.checkpoint_interval, Range::non_negative());
     options.checkpoint = section.text("checkpoint", "");
     options.write_forces = section.boolean("forces", defaults.write_forces);
+    options.fields = section.texts("fields", defaults.fields);
     options.author = section.text("author", default_author());
     section.finish();
     if (options.output.empty()) section.fail("output", "must name a file");

@@ -100,6 +100,7 @@ struct H5mdReader::Impl {
     std::int64_t particle_count = 0;
     OpenSeries position, velocity, temperature;
     std::optional<OpenSeries> image, force, edges;  // edges: a time-dependent box
+    std::vector<std::pair<std::string, OpenSeries>> scalars;  // per-particle fields, by name
     hsize_t frames = 0;
 
     [[noreturn]] void fail(const std::string& what) const { throw Error("H5MD file '" + path + "': " + what); }
@@ -211,6 +212,18 @@ void H5mdReader::Impl::open_particles() {
     if (force) frames = std::min(frames, complete_entries(*force));
     if (image) frames = std::min(frames, complete_entries(*image));
     if (edges) frames = std::min(frames, complete_entries(*edges));
+    Handle all = hdf5::open_group(file.get(), "particles/all");
+    for (const std::string& name : hdf5::child_names(all.get())) {
+        static const char* const own[] = {"box", "mass", "position", "image", "velocity", "temperature", "force"};
+        if (std::find(std::begin(own), std::end(own), name) != std::end(own)) continue;
+        if (!hdf5::path_exists(all.get(), name + "/value")) continue;
+        OpenSeries series = open_series(all.get(), name);
+        const std::vector<hsize_t> dims = hdf5::dataset_dims(series.value.get());
+        if (dims.size() != 2 || static_cast<std::int64_t>(dims[1]) != particle_count)
+            fail("particle field '" + name + "' must have shape [F][N]");
+        frames = std::min(frames, complete_entries(series));
+        scalars.emplace_back(name, std::move(series));
+    }
 }
 
 H5mdReader::H5mdReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
@@ -275,6 +288,28 @@ H5mdFrame H5mdReader::read_frame(std::int64_t index) const {
         frame.temperatures = read_matrix(impl_->temperature, 1, "temperature").transpose();
         if (impl_->force) frame.forces = read_matrix(*impl_->force, d, "force");
         return frame;
+    });
+}
+
+std::vector<std::string> H5mdReader::particle_scalar_names() const {
+    std::vector<std::string> names;
+    for (const auto& named : impl_->scalars) names.push_back(named.first);
+    return names;
+}
+
+Vector H5mdReader::read_particle_scalar(const std::string& name, std::int64_t index) const {
+    const auto frames = static_cast<std::int64_t>(impl_->frames);
+    const std::int64_t k = index < 0 ? frames + index : index;
+    if (k < 0 || k >= frames)
+        impl_->fail("frame " + std::to_string(index) + " does not exist (the file has " + std::to_string(frames) +
+                    " complete frames)");
+    const auto found = std::find_if(impl_->scalars.begin(), impl_->scalars.end(),
+                                    [&](const auto& named) { return named.first == name; });
+    if (found == impl_->scalars.end()) impl_->fail("no particle field '" + name + "'");
+    return impl_->guarded([&] {
+        Vector values(impl_->particle_count);
+        read_entries_into(found->second.value.get(), static_cast<hsize_t>(k), 1, values.data());
+        return values;
     });
 }
 

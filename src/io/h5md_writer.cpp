@@ -186,6 +186,7 @@ struct H5mdWriter::Impl {
     Series position, velocity, temperature;
     std::optional<Series> image;  // present when an axis is periodic
     std::optional<Series> force;
+    std::vector<std::pair<std::string, Series>> scalar_series;  // per-particle fields, in frame order
     std::map<std::string, Series> observable_series;
     std::vector<double> frame_times;
     std::optional<std::int64_t> last_step;
@@ -210,6 +211,27 @@ struct H5mdWriter::Impl {
     void write_fixed_parts(const Vector& masses);
     void flush_file();
     void update_sidecar(bool force_rewrite);
+
+    /// Per-particle fields of a frame: valid names and sizes, the same names as the first frame's.
+    void check_scalars(const std::vector<ParticleScalarField>& scalars, bool first_frame) const {
+        static const char* const reserved[] = {"box", "mass", "position", "image", "velocity", "temperature", "force"};
+        for (std::size_t k = 0; k < scalars.size(); ++k) {
+            const std::string& name = scalars[k].name;
+            if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+                fail("particle field name '" + name + "' is empty or contains '/'");
+            for (const char* own : reserved)
+                if (name == own) fail("particle field name '" + name + "' is one of mesotherm's own elements");
+            for (std::size_t j = 0; j < k; ++j)
+                if (scalars[j].name == name) fail("particle field '" + name + "' is given twice");
+            if (scalars[k].values.size() != particle_count)
+                fail("particle field '" + name + "' has " + std::to_string(scalars[k].values.size()) +
+                     " values, expected " + std::to_string(particle_count));
+        }
+        if (first_frame) return;
+        bool same = scalars.size() == scalar_series.size();
+        for (std::size_t k = 0; same && k < scalars.size(); ++k) same = scalars[k].name == scalar_series[k].first;
+        if (!same) fail("a frame's particle fields must be those of the first frame, in the same order");
+    }
     void write_case(const std::string& text);
 };
 
@@ -303,6 +325,8 @@ void H5mdWriter::Impl::update_sidecar(bool force_rewrite) {
     layout.particle_count = particle_count;
     layout.times = frame_times;
     layout.has_forces = force.has_value();
+    for (const auto& named : scalar_series) layout.particle_scalars.push_back(named.first);
+    std::sort(layout.particle_scalars.begin(), layout.particle_scalars.end());  // as write_xdmf_for lists them
     write_xdmf(xdmf_path_for(path), layout);
     frames_in_sidecar = frames;
 }
@@ -342,7 +366,8 @@ H5mdWriter::H5mdWriter(H5mdWriter&&) noexcept = default;
 H5mdWriter& H5mdWriter::operator=(H5mdWriter&&) noexcept = default;
 
 void H5mdWriter::append_frame(std::int64_t step, double time, const ConstMatrixRef& x, const ConstMatrixRef& v,
-                              const ConstVectorRef& T, const Matrix* forces) {
+                              const ConstVectorRef& T, const Matrix* forces,
+                              const std::vector<ParticleScalarField>* scalars) {
     Impl& impl = *impl_;
     const auto d = static_cast<Eigen::Index>(impl.box.dim);
     const auto n = static_cast<Eigen::Index>(impl.particle_count);
@@ -364,11 +389,21 @@ void H5mdWriter::append_frame(std::int64_t step, double time, const ConstMatrixR
         impl.fail(impl.force ? "this file stores forces, but the frame has none"
                              : "forces were not stored from the first frame, so they cannot be added later");
 
+    const std::vector<ParticleScalarField> no_scalars;
+    const std::vector<ParticleScalarField>& extra = scalars != nullptr ? *scalars : no_scalars;
+    impl.check_scalars(extra, first_frame);
+
     impl.guarded([&] {
-        hdf5::require_free_space(impl.path, 8 * static_cast<std::uint64_t>(n) * (d * (forces ? 3 : 2) + 1));
+        hdf5::require_free_space(impl.path,
+                                 8 * static_cast<std::uint64_t>(n) * (d * (forces ? 3 : 2) + 1 + extra.size()));
         if (first_frame && forces != nullptr)
             impl.force = create_series(impl.particles.get(), "force",
                                        {static_cast<hsize_t>(n), static_cast<hsize_t>(d)}, "V0 r0-1");
+        if (first_frame)
+            for (const ParticleScalarField& field : extra)
+                impl.scalar_series.emplace_back(
+                    field.name, create_series(impl.particles.get(), field.name, {static_cast<hsize_t>(n)},
+                                              field.unit.empty() ? nullptr : field.unit.c_str()));
         // D x N column-major is exactly the [N][D] row-major layout of one H5MD entry.
         Matrix x_copy = x, v_copy;
         std::vector<std::int32_t> image;
@@ -379,7 +414,10 @@ void H5mdWriter::append_frame(std::int64_t step, double time, const ConstMatrixR
         write_value_and_time(impl.velocity, time, dense_data(v, v_copy));
         write_value_and_time(impl.temperature, time, T.data());  // a vector Ref is always dense
         if (impl.force) write_value_and_time(*impl.force, time, forces->data());
+        for (std::size_t k = 0; k < extra.size(); ++k)
+            write_value_and_time(impl.scalar_series[k].second, time, extra[k].values.data());
         impl.flush_file();
+        for (auto& named : impl.scalar_series) commit_step(named.second, step);
         commit_step(impl.edges, step);
         commit_step(impl.position, step);
         if (impl.image) commit_step(*impl.image, step);
@@ -451,6 +489,7 @@ void H5mdWriter::close() {
     // Close every object before the file so H5Fclose really releases it.
     impl.force.reset();
     impl.image.reset();
+    impl.scalar_series.clear();
     impl.observable_series.clear();
     impl.edges = Series{};
     impl.position = Series{};

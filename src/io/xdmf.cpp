@@ -93,6 +93,8 @@ std::string xdmf_text(const XdmfLayout& layout) {
         write_frame_attribute(out, layout, file, "temperature", false, frame);
         write_frame_attribute(out, layout, file, "velocity", true, frame);
         if (layout.has_forces) write_frame_attribute(out, layout, file, "force", true, frame);
+        for (const std::string& name : layout.particle_scalars)
+            write_frame_attribute(out, layout, file, xml_escaped(name).c_str(), false, frame);
         out << "        <Attribute Name=\"mass\" AttributeType=\"Scalar\" Center=\"Node\">\n"
             << "          <DataItem Dimensions=\"" << n << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
             << file << ":/particles/all/mass</DataItem>\n"
@@ -138,6 +140,7 @@ std::string write_xdmf_for(const std::string& h5_path) {
     layout.particle_count = reader.particle_count();
     layout.times = reader.times();
     layout.has_forces = reader.has_forces();
+    layout.particle_scalars = reader.particle_scalar_names();
     const std::string xmf_path = xdmf_path_for(h5_path);
     write_xdmf(xmf_path, layout);
     return xmf_path;

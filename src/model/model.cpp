@@ -332,6 +332,23 @@ Matrix Model::total_forces(const double* y) {
     return m.outputs.force;
 }
 
+const std::vector<ParticleFieldInfo>& particle_field_catalog() {
+    static const std::vector<ParticleFieldInfo> catalog = {
+        {"phase", "", &ParticleFields::pair_weight},
+        {"potential_energy", "V0", &ParticleFields::potential_energy},
+        {"density", "", &ParticleFields::density},
+        {"heating_power", "V0 tau-1", &ParticleFields::heating_power},
+        {"strain_rate", "tau-1", &ParticleFields::strain_rate},
+    };
+    return catalog;
+}
+
+const ParticleFieldInfo* find_particle_field(const std::string& name) {
+    for (const ParticleFieldInfo& info : particle_field_catalog())
+        if (name == info.name) return &info;
+    return nullptr;
+}
+
 ParticleFields Model::particle_fields(const double* y) {
     Impl& m = *impl_;
     m.evaluate(0.0, y, RhsPart::Full);

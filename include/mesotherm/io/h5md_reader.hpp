@@ -68,6 +68,11 @@ public:
     /// Frame @p index (0 <= index < frame_count(); a negative index counts from the end).
     H5mdFrame read_frame(std::int64_t index) const;
 
+    /// Names of the stored per-particle fields (/particles/all/<name>, value [F][N]), sorted.
+    std::vector<std::string> particle_scalar_names() const;
+    /// Per-particle field @p name of frame @p index (negative counts from the end): N values.
+    Vector read_particle_scalar(const std::string& name, std::int64_t index) const;
+
     /// Names of the stored observables (sorted).
     std::vector<std::string> observable_names() const;
     /// The complete entries of observable @p name.

@@ -16,6 +16,7 @@
 ///         position  velocity     step int64[F], time double[F], value double[F][N][D]
 ///         temperature            step, time, value double[F][N]
 ///         (force)                as position, when the first frame carries forces
+///         (<field>)              as temperature: per-particle fields given with the frames
 ///     /observables/<name>        step, time, value double[F]
 ///     /parameters
 ///         case                   the case file as TOML text (scalar string)
@@ -41,6 +42,7 @@
 #include <memory>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "mesotherm/box.hpp"
 #include "mesotherm/types.hpp"
@@ -54,6 +56,13 @@ inline constexpr std::int64_t h5md_unwritten_step = std::numeric_limits<std::int
 using SolverStatistic = std::variant<std::int64_t, double>;
 /// Solver statistics by name (stored as attributes of /parameters/solver).
 using SolverStatistics = std::map<std::string, SolverStatistic>;
+
+/// One per-particle scalar stored with a frame as /particles/all/<name> (value double[F][N]).
+struct ParticleScalarField {
+    std::string name;   ///< element name: not empty, no '/', not one of mesotherm's own elements
+    std::string unit;   ///< H5MD unit attribute; empty: none (dimensionless)
+    Vector values;      ///< N values
+};
 
 /// The login name of the user running the process ($USER, else the password database, else
 /// "unknown"): the default H5MD author.
@@ -88,8 +97,11 @@ public:
     /// optionally, forces (D x N). Whether forces are stored is fixed by the first frame:
     /// later frames must then all carry forces, or none. @p step must increase strictly and
     /// @p time must be finite. The frame is flushed to disk before this returns.
+    /// @p scalars, optional, adds per-particle fields; like forces, their names are fixed by
+    /// the first frame and every later frame must carry the same ones.
     void append_frame(std::int64_t step, double time, const ConstMatrixRef& x, const ConstMatrixRef& v,
-                      const ConstVectorRef& T, const Matrix* forces = nullptr);
+                      const ConstVectorRef& T, const Matrix* forces = nullptr,
+                      const std::vector<ParticleScalarField>* scalars = nullptr);
 
     /// Appends one entry to each observable in @p values (created on first use; a name is
     /// any non-empty string without '/'). Flushed before this returns.

@@ -7,7 +7,7 @@
 /// Geometry XY (2D) or XYZ (3D) selecting frame k of /particles/all/position/value with Xdmf 3's
 /// "file:path|start:stride:count:dims" HDF reference (ParaView's default reader, Xdmf3ReaderS,
 /// reads that but not HyperSlab DataItems), and node attributes temperature,
-/// velocity (vector), force (vector, when stored) and mass. Data stay in the .h5 file, which
+/// velocity (vector), force (vector, when stored), mass and any per-particle fields. Data stay in the .h5 file, which
 /// the sidecar names by its base name, so the pair can be moved together.
 
 #include <cstdint>
@@ -23,6 +23,7 @@ struct XdmfLayout {
     std::int64_t particle_count = 0; ///< N
     std::vector<double> times;       ///< one per frame described, in order
     bool has_forces = false;         ///< add a force attribute
+    std::vector<std::string> particle_scalars;  ///< scalar attributes /particles/all/<name> (per-particle fields)
 };
 
 /// The sidecar's XML text for @p layout.
