@@ -13,8 +13,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -413,14 +415,40 @@ TEST(CliRun, RestartRejectsAnEndBeforeTheCheckpoint) {
     expect_bad_input(run_cli({"restart", (dir / "missing.h5").string()}, dir), "missing.h5");
 }
 
+// A double as fmt's "{}" prints it: the shortest text that reads back to it.
+std::string shortest(double value) {
+    char text[64];
+    const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+    return std::string(text, end);
+}
+
 TEST(CliRun, RestartDefaultsToTheOriginalStemAndContinuesTheBudget) {
     const fs::path dir = scratch("restart_default");
     const fs::path case_path = write_text(dir / "c.toml", small_case("[run]\nt_end = 0.2\noutput_interval = 0.1\n"));
     ASSERT_EQ(run_cli({"run", case_path.string(), "--output", (dir / "o.h5").string(), "--quiet"}, dir).status, 0);
     const CheckpointData saved = read_checkpoint((dir / "o.checkpoint.h5").string());
     EXPECT_NEAR(saved.time, 0.2, 1e-12);
-    const Outcome restart = run_cli({"restart", (dir / "o.checkpoint.h5").string(), "--t-end", "0.4", "--quiet"}, dir);
+    // Not quiet: stderr is no terminal, so progress is one line per frame.
+    const Outcome restart = run_cli({"restart", (dir / "o.checkpoint.h5").string(), "--t-end", "0.4"}, dir);
     ASSERT_EQ(restart.status, 0) << restart.err;
+    // The wording is restart's, its progress counts on from the checkpoint's step, and the
+    // budget says which numbers are totals since the first start and which since the restart.
+    EXPECT_EQ(restart.out.find("mesotherm run:"), std::string::npos) << restart.out;
+    const std::string resumed = "(continued from t = " + shortest(saved.time) + ", step " + std::to_string(saved.step);
+    EXPECT_EQ(restart.out.rfind("mesotherm restart: finished at t = 0.4 " + resumed + "): 3 frames in ", 0), 0u)
+        << restart.out;
+    EXPECT_NE(restart.err.find("  steps " + std::to_string(saved.step) + "  frames 1"), std::string::npos)
+        << restart.err;
+    EXPECT_GT(saved.step, 0);
+    const std::size_t totals = restart.out.find(" totals since the first start");
+    const std::size_t changes = restart.out.find(" changes since the restart at t = " + shortest(saved.time) + "\n");
+    ASSERT_NE(totals, std::string::npos) << restart.out;
+    ASSERT_NE(changes, std::string::npos) << restart.out;
+    EXPECT_LT(totals, restart.out.find("dissipated (into heat)"));
+    EXPECT_LT(restart.out.find("external work"), changes);
+    EXPECT_LT(changes, restart.out.find("H(t) - H(restart)"));
+    EXPECT_NE(restart.out.find("supplied since restart"), std::string::npos);
+    EXPECT_EQ(restart.out.find("H(start)"), std::string::npos);
     const H5mdReader reader((dir / "o-restart.h5").string());
     EXPECT_EQ(reader.frame_count(), 3);
     EXPECT_NEAR(reader.times().front(), 0.2, 1e-12);
@@ -434,6 +462,12 @@ TEST(CliRun, RestartDefaultsToTheOriginalStemAndContinuesTheBudget) {
     const Outcome info = run_cli({"info", (dir / "o.checkpoint.h5").string()}, dir);
     ASSERT_EQ(info.status, 0) << info.err;
     EXPECT_NE(info.out.find("frames        1"), std::string::npos) << info.out;
+    EXPECT_EQ(info.out.find("did not finish"), std::string::npos) << info.out;
+    EXPECT_EQ(info.out.find("none yet"), std::string::npos) << info.out;
+    char checkpoint_line[128];
+    std::snprintf(checkpoint_line, sizeof checkpoint_line, "checkpoint    t = %.10g, step %lld: continue with",
+                  saved.time, static_cast<long long>(saved.step));
+    EXPECT_NE(info.out.find(checkpoint_line), std::string::npos) << info.out;
     expect_bad_input(run_cli({"info", (dir / "nothing.h5").string()}, dir), "nothing.h5");
 }
 

@@ -85,8 +85,12 @@ std::string toml_string(const std::string& value);
 /// Runs @p simulation as @p run_case says (its run options, its run_text recorded in the
 /// output): creates the output directories, shows progress (unless @p quiet), stops cleanly
 /// on SIGINT/SIGTERM and prints the summary. Returns 0, 1 (solver failure) or 130 (stopped).
-/// Shared by `run` and `restart` (run_command.cpp).
-int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet);
+/// Shared by `run` and `restart` (run_command.cpp): @p first_step is the H5MD step of the
+/// starting state (a checkpoint's for restart), from which progress counts steps; when
+/// @p restarted, the summary says "mesotherm restart" and splits the energy budget into
+/// totals since the first start and changes since the restart.
+int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet,
+                bool restarted = false);
 
 /// `mesotherm probe`: static properties of a case's potential (probe_command.cpp).
 Command add_probe_command(CLI::App& program);

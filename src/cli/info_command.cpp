@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "command.hpp"
+#include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_reader.hpp"
 
 namespace mesotherm::cli {
@@ -24,6 +25,22 @@ std::string describe_box(const Box& box) {
     for (int axis = 0; axis < box.dim; ++axis)
         text += fmt::format("  {}: [{:.10g}, {:.10g}] {}\n", axes[axis], box.lo[axis], box.hi[axis],
                             box.periodic(axis) ? "periodic" : "free");
+    return text;
+}
+
+// Why a file has no solver statistics: a checkpoint keeps its counters and accumulated
+// flows under /checkpoint instead; a trajectory gets them when its run ends.
+std::string no_statistics_text(const std::string& path) {
+    CheckpointData checkpoint;
+    try {
+        checkpoint = read_checkpoint(path);
+    } catch (const Error&) {
+        return "solver statistics: none yet (written when the run ends: it is still running, or it was killed)\n";
+    }
+    std::string text = fmt::format("checkpoint    t = {:.10g}, step {}: continue with `mesotherm restart {}`\n",
+                                   checkpoint.time, checkpoint.step, path);
+    for (const auto& [name, value] : checkpoint.counters) text += fmt::format("  {:<24}{:>18}\n", name, value);
+    for (const auto& [name, value] : checkpoint.extra) text += fmt::format("  {:<24}{:>18.10g}\n", name, value);
     return text;
 }
 
@@ -57,7 +74,8 @@ int show_info(const InfoOptions& options) {
         }
     }
     const SolverStatistics stats = reader->solver_statistics();
-    text += stats.empty() ? "solver statistics: none (the run did not finish)\n" : "solver statistics\n";
+    if (stats.empty()) text += no_statistics_text(options.path);
+    else text += "solver statistics\n";
     for (const auto& [name, value] : stats) {
         if (std::holds_alternative<std::int64_t>(value))
             text += fmt::format("  {:<24}{:>18}\n", name, std::get<std::int64_t>(value));

@@ -73,7 +73,8 @@ std::string clock_text(double seconds) {
 }
 
 // On a terminal: one line redrawn with \r; otherwise (a log file): one line per frame.
-void show_progress(const RunProgress& p, bool terminal) {
+void show_progress(const RunProgress& p, std::int64_t first_step, bool terminal) {
+    const std::int64_t step = first_step + p.steps;  // a restart continues the file's numbering
     const double span = p.t_end - p.start_time;
     const double done = span > 0 ? std::clamp((p.time - p.start_time) / span, 0.0, 1.0) : 1.0;
     const double eta = done > 0 ? p.wall_seconds * (1.0 - done) / done : -1.0;
@@ -82,31 +83,43 @@ void show_progress(const RunProgress& p, bool terminal) {
         const int filled = static_cast<int>(done * width);
         std::cerr << fmt::format("\r[{}{}] {:3.0f}%  t = {:.4g} / {:.4g}  steps {}  frames {}  ETA {}   ",
                                  std::string(filled, '#'), std::string(width - filled, '.'), 100 * done, p.time,
-                                 p.t_end, p.steps, p.frames, clock_text(eta))
+                                 p.t_end, step, p.frames, clock_text(eta))
                   << std::flush;
     } else if (p.frame_written) {
         std::cerr << fmt::format("t = {:.6g} / {:.6g}  steps {}  frames {}  H = {:.10g}  wall {:.1f} s  ETA {}\n",
-                                 p.time, p.t_end, p.steps, p.frames, p.energy.total(), p.wall_seconds,
+                                 p.time, p.t_end, step, p.frames, p.energy.total(), p.wall_seconds,
                                  clock_text(eta));
     }
 }
 
-std::string summary(const RunResult& r, const EnergyFlows& flows_at_start, const std::string& backend) {
+/// Where the run started, for the summary: a fresh start or a restart from a checkpoint.
+struct RunStart {
+    bool restarted = false;
+    double time = 0.0;
+    std::int64_t step = 0;
+    EnergyFlows flows;  ///< accumulated flows at the start (a checkpoint's totals when restarted)
+};
+
+std::string summary(const RunResult& r, const RunStart& start, const std::string& backend) {
     const EnergyParts& e = r.final_energy;
     const EnergyFlows& f = r.flows;
-    const double supplied = f.supplied() - flows_at_start.supplied();
+    const double supplied = f.supplied() - start.flows.supplied();
     const double change = e.total() - r.initial_energy.total();
-    std::string text = fmt::format("mesotherm run: {} at t = {}: {} frames in {}\n",
-                                   r.interrupted ? "stopped" : "finished", r.time, r.frames, r.output);
+    const char* state = r.interrupted ? "stopped" : "finished";
+    std::string text =
+        start.restarted
+            ? fmt::format("mesotherm restart: {} at t = {} (continued from t = {}, step {}): {} frames in {}\n", state,
+                          r.time, start.time, start.step, r.frames, r.output)
+            : fmt::format("mesotherm run: {} at t = {}: {} frames in {}\n", state, r.time, r.frames, r.output);
     text += fmt::format("  checkpoint {}\n", r.checkpoint);
-    text += fmt::format("\nsolver ({})\n", backend);
+    text += fmt::format("\nsolver ({}){}\n", backend, start.restarted ? ", counts since the restart" : "");
     std::string stats = to_string(r.stats);
-    std::size_t start = 0;
-    while (start < stats.size()) {
-        const std::size_t end = stats.find('\n', start);
-        text += "  " + stats.substr(start, end - start) + "\n";
+    std::size_t at = 0;
+    while (at < stats.size()) {
+        const std::size_t end = stats.find('\n', at);
+        text += "  " + stats.substr(at, end - at) + "\n";
         if (end == std::string::npos) break;
-        start = end + 1;
+        at = end + 1;
     }
     text += "\nenergy budget\n";
     const auto row = [&](const char* name, double value) { text += fmt::format("  {:<34}{:>18.10g}\n", name, value); };
@@ -114,14 +127,16 @@ std::string summary(const RunResult& r, const EnergyFlows& flows_at_start, const
     row("potential", e.potential);
     row("thermal", e.thermal);
     row("total H(t)", e.total());
+    if (start.restarted) text += " totals since the first start (continued from the checkpoint)\n";
     row("dissipated (into heat)", f.dissipated);
     row("reservoir heat", f.reservoir_heat);
     row("prescribed work", f.prescribed_work);
     row("external work", f.external_work);
-    const double defect = f.closure_defect - flows_at_start.closure_defect;
+    if (start.restarted) text += fmt::format(" changes since the restart at t = {}\n", start.time);
+    const double defect = f.closure_defect - start.flows.closure_defect;
     row("closure defect (paper closure)", defect);
-    row("H(t) - H(start)", change);
-    row("supplied since start", supplied);
+    row(start.restarted ? "H(t) - H(restart)" : "H(t) - H(start)", change);
+    row(start.restarted ? "supplied since restart" : "supplied since start", supplied);
     row("H change - supplied - defect", change - supplied - defect);
     return text;
 }
@@ -165,7 +180,7 @@ std::string toml_string(const std::string& value) {
     return text + "\"";
 }
 
-int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet) {
+int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet, bool restarted) {
     const RunOptions& options = run_case.run;
     if (!(options.t_end > simulation.time()))
         throw InputError(fmt::format("{}: run.t_end = {} must lie after the start time {}", run_case.name,
@@ -178,9 +193,10 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
     const bool terminal = ::isatty(2) == 1;
     RunHooks hooks;
     hooks.stop_requested = &stop.requested;
-    if (!quiet) hooks.on_progress = [terminal](const RunProgress& p) { show_progress(p, terminal); };
+    if (!quiet)
+        hooks.on_progress = [terminal, first_step](const RunProgress& p) { show_progress(p, first_step, terminal); };
 
-    const EnergyFlows flows_at_start = simulation.flows();
+    const RunStart start{restarted, simulation.time(), first_step, simulation.flows()};
     RunContinuation continuation;
     continuation.first_step = first_step;
     RunResult result;
@@ -196,7 +212,7 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
         return exit_failure;
     }
     if (!quiet && terminal) std::cerr << '\n';
-    std::cout << summary(result, flows_at_start, simulation.integrator().description());
+    std::cout << summary(result, start, simulation.integrator().description());
     if (result.interrupted) {
         const int signal = stop.signal.load();
         std::cerr << "mesotherm: stopped by " << (signal == SIGTERM ? "SIGTERM" : "SIGINT") << " at t = " << result.time
