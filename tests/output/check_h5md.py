@@ -13,15 +13,11 @@ import sys
 
 import h5py
 import numpy
+from requirements import Requirements
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-failures = []
-
-
-def require(condition, message):
-    if not condition:
-        failures.append(message)
-        print("check_h5md: FAIL: " + message)
+checks = Requirements("check_h5md")
+require = checks.require
 
 
 def text(value):
@@ -143,9 +139,7 @@ def main():
             check_metadata(f, checkpoint, author)
             check_particles(f, checkpoint, 1)
             check_observables(f, checkpoint, 5)
-    if failures:
-        print("check_h5md: %d requirement(s) not met" % len(failures))
-        sys.exit(1)
+    checks.exit_if_failed("requirement(s) not met")
     shutil.rmtree(work)
     print("check_h5md: OK (2D and 3D trajectories and checkpoints)")
 

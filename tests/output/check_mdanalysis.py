@@ -14,18 +14,14 @@ import warnings
 
 import h5py
 import numpy
+from requirements import Requirements
 
 warnings.simplefilter("ignore")  # MDAnalysis 2.4 imports deprecated modules (xdrlib, ...)
 import mesotherm.mdanalysis  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-failures = []
-
-
-def require(condition, message):
-    if not condition:
-        failures.append(message)
-        print("check_mdanalysis: FAIL: " + message)
+checks = Requirements("check_mdanalysis")
+require = checks.require
 
 
 def compare(path, frames_expected, forces):
@@ -76,17 +72,17 @@ def main():
     compare(h5, 3, forces=True)
     compare(os.path.join(work, "small-3d.checkpoint.h5"), 1, forces=False)  # checkpoints hold no forces
 
-    h5_2d = os.path.join(work, "small-2d.h5")
-    subprocess.run([cli, "run", os.path.join(HERE, "small-2d.toml"), "--output", h5_2d, "--quiet",
-                    "--set", "run.t_end=0.1"], check=True, stdout=subprocess.DEVNULL)
+    # A 2D file (the checkpoint relabelled: cheaper than a 2D run, and universe() looks at the box dimension).
+    h5_2d = os.path.join(work, "relabelled-2d.h5")
+    shutil.copyfile(os.path.join(work, "small-3d.checkpoint.h5"), h5_2d)
+    with h5py.File(h5_2d, "r+") as f:
+        f["particles/all/box"].attrs["dimension"] = numpy.int64(2)
     try:
         mesotherm.mdanalysis.universe(h5_2d)
         require(False, h5_2d + ": a 2D file must be refused")
     except ValueError as error:
         require("3D" in str(error) and "h5py" in str(error), h5_2d + ": message %r" % str(error))
-    if failures:
-        print("check_mdanalysis: %d check(s) failed" % len(failures))
-        sys.exit(1)
+    checks.exit_if_failed("check(s) failed")
     shutil.rmtree(work)
     print("check_mdanalysis: MDAnalysis reads the 3D trajectory and checkpoint as h5py does")
 
