@@ -1,10 +1,11 @@
 """ctest check: ParaView's default reader opens mesotherm's 2D, 3D and checkpoint sidecars.
 
 Runs the small cases of this directory with the mesotherm CLI, opens every sidecar with pvbatch
-(paraview_read.py) and compares each frame's points, temperature and velocity arrays and the
-time steps with the H5MD file as h5py reads it.
+(paraview_read.py) and compares each frame's points, temperature and velocity arrays, the
+per-particle fields of [run] fields (2D run) and the time steps with the H5MD file as h5py reads it.
     check_paraview.py MESOTHERM_CLI WORK_DIR
 """
+import json
 import os
 import shutil
 import subprocess
@@ -53,7 +54,11 @@ def start_a_display():
     fail("could not start Xvfb")
 
 
-def compare(h5_path, npz_path):
+OWN_ELEMENTS = ("box", "mass", "position", "image", "velocity", "temperature", "force")
+FIELDS = ["phase", "heating_power", "strain_rate", "potential_energy", "density"]  # [run] fields of the 2D run
+
+
+def compare(h5_path, npz_path, field_names):
     read = numpy.load(npz_path)
     with h5py.File(h5_path, "r") as f:
         position = f["particles/all/position"]
@@ -61,6 +66,9 @@ def compare(h5_path, npz_path):
         positions = position["value"][:]
         temperatures = f["particles/all/temperature/value"][:]
         velocities = f["particles/all/velocity/value"][:]
+        fields = {name: f["particles/all"][name]["value"][:] for name in f["particles/all"] if name not in OWN_ELEMENTS}
+    if sorted(fields) != sorted(field_names):
+        fail("%s: per-particle fields %s, expected %s" % (h5_path, sorted(fields), sorted(field_names)))
     frames, n, dim = positions.shape
     if str(read["reader"]) != "Xdmf3ReaderS":
         print("check_paraview: note: ParaView chose " + str(read["reader"]))
@@ -72,7 +80,9 @@ def compare(h5_path, npz_path):
             fail("%s frame %d: ParaView has %d points, the file %d" % (h5_path, k, len(points), n))
         if not numpy.array_equal(points[:, :dim], positions[k]) or (dim == 2 and points[:, 2].any()):
             fail("%s frame %d: positions differ" % (h5_path, k))
-        for name, expected in (("temperature", temperatures[k]), ("velocity", velocities[k])):
+        arrays = [("temperature", temperatures[k]), ("velocity", velocities[k])]
+        arrays += [(name, values[k]) for name, values in fields.items()]
+        for name, expected in arrays:
             key = "%s_%d" % (name, k)
             if key not in read:
                 fail("%s frame %d: ParaView has no '%s' array" % (h5_path, k, name))
@@ -98,8 +108,9 @@ def check_all(cli, work):
     pvbatch = pvbatch_command()
     for case in ("small-2d", "small-3d"):
         h5 = os.path.join(work, case + ".h5")
-        subprocess.run([cli, "run", os.path.join(HERE, case + ".toml"), "--output", h5], check=True,
-                       stdout=subprocess.DEVNULL)
+        fields = FIELDS if case == "small-2d" else []
+        subprocess.run([cli, "run", os.path.join(HERE, case + ".toml"), "--output", h5,
+                        "--set", "run.fields=%s" % json.dumps(fields)], check=True, stdout=subprocess.DEVNULL)
         for stem in (case, case + ".checkpoint"):
             xmf, png, npz = (os.path.join(work, stem + suffix) for suffix in (".xmf", ".png", ".npz"))
             # pvbatch under Xvfb now and then aborts creating its GLX window (a signal, before it
@@ -113,7 +124,7 @@ def check_all(cli, work):
             if result.returncode != 0 or not os.path.exists(npz):
                 print(result.stdout[-3000:])
                 fail("pvbatch failed on %s (exit %d)" % (xmf, result.returncode))
-            compare(os.path.join(work, stem + ".h5"), npz)
+            compare(os.path.join(work, stem + ".h5"), npz, fields if stem == case else [])  # checkpoints: none
     shutil.rmtree(work)
     print("check_paraview: OK")
 
