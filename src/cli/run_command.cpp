@@ -207,7 +207,8 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
         std::string line = error.what();
         for (char& c : line)
             if (c == '\n') c = ' ';
-        std::cerr << "mesotherm: error: run failed: " << line << " (frames written so far are kept in "
+        std::cerr << "mesotherm: error: " << (restarted ? "restart" : "run") << " failed: " << line
+                  << " (frames written so far are kept in "
                   << options.output << ")\n";
         return exit_failure;
     }
