@@ -485,6 +485,11 @@ TEST(CliRun, SolverFailureIsOneLineWithExitOneAndKeepsTheFrames) {
     EXPECT_EQ(std::count(outcome.err.begin(), outcome.err.end(), '\n'), 1) << outcome.err;
     EXPECT_NE(outcome.err.find("t ="), std::string::npos) << "names the time: " << outcome.err;
     EXPECT_GE(H5mdReader(output.string()).frame_count(), 1);
+    // Its checkpoint restarts into the same failure, reported as restart's.
+    const Outcome again = run_cli({"restart", (dir / "o.checkpoint.h5").string(), "--quiet"}, dir);
+    EXPECT_EQ(again.status, 1) << again.err;
+    EXPECT_EQ(again.err.rfind("mesotherm: error: restart failed: ", 0), 0u) << again.err;
+    EXPECT_EQ(std::count(again.err.begin(), again.err.end(), '\n'), 1) << again.err;
 }
 
 // ---- check ---------------------------------------------------------------------------------
