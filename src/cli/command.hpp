@@ -60,14 +60,37 @@ inline Case parse_case_input(const std::string& text, const std::string& name,
     }
 }
 
+/// build_system(@p c), turning every mesotherm::Error into an InputError: the one way a
+/// command gets the initial System of a case (lattice or initial_state frame, masses,
+/// temperatures, velocities, groups).
+inline System build_system_input(const Case& c) {
+    try {
+        return build_system(c);
+    } catch (const Error& error) {
+        throw InputError(error.what());
+    }
+}
+
+/// The one temperature at which a command evaluates the potential of @p system (tables of
+/// `export lammps`, the lattice of `probe`): @p given when set (it must be >= 0, else an
+/// InputError naming --temperature), otherwise the particles' temperature when uniform, else
+/// their mean. When the particles' temperatures are not all equal, prints one line
+/// "mesotherm: warning: ..." on stderr saying that @p what (e.g. "an eam/alloy table") holds
+/// one temperature for all particles (uniform_temperature.cpp).
+double uniform_temperature(const Case& c, const System& system, const double* given, const std::string& what);
+
 /// @p value as a TOML string literal, for building `--set key="value"` overrides.
 std::string toml_string(const std::string& value);
 
 /// Runs @p simulation as @p run_case says (its run options, its run_text recorded in the
 /// output): creates the output directories, shows progress (unless @p quiet), stops cleanly
 /// on SIGINT/SIGTERM and prints the summary. Returns 0, 1 (solver failure) or 130 (stopped).
-/// Shared by `run` and `restart` (run_command.cpp).
-int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet);
+/// Shared by `run` and `restart` (run_command.cpp): @p first_step is the H5MD step of the
+/// starting state (a checkpoint's for restart), from which progress counts steps; when
+/// @p restarted, the summary says "mesotherm restart" and splits the energy budget into
+/// totals since the first start and changes since the restart.
+int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet,
+                bool restarted = false);
 
 /// `mesotherm probe`: static properties of a case's potential (probe_command.cpp).
 Command add_probe_command(CLI::App& program);

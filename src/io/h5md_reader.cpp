@@ -99,7 +99,8 @@ struct H5mdReader::Impl {
     Vector masses;
     std::int64_t particle_count = 0;
     OpenSeries position, velocity, temperature;
-    std::optional<OpenSeries> image, force;
+    std::optional<OpenSeries> image, force, edges;  // edges: a time-dependent box
+    std::vector<std::pair<std::string, OpenSeries>> scalars;  // per-particle fields, by name
     hsize_t frames = 0;
 
     [[noreturn]] void fail(const std::string& what) const { throw Error("H5MD file '" + path + "': " + what); }
@@ -146,20 +147,30 @@ void H5mdReader::Impl::read_box() {
     box.dim = dimension[0];
     const std::vector<std::string> boundary = hdf5::read_string_attribute(box_group.get(), "boundary");
     if (static_cast<int>(boundary.size()) != box.dim) fail("box boundary has the wrong number of axes");
-    if (hdf5::path_exists(box_group.get(), "edges/value")) fail("a time-dependent box is not supported");
-    Handle edges_dataset = hdf5::open_dataset(box_group.get(), "edges");
-    const std::vector<double> edges = hdf5::read_doubles(edges_dataset.get());
-    if (static_cast<int>(edges.size()) != box.dim) fail("box edges must hold one length per axis");
     std::vector<double> lower(static_cast<std::size_t>(box.dim), 0.0);
     if (hdf5::path_exists(box_group.get(), "lower_corner")) {
         Handle lower_dataset = hdf5::open_dataset(box_group.get(), "lower_corner");
         lower = hdf5::read_doubles(lower_dataset.get());
         if (static_cast<int>(lower.size()) != box.dim) fail("box lower_corner must hold one value per axis");
     }
+    // mesotherm's files keep the fixed upper corner (their edges are time-dependent, for
+    // MDAnalysis); other fixed boxes have edges as one dataset.
+    std::vector<double> upper(lower);
+    if (hdf5::path_exists(box_group.get(), "upper_corner")) {
+        Handle upper_dataset = hdf5::open_dataset(box_group.get(), "upper_corner");
+        upper = hdf5::read_doubles(upper_dataset.get());
+        if (static_cast<int>(upper.size()) != box.dim) fail("box upper_corner must hold one value per axis");
+    } else {
+        if (hdf5::path_exists(box_group.get(), "edges/value")) fail("a time-dependent box is not supported");
+        Handle edges_dataset = hdf5::open_dataset(box_group.get(), "edges");
+        const std::vector<double> edges = hdf5::read_doubles(edges_dataset.get());
+        if (static_cast<int>(edges.size()) != box.dim) fail("box edges must hold one length per axis");
+        for (int axis = 0; axis < box.dim; ++axis) upper[axis] = lower[axis] + edges[axis];
+    }
     for (int axis = 0; axis < box.dim; ++axis) {
         box.boundary[axis] = parse_boundary(boundary[axis]);
         box.lo[axis] = lower[axis];
-        box.hi[axis] = lower[axis] + edges[axis];
+        box.hi[axis] = upper[axis];
     }
     box.validate();
 }
@@ -170,6 +181,8 @@ void H5mdReader::Impl::open_particles() {
     temperature = open_series(file.get(), "particles/all/temperature");
     if (hdf5::path_exists(file.get(), "particles/all/force")) force = open_series(file.get(), "particles/all/force");
     if (hdf5::path_exists(file.get(), "particles/all/image")) image = open_series(file.get(), "particles/all/image");
+    if (hdf5::path_exists(file.get(), "particles/all/box/edges/value"))
+        edges = open_series(file.get(), "particles/all/box/edges");
 
     const std::vector<hsize_t> shape = hdf5::dataset_dims(position.value.get());
     if (shape.size() != 3 || static_cast<int>(shape[2]) != box.dim)
@@ -198,6 +211,19 @@ void H5mdReader::Impl::open_particles() {
     frames = std::min({complete_entries(position), complete_entries(velocity), complete_entries(temperature)});
     if (force) frames = std::min(frames, complete_entries(*force));
     if (image) frames = std::min(frames, complete_entries(*image));
+    if (edges) frames = std::min(frames, complete_entries(*edges));
+    Handle all = hdf5::open_group(file.get(), "particles/all");
+    for (const std::string& name : hdf5::child_names(all.get())) {
+        static const char* const own[] = {"box", "mass", "position", "image", "velocity", "temperature", "force"};
+        if (std::find(std::begin(own), std::end(own), name) != std::end(own)) continue;
+        if (!hdf5::path_exists(all.get(), name + "/value")) continue;
+        OpenSeries series = open_series(all.get(), name);
+        const std::vector<hsize_t> dims = hdf5::dataset_dims(series.value.get());
+        if (dims.size() != 2 || static_cast<std::int64_t>(dims[1]) != particle_count)
+            fail("particle field '" + name + "' must have shape [F][N]");
+        frames = std::min(frames, complete_entries(series));
+        scalars.emplace_back(name, std::move(series));
+    }
 }
 
 H5mdReader::H5mdReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
@@ -262,6 +288,28 @@ H5mdFrame H5mdReader::read_frame(std::int64_t index) const {
         frame.temperatures = read_matrix(impl_->temperature, 1, "temperature").transpose();
         if (impl_->force) frame.forces = read_matrix(*impl_->force, d, "force");
         return frame;
+    });
+}
+
+std::vector<std::string> H5mdReader::particle_scalar_names() const {
+    std::vector<std::string> names;
+    for (const auto& named : impl_->scalars) names.push_back(named.first);
+    return names;
+}
+
+Vector H5mdReader::read_particle_scalar(const std::string& name, std::int64_t index) const {
+    const auto frames = static_cast<std::int64_t>(impl_->frames);
+    const std::int64_t k = index < 0 ? frames + index : index;
+    if (k < 0 || k >= frames)
+        impl_->fail("frame " + std::to_string(index) + " does not exist (the file has " + std::to_string(frames) +
+                    " complete frames)");
+    const auto found = std::find_if(impl_->scalars.begin(), impl_->scalars.end(),
+                                    [&](const auto& named) { return named.first == name; });
+    if (found == impl_->scalars.end()) impl_->fail("no particle field '" + name + "'");
+    return impl_->guarded([&] {
+        Vector values(impl_->particle_count);
+        read_entries_into(found->second.value.get(), static_cast<hsize_t>(k), 1, values.data());
+        return values;
     });
 }
 
