@@ -371,5 +371,29 @@ TEST(CaseFile, MissingFileIsNamed) {
     EXPECT_EQ(message, "/nonexistent/case.toml: cannot open case file");
 }
 
+
+// Debian's toml11 3.7 reads past its buffer on a literal string holding invalid UTF-8 (found by
+// fuzz_case_file; tests/data/cases/invalid_utf8_*.toml are the saved inputs): such text must
+// be refused before toml11 sees it, whatever string form or position holds the bad bytes.
+TEST(CaseFile, InvalidUtf8IsRefusedWithLineAndByte) {
+    EXPECT_NE(parse_error("[run]\noutput = 'a\xff.h5'\n").find("test.toml:2: malformed TOML: byte 0xFF at offset 17 is not valid UTF-8"),
+              std::string::npos);
+    EXPECT_NE(parse_error("[run]\noutput = '''\nx\xc3'''\n").find("test.toml:3: malformed TOML: byte 0xC3"), std::string::npos);
+    EXPECT_NE(parse_error("'\xe0\x80\x80' = 1\n").find("byte 0xE0 at offset 1"), std::string::npos) << "overlong form";
+    EXPECT_NE(parse_error("# \xed\xa0\x80\n").find("byte 0xED"), std::string::npos) << "surrogate";
+    EXPECT_NE(parse_error("# \xf4\x90\x80\x80\n").find("byte 0xF4"), std::string::npos) << "above U+10FFFF";
+    EXPECT_NE(parse_error("# \xe2\x82").find("byte 0xE2"), std::string::npos) << "cut short at the end";
+}
+
+TEST(CaseFile, WellFormedUtf8IsAccepted) {
+    // Two-, three- and four-byte sequences in comments and literal strings.
+    EXPECT_EQ(parse_error("# \xc3\xbc \xe2\x82\xac \xf0\x9d\x84\x9e\n[run]\noutput = 'caf\xc3\xa9-\xf0\x9d\x84\x9e.h5'\n"), "");
+}
+
+TEST(CaseFile, InvalidUtf8InAnOverrideIsNamed) {
+    EXPECT_NE(parse_error("", {"run.output='a\xff'"}).find("bad --set 'run.output='a\xff'': the value is not valid UTF-8"),
+              std::string::npos);
+}
+
 }  // namespace
 }  // namespace mesotherm

@@ -7,10 +7,20 @@
 
 #include <fmt/format.h>
 
+#include "io/utf8.hpp"
 #include "mesotherm/error.hpp"
 
 namespace mesotherm {
 namespace {
+
+// toml11 must never see text that is not UTF-8 (see io/utf8.hpp).
+void require_utf8(const std::string& text, const std::string& name) {
+    const auto fault = first_invalid_utf8(text);
+    if (!fault) return;
+    throw Error(fmt::format("{}:{}: malformed TOML: byte 0x{:02X} at offset {} is not valid UTF-8 "
+                            "(TOML text must be UTF-8)",
+                            name, fault->line, fault->byte, fault->offset));
+}
 
 TomlValue parse_toml(const std::string& text, const std::string& name) {
     std::istringstream stream(text);
@@ -42,6 +52,7 @@ bool is_key_part(const std::string& text) {
 }  // namespace
 
 CaseDocument::CaseDocument(const std::string& text, const std::string& name) : name_(name) {
+    require_utf8(text, name_);
     try {
         root_ = parse_toml(text, name);
     } catch (const toml::syntax_error& error) {
@@ -65,6 +76,7 @@ void CaseDocument::apply_override(const std::string& assignment) {
     if (!is_key_part(section) || !is_key_part(leaf))
         bad("the key must be section.key with letters, digits, '_' or '-'");
     if (value_text.empty()) bad("the value is empty");
+    if (first_invalid_utf8(value_text)) bad("the value is not valid UTF-8");
 
     TomlValue value;
     try {
