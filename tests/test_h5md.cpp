@@ -597,6 +597,32 @@ TEST_F(H5mdTest, ErrorsNameTheFileAndTheCause) {
     EXPECT_EQ(H5mdReader(path).frame_count(), 1);
 }
 
+TEST_F(H5mdTest, AFileImageInMemoryReadsAsTheFileDoes) {
+    const std::string path = file("image.h5");
+    const Trajectory t = random_trajectory(3, 6, 3, 7);
+    write_trajectory(path, make_box(3), t, true);
+    const std::string bytes = read_text(path);
+    {  // both readers closed before the identifier count below
+        const H5mdReader from_file(path);
+        const H5mdReader from_memory = H5mdReader::from_image(bytes.data(), bytes.size(), "in-memory.h5");
+        EXPECT_EQ(from_memory.path(), "in-memory.h5");
+        EXPECT_EQ(from_memory.frame_count(), from_file.frame_count());
+        EXPECT_EQ(from_memory.steps(), from_file.steps());
+        EXPECT_TRUE(same(from_memory.masses(), from_file.masses()));
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_TRUE(same(from_memory.read_frame(k).positions, from_file.read_frame(k).positions));
+            EXPECT_TRUE(same(*from_memory.read_frame(k).forces, *from_file.read_frame(k).forces));
+    }
+    EXPECT_EQ(from_memory.observable("total_energy").values, from_file.observable("total_energy").values);
+    }
+
+    std::string message = message_of([&] { H5mdReader::from_image(bytes.data(), 0, "empty.h5"); });
+    EXPECT_NE(message.find("H5MD file 'empty.h5': not an HDF5 file"), std::string::npos) << message;
+    message = message_of([&] { H5mdReader::from_image(bytes.data(), bytes.size() / 2, "cut.h5"); });
+    EXPECT_NE(message.find("H5MD file 'cut.h5'"), std::string::npos) << message;
+    EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << "an HDF5 identifier was left open";
+}
+
 TEST_F(H5mdTest, H5pyOpensTheFile) {
     // Debian's python3 carries python3-h5py (scripts/install-deps); a pyenv python3 first on
     // PATH usually does not.

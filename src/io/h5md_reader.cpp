@@ -115,6 +115,8 @@ struct H5mdReader::Impl {
     }
 
     void open_file();
+    void open_image(const void* data, std::size_t size);
+    void check_h5md();
     void read_box();
     void open_particles();
 };
@@ -125,6 +127,21 @@ void H5mdReader::Impl::open_file() {
     const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (id < 0) fail("cannot open: " + hdf5::last_error_description());
     file = Handle(id, H5Fclose);
+}
+
+void H5mdReader::Impl::open_image(const void* data, std::size_t size) {
+    if (size == 0) fail("not an HDF5 file (no bytes)");
+    // The core driver without a backing store, as H5LTopen_file_image does: HDF5 reads a
+    // copy of the bytes and never the disk.
+    const Handle access = hdf5::checked_plist(H5Pcreate(H5P_FILE_ACCESS), "cannot create a file access list");
+    hdf5::check(H5Pset_fapl_core(access.get(), 64 * 1024, 0), "cannot select the in-memory driver");
+    hdf5::check(H5Pset_file_image(access.get(), const_cast<void*>(data), size), "cannot set the file image");
+    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.get());
+    if (id < 0) fail("cannot open: " + hdf5::last_error_description());
+    file = Handle(id, H5Fclose);
+}
+
+void H5mdReader::Impl::check_h5md() {
     if (!hdf5::path_exists(file.get(), "h5md")) fail("not an H5MD file (no /h5md group)");
     Handle h5md = hdf5::open_group(file.get(), "h5md");
     if (!hdf5::has_attribute(h5md.get(), "version")) fail("not an H5MD file (/h5md has no version)");
@@ -204,10 +221,26 @@ H5mdReader::H5mdReader(const std::string& path) : impl_(std::make_unique<Impl>()
     impl_->path = path;
     impl_->guarded([&] {
         impl_->open_file();
+        impl_->check_h5md();
         impl_->read_box();
         impl_->open_particles();
         return 0;
     });
+}
+
+H5mdReader::H5mdReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+H5mdReader H5mdReader::from_image(const void* data, std::size_t size, const std::string& name) {
+    auto impl = std::make_unique<Impl>();
+    impl->path = name;
+    impl->guarded([&] {
+        impl->open_image(data, size);
+        impl->check_h5md();
+        impl->read_box();
+        impl->open_particles();
+        return 0;
+    });
+    return H5mdReader(std::move(impl));
 }
 
 H5mdReader::~H5mdReader() = default;

@@ -231,6 +231,18 @@ double read_double_attribute(hid_t object, const std::string& name) {
 
 namespace {
 
+/// The buffers of a variable-length string read, freed on every path (a read that fails part
+/// way may already have allocated some).
+struct VariableStrings {
+    explicit VariableStrings(std::size_t count) : pointers(count, nullptr) {}
+    ~VariableStrings() {
+        for (char* pointer : pointers) H5free_memory(pointer);
+    }
+    VariableStrings(const VariableStrings&) = delete;
+    VariableStrings& operator=(const VariableStrings&) = delete;
+    std::vector<char*> pointers;
+};
+
 /// Reads @p count strings stored with file type @p stored_type through @p read.
 template <class ReadFunction>
 std::vector<std::string> read_strings(hid_t stored_type, std::size_t count, const std::string& what,
@@ -240,12 +252,9 @@ std::vector<std::string> read_strings(hid_t stored_type, std::size_t count, cons
     if (H5Tis_variable_str(stored_type) > 0) {
         Handle memory_type = checked_type(H5Tcopy(H5T_C_S1), "cannot copy the string type");
         check(H5Tset_size(memory_type.get(), H5T_VARIABLE), "cannot make a variable string type");
-        std::vector<char*> pointers(count, nullptr);
-        check(read(memory_type.get(), pointers.data()), "cannot read " + what);
-        for (char* pointer : pointers) {
-            values.emplace_back(pointer != nullptr ? pointer : "");
-            H5free_memory(pointer);
-        }
+        VariableStrings strings(count);
+        check(read(memory_type.get(), strings.pointers.data()), "cannot read " + what);
+        for (const char* pointer : strings.pointers) values.emplace_back(pointer != nullptr ? pointer : "");
         return values;
     }
     const std::size_t width = H5Tget_size(stored_type);

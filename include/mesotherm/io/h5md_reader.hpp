@@ -6,6 +6,7 @@
 /// over the per-frame series, cut at the first step still holding the fill value (see
 /// h5md_writer.hpp for why that is exactly the set of completely written frames).
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -43,6 +44,10 @@ public:
     /// structure mesotherm writes (/h5md version, /particles/all with box, mass, position,
     /// velocity, temperature).
     explicit H5mdReader(const std::string& path);
+    /// Opens the H5MD file whose bytes are the @p size bytes at @p data (copied; HDF5's
+    /// in-memory driver, nothing touches the disk); @p name stands for the file in messages
+    /// and path(). Throws as the path constructor does.
+    static H5mdReader from_image(const void* data, std::size_t size, const std::string& name);
     ~H5mdReader();
     /// Takes over the open file of @p other (left empty: only destroy or assign it).
     H5mdReader(H5mdReader&&) noexcept;
@@ -80,6 +85,7 @@ public:
 
 private:
     struct Impl;
+    explicit H5mdReader(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };
 
