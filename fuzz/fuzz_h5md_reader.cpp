@@ -1,7 +1,8 @@
 // libFuzzer target: the bytes of an H5MD file -> frames, observables and parameters, or a
-// mesotherm::Error. The bytes go to a scratch file (the reader opens paths), private to
-// this process.
-#include <unistd.h>
+// mesotherm::Error. The bytes are opened as an in-memory file image (no disk). Besides the
+// sanitizers' findings, an HDF5 identifier still open after the reader is gone is a finding:
+// every handle must be closed on every path.
+#include <hdf5.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -14,20 +15,8 @@
 
 namespace {
 
-std::string scratch_path() {
-    const char* directory = std::getenv("TMPDIR");
-    return std::string(directory ? directory : "/tmp") + "/mesotherm-fuzz-h5md-" + std::to_string(::getpid()) + ".h5";
-}
-
-void write_bytes(const std::string& path, const std::uint8_t* data, std::size_t size) {
-    std::FILE* file = std::fopen(path.c_str(), "wb");
-    if (file == nullptr) std::abort();
-    if (size > 0 && std::fwrite(data, 1, size, file) != size) std::abort();
-    std::fclose(file);
-}
-
-void read_everything(const std::string& path) {
-    const mesotherm::H5mdReader reader(path);
+void read_everything(const std::uint8_t* data, std::size_t size) {
+    const mesotherm::H5mdReader reader = mesotherm::H5mdReader::from_image(data, size, "fuzz.h5");
     (void)reader.box();
     (void)reader.masses();
     (void)reader.steps();
@@ -41,13 +30,15 @@ void read_everything(const std::string& path) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const std::string path = scratch_path();
-    write_bytes(path, data, size);
     try {
-        read_everything(path);
+        read_everything(data, size);
     } catch (const mesotherm::Error&) {
         // The contract: a damaged file is a mesotherm::Error.
     }
-    std::remove(path.c_str());
+    const ssize_t open_ids = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
+    if (open_ids != 0) {
+        std::fprintf(stderr, "fuzz_h5md_reader: %zd HDF5 identifiers left open\n", open_ids);
+        std::abort();
+    }
     return 0;
 }

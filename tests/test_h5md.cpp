@@ -623,6 +623,26 @@ TEST_F(H5mdTest, AFileImageInMemoryReadsAsTheFileDoes) {
     EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << "an HDF5 identifier was left open";
 }
 
+// Inputs fuzz_h5md_reader reported with a leak inside libhdf5 1.10 (an object header it fails to
+// load; fuzz/lsan-hdf5.supp): mesotherm's side is a named error and no identifier left open,
+// read from disk or from memory.
+TEST_F(H5mdTest, DamagedObjectHeadersAreANamedErrorAndLeaveNoIdentifierOpen) {
+    for (const char* name : {"damaged-object-header.h5", "damaged-object-header-2.h5"}) {
+        const std::string path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/" + name;
+        const std::string bytes = read_text(path);
+        ASSERT_GT(bytes.size(), 1000u) << path;
+        const auto read_all = [](const H5mdReader& reader) {
+            for (std::int64_t k = 0; k < reader.frame_count(); ++k) (void)reader.read_frame(k);
+            for (const std::string& observable : reader.observable_names()) (void)reader.observable(observable);
+        };
+        std::string message = message_of([&] { read_all(H5mdReader(path)); });
+        EXPECT_NE(message.find("H5MD file '" + path + "': "), std::string::npos) << message;
+        message = message_of([&] { read_all(H5mdReader::from_image(bytes.data(), bytes.size(), name)); });
+        EXPECT_NE(message.find(std::string("H5MD file '") + name + "': "), std::string::npos) << message;
+        EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << name << ": an HDF5 identifier was left open";
+    }
+}
+
 TEST_F(H5mdTest, H5pyOpensTheFile) {
     // Debian's python3 carries python3-h5py (scripts/install-deps); a pyenv python3 first on
     // PATH usually does not.

@@ -32,9 +32,12 @@ TomlValue parse_toml(const std::string& text, const std::string& name) {
 std::string condensed_syntax_error(const toml::syntax_error& error) {
     std::string first_line = error.what();
     first_line = first_line.substr(0, first_line.find('\n'));
-    first_line = std::regex_replace(first_line, std::regex(R"(^\[error\]\s*)"), "");
-    first_line = std::regex_replace(first_line, std::regex(R"(^toml::\w+:\s*)"), "");
-    first_line = std::regex_replace(first_line, std::regex(R"(^bad format:\s*)"), "");
+    // Compiled once: building a std::regex costs more than parsing a small case.
+    static const std::regex error_tag(R"(^\[error\]\s*)"), toml_function(R"(^toml::\w+:\s*)"),
+        bad_format(R"(^bad format:\s*)");
+    first_line = std::regex_replace(first_line, error_tag, "");
+    first_line = std::regex_replace(first_line, toml_function, "");
+    first_line = std::regex_replace(first_line, bad_format, "");
     std::string message = first_line;
     const std::string source_line = error.location().line_str();
     if (!source_line.empty()) message += " near `" + source_line + "`";
@@ -42,11 +45,13 @@ std::string condensed_syntax_error(const toml::syntax_error& error) {
 }
 
 bool is_bare_word(const std::string& text) {
-    return std::regex_match(text, std::regex(R"([A-Za-z_][A-Za-z0-9_+-]*)"));
+    static const std::regex bare_word(R"([A-Za-z_][A-Za-z0-9_+-]*)");
+    return std::regex_match(text, bare_word);
 }
 
 bool is_key_part(const std::string& text) {
-    return std::regex_match(text, std::regex(R"([A-Za-z0-9_-]+)"));
+    static const std::regex key_part(R"([A-Za-z0-9_-]+)");
+    return std::regex_match(text, key_part);
 }
 
 }  // namespace
