@@ -616,6 +616,17 @@ TEST_F(H5mdTest, AFileImageInMemoryReadsAsTheFileDoes) {
     EXPECT_EQ(from_memory.observable("total_energy").values, from_file.observable("total_energy").values);
     }
 
+    {  // two images of one name open at once: each reads its own bytes
+        const std::string other_path = file("other.h5");
+        write_trajectory(other_path, make_box(2), random_trajectory(2, 4, 2, 8), false);
+        const std::string other = read_text(other_path);
+        const H5mdReader first = H5mdReader::from_image(bytes.data(), bytes.size(), "same.h5");
+        const H5mdReader second = H5mdReader::from_image(other.data(), other.size(), "same.h5");
+        EXPECT_EQ(first.dimension(), 3);
+        EXPECT_EQ(second.dimension(), 2);
+        EXPECT_EQ(second.frame_count(), 2);
+    }
+
     std::string message = message_of([&] { H5mdReader::from_image(bytes.data(), 0, "empty.h5"); });
     EXPECT_NE(message.find("H5MD file 'empty.h5': not an HDF5 file"), std::string::npos) << message;
     message = message_of([&] { H5mdReader::from_image(bytes.data(), bytes.size() / 2, "cut.h5"); });

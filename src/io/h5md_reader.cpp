@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <sstream>
 
@@ -136,7 +137,10 @@ void H5mdReader::Impl::open_image(const void* data, std::size_t size) {
     const Handle access = hdf5::checked_plist(H5Pcreate(H5P_FILE_ACCESS), "cannot create a file access list");
     hdf5::check(H5Pset_fapl_core(access.get(), 64 * 1024, 0), "cannot select the in-memory driver");
     hdf5::check(H5Pset_file_image(access.get(), const_cast<void*>(data), size), "cannot set the file image");
-    const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.get());
+    // HDF5 takes two open files of one name for the same file, so the name it sees is unique
+    // to this reader (the name given is kept for messages).
+    const std::string unique_name = path + "#image-" + std::to_string(reinterpret_cast<std::uintptr_t>(this));
+    const hid_t id = H5Fopen(unique_name.c_str(), H5F_ACC_RDONLY, access.get());
     if (id < 0) fail("cannot open: " + hdf5::last_error_description());
     file = Handle(id, H5Fclose);
 }
