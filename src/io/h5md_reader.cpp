@@ -117,10 +117,18 @@ struct H5mdReader::Impl {
 
     void open_file();
     void open_image(const void* data, std::size_t size);
+    /// After opening: the H5MD structure, box and particle series.
+    void read_structure();
     void check_h5md();
     void read_box();
     void open_particles();
 };
+
+void H5mdReader::Impl::read_structure() {
+    check_h5md();
+    read_box();
+    open_particles();
+}
 
 void H5mdReader::Impl::open_file() {
     if (!file_exists(path)) fail("no such file");
@@ -225,9 +233,7 @@ H5mdReader::H5mdReader(const std::string& path) : impl_(std::make_unique<Impl>()
     impl_->path = path;
     impl_->guarded([&] {
         impl_->open_file();
-        impl_->check_h5md();
-        impl_->read_box();
-        impl_->open_particles();
+        impl_->read_structure();
         return 0;
     });
 }
@@ -239,9 +245,7 @@ H5mdReader H5mdReader::from_image(const void* data, std::size_t size, const std:
     impl->path = name;
     impl->guarded([&] {
         impl->open_image(data, size);
-        impl->check_h5md();
-        impl->read_box();
-        impl->open_particles();
+        impl->read_structure();
         return 0;
     });
     return H5mdReader(std::move(impl));
