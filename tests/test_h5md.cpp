@@ -634,11 +634,12 @@ TEST_F(H5mdTest, AFileImageInMemoryReadsAsTheFileDoes) {
     EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << "an HDF5 identifier was left open";
 }
 
-// Inputs fuzz_h5md_reader reported with a leak inside libhdf5 1.10 (an object header it fails to
-// load; fuzz/lsan-hdf5.supp): mesotherm's side is a named error and no identifier left open,
-// read from disk or from memory.
-TEST_F(H5mdTest, DamagedObjectHeadersAreANamedErrorAndLeaveNoIdentifierOpen) {
-    for (const char* name : {"damaged-object-header.h5", "damaged-object-header-2.h5"}) {
+// Inputs fuzz_h5md_reader reported: two with a leak inside libhdf5 1.10 (an object header it
+// fails to load; fuzz/lsan-hdf5.supp), one whose local heap claims 1.4e15 bytes (libhdf5 asks
+// malloc for them, gets NULL and fails). mesotherm's side is a named error and no identifier
+// left open, read from disk or from memory.
+TEST_F(H5mdTest, DamagedFilesFromTheFuzzerAreANamedErrorAndLeaveNoIdentifierOpen) {
+    for (const char* name : {"damaged-object-header.h5", "damaged-object-header-2.h5", "damaged-local-heap-size.h5"}) {
         const std::string path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/" + name;
         const std::string bytes = read_text(path);
         ASSERT_GT(bytes.size(), 1000u) << path;
