@@ -639,7 +639,8 @@ TEST_F(H5mdTest, AFileImageInMemoryReadsAsTheFileDoes) {
 // malloc for them, gets NULL and fails). mesotherm's side is a named error and no identifier
 // left open, read from disk or from memory.
 TEST_F(H5mdTest, DamagedFilesFromTheFuzzerAreANamedErrorAndLeaveNoIdentifierOpen) {
-    for (const char* name : {"damaged-object-header.h5", "damaged-object-header-2.h5", "damaged-local-heap-size.h5"}) {
+    for (const char* name : {"damaged-object-header.h5", "damaged-object-header-2.h5", "damaged-local-heap-size.h5",
+                             "damaged-dataset-layout.h5"}) {
         const std::string path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/" + name;
         const std::string bytes = read_text(path);
         ASSERT_GT(bytes.size(), 1000u) << path;
