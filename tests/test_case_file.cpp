@@ -395,5 +395,21 @@ TEST(CaseFile, InvalidUtf8InAnOverrideIsNamed) {
               std::string::npos);
 }
 
+
+// toml11 recurses once per level of nested arrays and inline tables and overflowed the stack on
+// about 1500 levels (fuzz_case_file; tests/data/cases/nested_too_deep.toml is its input).
+TEST(CaseFile, NestingDeeperThanTheLimitIsRefusedAndBracketsInStringsDoNotCount) {
+    const std::string deep = "[system]\ncells = " + std::string(65, '[') + std::string(65, ']') + "\n";
+    EXPECT_NE(parse_error(deep).find("test.toml:2: malformed TOML: arrays or inline tables nested deeper than 64 levels"),
+              std::string::npos);
+    const std::string brackets(200, '[');
+    for (const std::string& text : {"[run]\noutput = '" + brackets + "'\n", "[run]\noutput = \"\\\"" + brackets + "\"\n",
+                                    "[run]\noutput = \'\'\'\n" + brackets + "\'\'\'\n", "# " + brackets + "\n[run]\n"}) {
+        EXPECT_EQ(parse_error(text).find("nested deeper"), std::string::npos) << text;
+    }
+    EXPECT_NE(parse_error("", {"system.cells=" + std::string(70, '[')}).find("the value is nested too deep"),
+              std::string::npos);
+}
+
 }  // namespace
 }  // namespace mesotherm

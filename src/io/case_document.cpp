@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "io/toml_nesting.hpp"
 #include "io/utf8.hpp"
 #include "mesotherm/error.hpp"
 
@@ -20,6 +21,14 @@ void require_utf8(const std::string& text, const std::string& name) {
     throw Error(fmt::format("{}:{}: malformed TOML: byte 0x{:02X} at offset {} is not valid UTF-8 "
                             "(TOML text must be UTF-8)",
                             name, fault->line, fault->byte, fault->offset));
+}
+
+// toml11 recurses once per nesting level (see io/toml_nesting.hpp).
+void require_shallow_nesting(const std::string& text, const std::string& name) {
+    const auto line = first_too_deep_nesting(text);
+    if (!line) return;
+    throw Error(fmt::format("{}:{}: malformed TOML: arrays or inline tables nested deeper than {} levels", name,
+                            *line, max_toml_nesting));
 }
 
 TomlValue parse_toml(const std::string& text, const std::string& name) {
@@ -58,6 +67,7 @@ bool is_key_part(const std::string& text) {
 
 CaseDocument::CaseDocument(const std::string& text, const std::string& name) : name_(name) {
     require_utf8(text, name_);
+    require_shallow_nesting(text, name_);
     try {
         root_ = parse_toml(text, name);
     } catch (const toml::syntax_error& error) {
@@ -82,6 +92,7 @@ void CaseDocument::apply_override(const std::string& assignment) {
         bad("the key must be section.key with letters, digits, '_' or '-'");
     if (value_text.empty()) bad("the value is empty");
     if (first_invalid_utf8(value_text)) bad("the value is not valid UTF-8");
+    if (first_too_deep_nesting(value_text)) bad("the value is nested too deep");
 
     TomlValue value;
     try {
