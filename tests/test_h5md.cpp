@@ -601,6 +601,65 @@ TEST_F(H5mdTest, ErrorsNameTheFileAndTheCause) {
     EXPECT_EQ(H5mdReader(path).frame_count(), 1);
 }
 
+TEST_F(H5mdTest, AFileImageInMemoryReadsAsTheFileDoes) {
+    const std::string path = file("image.h5");
+    const Trajectory t = random_trajectory(3, 6, 3, 7);
+    write_trajectory(path, make_box(3), t, true);
+    const std::string bytes = read_text(path);
+    {  // both readers closed before the identifier count below
+        const H5mdReader from_file(path);
+        const H5mdReader from_memory = H5mdReader::from_image(bytes.data(), bytes.size(), "in-memory.h5");
+        EXPECT_EQ(from_memory.path(), "in-memory.h5");
+        EXPECT_EQ(from_memory.frame_count(), from_file.frame_count());
+        EXPECT_EQ(from_memory.steps(), from_file.steps());
+        EXPECT_TRUE(same(from_memory.masses(), from_file.masses()));
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_TRUE(same(from_memory.read_frame(k).positions, from_file.read_frame(k).positions));
+            EXPECT_TRUE(same(*from_memory.read_frame(k).forces, *from_file.read_frame(k).forces));
+    }
+    EXPECT_EQ(from_memory.observable("total_energy").values, from_file.observable("total_energy").values);
+    }
+
+    {  // two images of one name open at once: each reads its own bytes
+        const std::string other_path = file("other.h5");
+        write_trajectory(other_path, make_box(2), random_trajectory(2, 4, 2, 8), false);
+        const std::string other = read_text(other_path);
+        const H5mdReader first = H5mdReader::from_image(bytes.data(), bytes.size(), "same.h5");
+        const H5mdReader second = H5mdReader::from_image(other.data(), other.size(), "same.h5");
+        EXPECT_EQ(first.dimension(), 3);
+        EXPECT_EQ(second.dimension(), 2);
+        EXPECT_EQ(second.frame_count(), 2);
+    }
+
+    std::string message = message_of([&] { H5mdReader::from_image(bytes.data(), 0, "empty.h5"); });
+    EXPECT_NE(message.find("H5MD file 'empty.h5': not an HDF5 file"), std::string::npos) << message;
+    message = message_of([&] { H5mdReader::from_image(bytes.data(), bytes.size() / 2, "cut.h5"); });
+    EXPECT_NE(message.find("H5MD file 'cut.h5'"), std::string::npos) << message;
+    EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << "an HDF5 identifier was left open";
+}
+
+// Inputs fuzz_h5md_reader reported: two with a leak inside libhdf5 1.10 (an object header it
+// fails to load; fuzz/lsan-hdf5.supp), one whose local heap claims 1.4e15 bytes (libhdf5 asks
+// malloc for them, gets NULL and fails). mesotherm's side is a named error and no identifier
+// left open, read from disk or from memory.
+TEST_F(H5mdTest, DamagedFilesFromTheFuzzerAreANamedErrorAndLeaveNoIdentifierOpen) {
+    for (const char* name : {"damaged-object-header.h5", "damaged-object-header-2.h5", "damaged-local-heap-size.h5",
+                             "damaged-dataset-layout.h5"}) {
+        const std::string path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/" + name;
+        const std::string bytes = read_text(path);
+        ASSERT_GT(bytes.size(), 1000u) << path;
+        const auto read_all = [](const H5mdReader& reader) {
+            for (std::int64_t k = 0; k < reader.frame_count(); ++k) (void)reader.read_frame(k);
+            for (const std::string& observable : reader.observable_names()) (void)reader.observable(observable);
+        };
+        std::string message = message_of([&] { read_all(H5mdReader(path)); });
+        EXPECT_NE(message.find("H5MD file '" + path + "': "), std::string::npos) << message;
+        message = message_of([&] { read_all(H5mdReader::from_image(bytes.data(), bytes.size(), name)); });
+        EXPECT_NE(message.find(std::string("H5MD file '") + name + "': "), std::string::npos) << message;
+        EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << name << ": an HDF5 identifier was left open";
+    }
+}
+
 TEST_F(H5mdTest, H5pyOpensTheFile) {
     // Debian's python3 carries python3-h5py (scripts/install-deps); a pyenv python3 first on
     // PATH usually does not.

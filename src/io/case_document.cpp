@@ -7,10 +7,29 @@
 
 #include <fmt/format.h>
 
+#include "io/toml_nesting.hpp"
+#include "io/utf8.hpp"
 #include "mesotherm/error.hpp"
 
 namespace mesotherm {
 namespace {
+
+// toml11 must never see text that is not UTF-8 (see io/utf8.hpp).
+void require_utf8(const std::string& text, const std::string& name) {
+    const auto fault = first_invalid_utf8(text);
+    if (!fault) return;
+    throw Error(fmt::format("{}:{}: malformed TOML: byte 0x{:02X} at offset {} is not valid UTF-8 "
+                            "(TOML text must be UTF-8)",
+                            name, fault->line, fault->byte, fault->offset));
+}
+
+// toml11 recurses once per nesting level (see io/toml_nesting.hpp).
+void require_shallow_nesting(const std::string& text, const std::string& name) {
+    const auto line = first_too_deep_nesting(text);
+    if (!line) return;
+    throw Error(fmt::format("{}:{}: malformed TOML: arrays or inline tables nested deeper than {} levels", name,
+                            *line, max_toml_nesting));
+}
 
 TomlValue parse_toml(const std::string& text, const std::string& name) {
     std::istringstream stream(text);
@@ -22,9 +41,12 @@ TomlValue parse_toml(const std::string& text, const std::string& name) {
 std::string condensed_syntax_error(const toml::syntax_error& error) {
     std::string first_line = error.what();
     first_line = first_line.substr(0, first_line.find('\n'));
-    first_line = std::regex_replace(first_line, std::regex(R"(^\[error\]\s*)"), "");
-    first_line = std::regex_replace(first_line, std::regex(R"(^toml::\w+:\s*)"), "");
-    first_line = std::regex_replace(first_line, std::regex(R"(^bad format:\s*)"), "");
+    // Compiled once: building a std::regex costs more than parsing a small case.
+    static const std::regex error_tag(R"(^\[error\]\s*)"), toml_function(R"(^toml::\w+:\s*)"),
+        bad_format(R"(^bad format:\s*)");
+    first_line = std::regex_replace(first_line, error_tag, "");
+    first_line = std::regex_replace(first_line, toml_function, "");
+    first_line = std::regex_replace(first_line, bad_format, "");
     std::string message = first_line;
     const std::string source_line = error.location().line_str();
     if (!source_line.empty()) message += " near `" + source_line + "`";
@@ -32,16 +54,20 @@ std::string condensed_syntax_error(const toml::syntax_error& error) {
 }
 
 bool is_bare_word(const std::string& text) {
-    return std::regex_match(text, std::regex(R"([A-Za-z_][A-Za-z0-9_+-]*)"));
+    static const std::regex bare_word(R"([A-Za-z_][A-Za-z0-9_+-]*)");
+    return std::regex_match(text, bare_word);
 }
 
 bool is_key_part(const std::string& text) {
-    return std::regex_match(text, std::regex(R"([A-Za-z0-9_-]+)"));
+    static const std::regex key_part(R"([A-Za-z0-9_-]+)");
+    return std::regex_match(text, key_part);
 }
 
 }  // namespace
 
 CaseDocument::CaseDocument(const std::string& text, const std::string& name) : name_(name) {
+    require_utf8(text, name_);
+    require_shallow_nesting(text, name_);
     try {
         root_ = parse_toml(text, name);
     } catch (const toml::syntax_error& error) {
@@ -65,6 +91,8 @@ void CaseDocument::apply_override(const std::string& assignment) {
     if (!is_key_part(section) || !is_key_part(leaf))
         bad("the key must be section.key with letters, digits, '_' or '-'");
     if (value_text.empty()) bad("the value is empty");
+    if (first_invalid_utf8(value_text)) bad("the value is not valid UTF-8");
+    if (first_too_deep_nesting(value_text)) bad("the value is nested too deep");
 
     TomlValue value;
     try {

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <sstream>
 
@@ -116,9 +117,19 @@ struct H5mdReader::Impl {
     }
 
     void open_file();
+    void open_image(const void* data, std::size_t size);
+    /// After opening: the H5MD structure, box and particle series.
+    void read_structure();
+    void check_h5md();
     void read_box();
     void open_particles();
 };
+
+void H5mdReader::Impl::read_structure() {
+    check_h5md();
+    read_box();
+    open_particles();
+}
 
 void H5mdReader::Impl::open_file() {
     if (!file_exists(path)) fail("no such file");
@@ -126,6 +137,24 @@ void H5mdReader::Impl::open_file() {
     const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (id < 0) fail("cannot open: " + hdf5::last_error_description());
     file = Handle(id, H5Fclose);
+}
+
+void H5mdReader::Impl::open_image(const void* data, std::size_t size) {
+    if (size == 0) fail("not an HDF5 file (no bytes)");
+    // The core driver without a backing store, as H5LTopen_file_image does: HDF5 reads a
+    // copy of the bytes and never the disk.
+    const Handle access = hdf5::checked_plist(H5Pcreate(H5P_FILE_ACCESS), "cannot create a file access list");
+    hdf5::check(H5Pset_fapl_core(access.get(), 64 * 1024, 0), "cannot select the in-memory driver");
+    hdf5::check(H5Pset_file_image(access.get(), const_cast<void*>(data), size), "cannot set the file image");
+    // HDF5 takes two open files of one name for the same file, so the name it sees is unique
+    // to this reader (the name given is kept for messages).
+    const std::string unique_name = path + "#image-" + std::to_string(reinterpret_cast<std::uintptr_t>(this));
+    const hid_t id = H5Fopen(unique_name.c_str(), H5F_ACC_RDONLY, access.get());
+    if (id < 0) fail("cannot open: " + hdf5::last_error_description());
+    file = Handle(id, H5Fclose);
+}
+
+void H5mdReader::Impl::check_h5md() {
     if (!hdf5::path_exists(file.get(), "h5md")) fail("not an H5MD file (no /h5md group)");
     Handle h5md = hdf5::open_group(file.get(), "h5md");
     if (!hdf5::has_attribute(h5md.get(), "version")) fail("not an H5MD file (/h5md has no version)");
@@ -230,10 +259,22 @@ H5mdReader::H5mdReader(const std::string& path) : impl_(std::make_unique<Impl>()
     impl_->path = path;
     impl_->guarded([&] {
         impl_->open_file();
-        impl_->read_box();
-        impl_->open_particles();
+        impl_->read_structure();
         return 0;
     });
+}
+
+H5mdReader::H5mdReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+H5mdReader H5mdReader::from_image(const void* data, std::size_t size, const std::string& name) {
+    auto impl = std::make_unique<Impl>();
+    impl->path = name;
+    impl->guarded([&] {
+        impl->open_image(data, size);
+        impl->read_structure();
+        return 0;
+    });
+    return H5mdReader(std::move(impl));
 }
 
 H5mdReader::~H5mdReader() = default;
