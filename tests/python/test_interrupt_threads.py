@@ -12,11 +12,12 @@ from conftest import small_slab, viscous_conducting_options
 
 def long_simulation():
     system = small_slab(cells=(6, 4))
-    # A tight tolerance makes the run long enough to be interrupted; a given first step makes
-    # the steps independent of how far the first advance aims.
+    # A tight tolerance and a capped step make the run long enough to be interrupted (without
+    # the cap cvode-bdf reaches t = 1e6 within 0.3 s once the slab is at rest); a given first
+    # step makes the steps independent of how far the first advance aims.
     return mesotherm.Simulation(system, viscous_conducting_options(),
-                                mesotherm.IntegratorOptions(rtol=1e-10, atol=1e-12, max_steps=10**8,
-                                                             initial_step=1e-4))
+                                mesotherm.IntegratorOptions(rtol=1e-10, atol=1e-12, max_steps=10**12,
+                                                             initial_step=1e-4, max_step=1e-3))
 
 
 def test_keyboard_interrupt_stops_advance_to_between_steps():
