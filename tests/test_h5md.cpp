@@ -29,6 +29,14 @@
 #include "mesotherm/io/h5md_writer.hpp"
 #include "mesotherm/io/xdmf.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+// The damaged-file test below makes libhdf5 1.10 leak inside itself, as the fuzzer found: this
+// program gets the fuzz target's two narrow suppressions (fuzz/lsan-hdf5.supp, with the
+// evidence) and the slow unwinder that sees libhdf5's frames. Any other leak still fails.
+extern "C" const char* __asan_default_options() { return "fast_unwind_on_malloc=0:malloc_context_size=16"; }
+extern "C" const char* __lsan_default_suppressions() { return "leak:H5O_protect\nleak:H5D__layout_oh_read\n"; }
+#endif
+
 namespace mesotherm {
 namespace {
 
