@@ -151,6 +151,9 @@ struct Model::Impl {
     const CsrMatrix& current_pattern();
     /// Row scales of d y'/d y for the evaluated state: 1/m_i, 1/c_i, -P_i/c_i^2 (0 for held rows).
     void update_row_scales();
+    /// Has every term f_part needs add its Jacobian blocks at (t, y) (after evaluate) to @p sink,
+    /// setting @p on (the sink's channel switches) to that term's channels first.
+    void add_term_jacobians(double t, const double* y, RhsPart part, DerivativeChannels& on, JacobianSink& sink);
     /// Writes the Jacobian of f_part at (t, y) into @p values (entries of the pattern).
     void assemble_into(double t, const double* y, RhsPart part, double* values);
     /// The Jacobian values of f_part at (t, y), cached (reused when the same point is asked again).

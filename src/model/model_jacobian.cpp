@@ -194,12 +194,17 @@ void Model::Impl::assemble_into(double t, const double* y, RhsPart part, double*
     sink.force_scale = &force_scale;
     sink.heat_scale = &heat_scale;
     sink.gradient_scale = &gradient_scale;
+    add_term_jacobians(t, y, part, sink.on, sink);
+}
+
+void Model::Impl::add_term_jacobians(double t, const double* y, RhsPart part, DerivativeChannels& on,
+                                     JacobianSink& sink) {
     const TermState state = state_at(t, y);
     const std::vector<char>& needed = evaluated_for[static_cast<int>(part)];
     for (std::size_t k = 0; k < terms.size(); ++k) {
         if (!needed[k]) continue;
-        sink.on = derivative_channels(*terms[k], part);
-        if (sink.on.any()) terms[k]->add_jacobian(state, sink);
+        on = derivative_channels(*terms[k], part);
+        if (on.any()) terms[k]->add_jacobian(state, sink);
     }
 }
 

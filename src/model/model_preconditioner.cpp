@@ -118,13 +118,7 @@ void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPar
     std::fill(m.temperature_block.values.begin(), m.temperature_block.values.end(), 0.0);
     StiffBlockSink sink(dim, gamma, {m.force_scale, m.heat_scale, m.gradient_scale}, hoods, m.velocity_block,
                         m.temperature_block);
-    const TermState state = m.state_at(t, y);
-    const std::vector<char>& needed = m.evaluated_for[static_cast<int>(part)];
-    for (std::size_t k = 0; k < m.terms.size(); ++k) {
-        if (!needed[k]) continue;
-        sink.on = m.derivative_channels(*m.terms[k], part);
-        if (sink.on.force || sink.on.heat || sink.on.gradient) m.terms[k]->add_jacobian(state, sink);
-    }
+    m.add_term_jacobians(t, y, part, sink.on, sink);
     add_identity(hoods, dim, m.velocity_block);
     add_identity(hoods, 1, m.temperature_block);
     factor(m.velocity_solver, column_matrix(m.velocity_block), "velocity");
