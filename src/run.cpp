@@ -158,7 +158,12 @@ public:
         CheckpointData data = make_checkpoint(sim_, case_text_, step_number());
         data.author = options_.author;
         data.observables = observables(sim_.energy(), sim_.flows());
-        write_checkpoint(options_.checkpoint_path(), data);
+        try {
+            write_checkpoint(options_.checkpoint_path(), data);
+        } catch (const Error&) {
+            require_output_in_place();  // a removed directory is the cause to name, not its symptom
+            throw;
+        }
     }
 
     void finish() {

@@ -104,13 +104,20 @@ struct H5mdReader::Impl {
     std::vector<std::pair<std::string, OpenSeries>> scalars;  // per-particle fields, by name
     hsize_t frames = 0;
 
-    [[noreturn]] void fail(const std::string& what) const { throw Error("H5MD file '" + path + "': " + what); }
+    /// An error already prefixed with the file's name: guarded() passes it on unchanged.
+    struct FileError : Error {
+        using Error::Error;
+    };
+
+    [[noreturn]] void fail(const std::string& what) const { throw FileError("H5MD file '" + path + "': " + what); }
 
     template <class Action>
     auto guarded(Action action) const {
         hdf5::QuietErrors quiet;
         try {
             return action();
+        } catch (const FileError&) {
+            throw;
         } catch (const Error& error) {
             fail(error.what());
         }
