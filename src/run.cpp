@@ -81,13 +81,15 @@ struct FileIdentity {
 /// Installs the run's stop flag and blow-up check on the integrator, and removes them again.
 class IntegratorWatch {
 public:
-    IntegratorWatch(Integrator& integrator, const std::atomic<bool>* stop, BlowUpDetector& detector)
-        : integrator_(integrator) {
-        integrator.set_stop_flag(stop);
-        integrator.set_step_check([&detector](double t, const double* y) { detector.check(t, y); });
+    IntegratorWatch(Simulation& sim, const std::atomic<bool>* stop, BlowUpDetector& detector)
+        : integrator_(sim.integrator()), model_(sim.model()) {
+        integrator_.set_stop_flag(stop);
+        model_.set_stop_flag(stop);  // a stop abandons a long evaluation instead of waiting for it
+        integrator_.set_step_check([&detector](double t, const double* y) { detector.check(t, y); });
     }
     ~IntegratorWatch() {
         integrator_.set_stop_flag(nullptr);
+        model_.set_stop_flag(nullptr);
         integrator_.set_step_check({});
     }
     IntegratorWatch(const IntegratorWatch&) = delete;
@@ -95,6 +97,7 @@ public:
 
 private:
     Integrator& integrator_;
+    Model& model_;
 };
 
 /// Writes frames and checkpoints for one run.
@@ -112,7 +115,7 @@ public:
         const Matrix x = sim_.positions(), v = sim_.velocities();
         const Vector T = sim_.temperatures();
         Matrix forces;
-        if (options_.write_forces) forces = sim_.model().total_forces(sim_.state());
+        if (options_.write_forces) forces = sim_.model().total_forces(sim_.state(), sim_.time());
         const std::vector<ParticleScalarField> fields = particle_scalars();
         writer_.append_frame(step_number(), sim_.time(), x, v, T, options_.write_forces ? &forces : nullptr,
                              &fields);
@@ -127,7 +130,7 @@ public:
     std::vector<ParticleScalarField> particle_scalars() {
         std::vector<ParticleScalarField> scalars;
         if (options_.fields.empty()) return scalars;
-        const ParticleFields fields = sim_.model().particle_fields(sim_.state());
+        const ParticleFields fields = sim_.model().particle_fields(sim_.state(), sim_.time());
         for (const std::string& name : options_.fields) {
             const ParticleFieldInfo& info = *find_particle_field(name);  // validated by RunOptions
             scalars.push_back({info.name, info.unit, fields.*info.member});
@@ -262,7 +265,7 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
     const OutputLock lock(options.output);  // before the writer truncates anything
     RunRecorder recorder(sim, options, case_text, continuation.first_step);
     BlowUpDetector detector(sim, recorder.step_number());
-    const IntegratorWatch watch(sim.integrator(), hooks.stop_requested, detector);
+    const IntegratorWatch watch(sim, hooks.stop_requested, detector);
 
     RunResult result;
     result.output = options.output;

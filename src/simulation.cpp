@@ -35,7 +35,7 @@ StateLayout Simulation::layout() const { return impl_->model.layout(); }
 Matrix Simulation::positions() const { return layout().positions(state()); }
 Matrix Simulation::velocities() const { return layout().velocities(state()); }
 Vector Simulation::temperatures() const { return layout().temperatures(state()); }
-EnergyParts Simulation::energy() { return impl_->model.energy_parts(state()); }
+EnergyParts Simulation::energy() { return impl_->model.energy_parts(state(), time()); }
 const EnergyFlows& Simulation::flows() const { return impl_->model.flows(); }
 IntegratorStats Simulation::stats() const { return impl_->integrator->stats(); }
 Model& Simulation::model() { return impl_->model; }

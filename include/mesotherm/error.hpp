@@ -23,6 +23,15 @@ public:
     explicit StepTooLarge(const std::string& message) : Error(message) {}
 };
 
+/// Thrown once a stop flag (Integrator::set_stop_flag, Model::set_stop_flag) is raised: by
+/// Integrator::advance_to() and step(), whose time() and state() are then the last completed
+/// step, and by an evaluation the model abandons part way.
+class StopRequested : public Error {
+public:
+    /// A stop whose what() is @p message.
+    explicit StopRequested(const std::string& message) : Error(message) {}
+};
+
 /// A programming error inside mesotherm (a violated invariant, a Jacobian entry outside its
 /// pattern): not caused by the input or by a too-large step, so a solver must not retry.
 class InternalError : public Error {

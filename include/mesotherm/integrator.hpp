@@ -109,13 +109,6 @@ struct IntegratorStats {
 /// One line per counter, for logs and the CLI.
 std::string to_string(const IntegratorStats& stats);
 
-/// Thrown by Integrator::advance_to() and step() once the flag given to set_stop_flag() is
-/// raised: time() and state() are then the last completed step.
-class StopRequested : public Error {
-public:
-    /// A stop whose what() is @p message.
-    explicit StopRequested(const std::string& message) : Error(message) {}
-};
 
 /// Called after every accepted internal step with its time and state (after the problem's
 /// step_accepted()); throwing mesotherm::Error from it ends the integration at that step.

@@ -3,6 +3,7 @@
 /// @brief The coupled thermo-mechanical model as an OdeProblem: it sums the physics terms into
 ///        f(t, y) with y = [x, v, T], its explicit/implicit split, the exact Jacobian and the energy.
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -126,8 +127,14 @@ public:
     /// in step_accepted(); call it before evaluating far from the last accepted state (a
     /// restart, a perturbed configuration, a host integrator that has no accepted-step hook).
     void prepare_state(const double* y);
-    /// Kinetic, potential and thermal energy and the dissipation rate at @p y.
-    EnergyParts energy_parts(const double* y);
+    /// Watches @p flag (null: none; it must outlive its use here). Once it is true, the
+    /// evaluations integrators ask for (rhs, Jacobian, products, preconditioner) throw
+    /// StopRequested between terms, so a stop need not wait for a long evaluation to end;
+    /// energy_parts(), particle_fields() and total_forces() always complete.
+    void set_stop_flag(const std::atomic<bool>* flag);
+    /// Kinetic, potential and thermal energy and the dissipation rate at (t, y); reuses the
+    /// last evaluation when that was at the same point.
+    EnergyParts energy_parts(const double* y, double t = 0.0);
     /// Boundary flows accumulated over the accepted steps so far.
     const EnergyFlows& flows() const;
     /// Restarts the flow accumulators (e.g. after resetting an integrator), starting at (t, y).
@@ -135,9 +142,9 @@ public:
     /// Continues the accounting of an earlier run (restart from a checkpoint).
     void restore_flows(const EnergyFlows& flows);
     /// Phase, potential energy, density, heating power and strain-rate magnitude of every particle at @p y.
-    ParticleFields particle_fields(const double* y);
-    /// Forces (conservative + dissipative + external) on every particle at @p y, D x N.
-    Matrix total_forces(const double* y);
+    ParticleFields particle_fields(const double* y, double t = 0.0);
+    /// Forces (conservative + dissipative + external) on every particle at (t, y), D x N.
+    Matrix total_forces(const double* y, double t = 0.0);
 
 private:
     struct Impl;

@@ -96,6 +96,8 @@ private:
         ++rhs_evaluations_;
         try {
             problem_.rhs(t, y.data(), out.data(), RhsPart::Full);
+        } catch (const StopRequested&) {
+            throw StopRequested(fmt::format("verlet: stopped on request at t = {}", t_));  // y_ is still that step
         } catch (const StepTooLarge& e) {
             // A fixed step cannot be retried smaller: one step carried a particle past the skin.
             throw Error(fmt::format("verlet failed at t = {}: cause: blow-up: rhs at t = {}: {} (dt = {} is too large "

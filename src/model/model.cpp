@@ -122,6 +122,8 @@ void Model::Impl::add_term(std::unique_ptr<Term> term) {
     neighbors.build(system.box(), system.positions());
     displacement_at_last_step = 0.0;
     evaluated_part = -1;
+    last_full.valid = false;
+    accepted.valid = false;
     jacobian_part = -1;
     plan_evaluation();
 }
@@ -180,7 +182,7 @@ bool Model::Impl::same_block(const double* y, Block block) const {
     return std::memcmp(evaluated_state.data() + offset, y + offset, sizeof(double) * layout.block_size(block)) == 0;
 }
 
-void Model::Impl::evaluate(double t, const double* y, RhsPart part) {
+void Model::Impl::evaluate(double t, const double* y, RhsPart part, bool may_stop) {
     const std::size_t size = static_cast<std::size_t>(layout.size());
     const bool same_point = evaluated_part == index_of(part) && evaluated_time == t &&
                             evaluated_build == neighbors.build_count() && same_block(y, Block::Position) &&
@@ -208,6 +210,7 @@ void Model::Impl::evaluate(double t, const double* y, RhsPart part) {
     const std::vector<char>& needed = evaluated_for[index_of(part)];
     for (std::size_t k = 0; k < terms.size(); ++k) {
         if (!needed[k]) continue;
+        if (may_stop) throw_if_stop_requested();
         TermOutputs out = outputs_for(*terms[k], part, outputs);
         terms[k]->evaluate(state, out);
         outputs.potential_energy += out.potential_energy;
@@ -219,6 +222,17 @@ void Model::Impl::evaluate(double t, const double* y, RhsPart part) {
     evaluated_time = t;
     evaluated_build = neighbors.build_count();
     evaluated_part = index_of(part);
+    last_full = {part == RhsPart::Full, outputs.potential_energy, outputs.dissipation_rate};
+}
+
+bool Model::Impl::at_accepted_step(double t, const double* y) const {
+    return accepted.valid && accepted_time == t && accepted_build == neighbors.build_count() &&
+           std::memcmp(accepted_state.data(), y, sizeof(double) * accepted_state.size()) == 0;
+}
+
+bool Model::Impl::at_last_full_evaluation(double t, const double* y) const {
+    return last_full.valid && evaluated_time == t && evaluated_build == neighbors.build_count() &&
+           same_block(y, Block::Position) && same_block(y, Block::Velocity) && same_block(y, Block::Temperature);
 }
 
 void Model::Impl::refresh_velocity_terms(double t, const double* y, RhsPart part) {
@@ -292,7 +306,7 @@ bool Model::conservative_dynamics() const {
 void Model::rhs(double t, const double* y, double* ydot, RhsPart part) {
     Impl& m = *impl_;
     ++m.counters.rhs_calls;
-    m.evaluate(t, y, part);
+    m.evaluate(t, y, part, true);
     const StateLayout& L = m.layout;
     MatrixMap xdot = L.positions(ydot);
     MatrixMap vdot = L.velocities(ydot);
@@ -312,23 +326,39 @@ void Model::rhs(double t, const double* y, double* ydot, RhsPart part) {
     }
 }
 
-EnergyParts Model::energy_parts(const double* y) {
-    Impl& m = *impl_;
-    m.evaluate(0.0, y, RhsPart::Full);
+void Model::set_stop_flag(const std::atomic<bool>* flag) { impl_->stop_flag = flag; }
+
+void Model::Impl::throw_if_stop_requested() const {
+    if (stop_flag != nullptr && stop_flag->load(std::memory_order_relaxed))
+        throw StopRequested("model: evaluation abandoned on a stop request");
+}
+
+EnergyParts Model::energy_parts(const double* y, double t) { return impl_->energy_parts(t, y); }
+
+EnergyParts Model::Impl::energy_parts(double t, const double* y) {
+    FullEvaluationEnergy energy = last_full;
+    if (!at_last_full_evaluation(t, y)) {
+        if (at_accepted_step(t, y)) {
+            energy = accepted;
+        } else {
+            evaluate(t, y, RhsPart::Full);
+            energy = last_full;
+        }
+    }
     EnergyParts parts;
-    const ConstMatrixMap v = m.layout.velocities(y);
-    parts.kinetic = 0.5 * (v.colwise().squaredNorm().transpose().cwiseProduct(m.system.masses())).sum();
-    parts.potential = m.outputs.potential_energy;
-    parts.thermal = m.capacity.dot(m.layout.temperatures(y));
-    parts.dissipation_rate = m.outputs.dissipation_rate;
+    const ConstMatrixMap v = layout.velocities(y);
+    parts.kinetic = 0.5 * (v.colwise().squaredNorm().transpose().cwiseProduct(system.masses())).sum();
+    parts.potential = energy.potential_energy;
+    parts.thermal = capacity.dot(layout.temperatures(y));
+    parts.dissipation_rate = energy.dissipation_rate;
     return parts;
 }
 
-double Model::energy(double, const double* y) { return energy_parts(y).total(); }
+double Model::energy(double t, const double* y) { return energy_parts(y, t).total(); }
 
-Matrix Model::total_forces(const double* y) {
+Matrix Model::total_forces(const double* y, double t) {
     Impl& m = *impl_;
-    m.evaluate(0.0, y, RhsPart::Full);
+    m.evaluate(t, y, RhsPart::Full);
     return m.outputs.force;
 }
 
@@ -349,9 +379,9 @@ const ParticleFieldInfo* find_particle_field(const std::string& name) {
     return nullptr;
 }
 
-ParticleFields Model::particle_fields(const double* y) {
+ParticleFields Model::particle_fields(const double* y, double t) {
     Impl& m = *impl_;
-    m.evaluate(0.0, y, RhsPart::Full);
+    m.evaluate(t, y, RhsPart::Full);
     const int n = m.layout.particles;
     const ConservativeWorkspace& work = m.conservative->workspace();
     ParticleFields fields;
@@ -367,6 +397,13 @@ ParticleFields Model::particle_fields(const double* y) {
         fields.strain_rate = S.colwise().norm().transpose();
     }
     return fields;
+}
+
+void Model::Impl::remember_accepted_step(double t) {
+    accepted = last_full;  // flow_rates() just evaluated the accepted state in full
+    accepted_state = evaluated_state;
+    accepted_time = t;
+    accepted_build = evaluated_build;
 }
 
 FlowRates Model::Impl::flow_rates(double t, const double* y) {
@@ -405,6 +442,7 @@ void Model::step_accepted(double t, const double* y) {
     Impl& m = *impl_;
     m.update_neighbors_between_steps(y);
     const FlowRates now = m.flow_rates(t, y);
+    m.remember_accepted_step(t);
     const double half_dt = 0.5 * (t - m.last_flow_time);
     m.flows.dissipated += half_dt * (now.dissipated + m.last_rates.dissipated);
     m.flows.reservoir_heat += half_dt * (now.reservoir + m.last_rates.reservoir);

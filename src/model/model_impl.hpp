@@ -4,6 +4,7 @@
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 #include <array>
+#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -91,9 +92,22 @@ struct Model::Impl {
     double evaluated_time = 0.0;
     int evaluated_part = -1;              // RhsPart, -1: nothing evaluated
     std::int64_t evaluated_build = -1;    // neighbour build the evaluation used
+    // Energy scalars of the last completed full evaluation, at evaluated_state: an evaluation
+    // abandoned on a stop leaves both, so the checkpoint after a stop needs no evaluation.
+    struct FullEvaluationEnergy {
+        bool valid = false;
+        double potential_energy = 0.0;
+        double dissipation_rate = 0.0;
+    } last_full;
+    // The same for the last accepted step (an integrator stopped mid-step stands there).
+    FullEvaluationEnergy accepted;
+    std::vector<double> accepted_state;
+    double accepted_time = 0.0;
+    std::int64_t accepted_build = -1;
     OutputBuffers products;               // directional derivatives
 
     ModelCounters counters;
+    const std::atomic<bool>* stop_flag = nullptr;  // see Model::set_stop_flag
 
     // Jacobian.
     CsrMatrix pattern;                    // the one copy of the pattern; its values stay empty
@@ -128,7 +142,18 @@ struct Model::Impl {
     /// Evaluates every term @p part needs at (t, y) into outputs, unless that is the last
     /// evaluation already. Throws mesotherm::Error for a non-finite state or one that moved
     /// beyond the neighbour list's skin.
-    void evaluate(double t, const double* y, RhsPart part);
+    /// With @p may_stop, a raised stop flag abandons the evaluation between terms (StopRequested).
+    void evaluate(double t, const double* y, RhsPart part, bool may_stop = false);
+    /// Throws StopRequested when the stop flag is raised.
+    void throw_if_stop_requested() const;
+    /// True when last_full holds the energy of (t, y).
+    bool at_last_full_evaluation(double t, const double* y) const;
+    /// Keeps the energy of the accepted step (t, evaluated_state) for a stop mid-step.
+    void remember_accepted_step(double t);
+    /// True when `accepted` holds the energy of (t, y).
+    bool at_accepted_step(double t, const double* y) const;
+    /// Kinetic, potential and thermal energy and the dissipation rate at (t, y).
+    EnergyParts energy_parts(double t, const double* y);
     /// True when block @p block of @p y equals that of the last evaluation.
     bool same_block(const double* y, Block block) const;
     /// Re-evaluates only the velocity-dependent terms (they feed x' alone) for new velocities.

@@ -184,7 +184,7 @@ void Model::Impl::update_row_scales() {
 }
 
 void Model::Impl::assemble_into(double t, const double* y, RhsPart part, double* values) {
-    evaluate(t, y, part);
+    evaluate(t, y, part, true);
     ++counters.jacobians;
     const CsrMatrix& pat = current_pattern();
     std::fill(values, values + pat.nonzeros(), 0.0);
@@ -203,6 +203,7 @@ void Model::Impl::add_term_jacobians(double t, const double* y, RhsPart part, De
     const std::vector<char>& needed = evaluated_for[static_cast<int>(part)];
     for (std::size_t k = 0; k < terms.size(); ++k) {
         if (!needed[k]) continue;
+        throw_if_stop_requested();
         on = derivative_channels(*terms[k], part);
         if (on.any()) terms[k]->add_jacobian(state, sink);
     }
@@ -245,7 +246,7 @@ void Model::jacobian_values(double t, const double* y, RhsPart part, double* val
 
 void Model::jacobian_times_vector(double t, const double* y, const double* v, double* jv, RhsPart part) {
     Impl& m = *impl_;
-    m.evaluate(t, y, part);
+    m.evaluate(t, y, part, true);
     ++m.counters.products;
     const StateLayout& L = m.layout;
     const TermDirection direction{L.positions(v), L.velocities(v), L.temperatures(v)};

@@ -105,7 +105,7 @@ void factor(Eigen::SparseLU<SparseColumnMatrix>& solver, const SparseColumnMatri
 
 void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPart part) {
     Impl& m = *impl_;
-    m.evaluate(t, y, part);
+    m.evaluate(t, y, part, true);
     m.update_row_scales();
     const int n = m.layout.particles, dim = m.layout.dim;
     const TwoHopNeighbourhoods& hoods = m.current_hoods();

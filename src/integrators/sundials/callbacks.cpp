@@ -16,8 +16,8 @@ namespace {
 CallbackContext& context_of(void* user_data) { return *static_cast<CallbackContext*>(user_data); }
 double* data_of(N_Vector v) { return N_VGetArrayPointer(v); }
 
-/// Runs @p body; maps mesotherm::Error to +1 (recoverable), InternalError and any other
-/// exception to -1 (unrecoverable), and returns -1 without running it when a stop is requested.
+/// Runs @p body; maps mesotherm::Error to +1 (recoverable), InternalError, StopRequested and
+/// any other exception to -1 (unrecoverable), and returns -1 without running it when a stop is requested.
 template <class Body>
 int guarded(CallbackContext& context, const char* where, double t, Body&& body) noexcept {
     if (context.stop_flag != nullptr && context.stop_flag->load(std::memory_order_relaxed)) {
@@ -29,6 +29,9 @@ int guarded(CallbackContext& context, const char* where, double t, Body&& body) 
         return 0;
     } catch (const InternalError& e) {
         context.record_failure(where, t, e.what());
+        return -1;
+    } catch (const StopRequested& e) {
+        context.record_failure(where, t, e.what());  // the integrator sees the flag and stops
         return -1;
     } catch (const Error& e) {
         context.record_failure(where, t, e.what());
