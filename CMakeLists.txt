@@ -42,6 +42,8 @@ find_package(toml11 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 # Threads: owner-computes loops over particles (GCC's libgomp); OMP_NUM_THREADS sets the count.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# std::thread: the run's stop watchdog (src/stop_watchdog.hpp).
+find_package(Threads REQUIRED)
 
 add_subdirectory(src)
 if(MESOTHERM_INSTALL)

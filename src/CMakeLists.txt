@@ -16,6 +16,6 @@ target_link_libraries(mesotherm
           SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared
           SUNDIALS::sunnonlinsolnewton_shared
-          HDF5::HDF5 toml11::toml11 fmt::fmt OpenMP::OpenMP_CXX)
+          HDF5::HDF5 toml11::toml11 fmt::fmt OpenMP::OpenMP_CXX Threads::Threads)
 target_compile_options(mesotherm PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(mesotherm PRIVATE MESOTHERM_VERSION="${PROJECT_VERSION}")

@@ -55,6 +55,7 @@ void BlowUpDetector::check(double t, const double* y) {
     if (!cause.empty())
         throw Error(fmt::format("blow-up at t = {} (step {}): {}; the last good state is at t = {} (step {})", t, step,
                                 cause, good_.time, good_.step));
+    const std::lock_guard<std::mutex> lock(mutex_);
     good_.time = t;
     good_.step = step;
     good_.y = Eigen::Map<const Vector>(y, layout_.size());

@@ -4,6 +4,7 @@
 // that blows up can still checkpoint a good state.
 
 #include <cstdint>
+#include <mutex>
 #include <string>
 
 #include "mesotherm/simulation.hpp"
@@ -31,8 +32,13 @@ public:
     /// when it has blown up, else records it as the last good state.
     void check(double t, const double* y);
 
-    /// The last state that passed.
+    /// The last state that passed (for the thread that calls check()).
     const GoodState& last_good() const { return good_; }
+    /// A copy of the last state that passed, safe from any thread.
+    GoodState last_good_copy() const {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        return good_;
+    }
 
 private:
     std::string find_blow_up(const double* y) const;
@@ -41,6 +47,7 @@ private:
     StateLayout layout_;
     Box box_;
     GoodState good_;
+    mutable std::mutex mutex_;  // good_ is read by the stop watchdog's thread
 };
 
 }  // namespace mesotherm

@@ -28,10 +28,13 @@ OutputLock::OutputLock(const std::string& output) : path_(path_for(output)) {
     }
 }
 
-OutputLock::~OutputLock() {
+OutputLock::~OutputLock() { release(); }
+
+void OutputLock::release() {
     if (descriptor_ < 0) return;
     ::unlink(path_.c_str());  // while still holding the lock, so no other run is using this file
     ::close(descriptor_);
+    descriptor_ = -1;
 }
 
 }  // namespace mesotherm

@@ -17,6 +17,8 @@ public:
     OutputLock(const OutputLock&) = delete;
     OutputLock& operator=(const OutputLock&) = delete;
 
+    /// Removes the lock file and releases the lock now (the destructor then does nothing).
+    void release();
     /// The lock file's path for @p output.
     static std::string path_for(const std::string& output);
 

@@ -6,7 +6,9 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <mutex>
 
 #include <fmt/format.h>
 
@@ -15,6 +17,7 @@
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_writer.hpp"
 #include "output_lock.hpp"
+#include "stop_watchdog.hpp"
 
 namespace mesotherm {
 namespace {
@@ -112,6 +115,7 @@ public:
     std::int64_t step_number() const { return first_step_ + sim_.stats().steps; }
 
     EnergyParts write_frame() {
+        const std::lock_guard<std::mutex> io(io_mutex_);
         const Matrix x = sim_.positions(), v = sim_.velocities();
         const Vector T = sim_.temperatures();
         Matrix forces;
@@ -123,6 +127,7 @@ public:
         writer_.append_observables(step_number(), sim_.time(), observables(energy, sim_.flows()));
         writer_.flush();
         require_output_in_place();
+        stats_at_last_frame_ = statistics_of(sim_.stats(), sim_.integrator().description());
         return energy;
     }
 
@@ -144,6 +149,7 @@ public:
         std::string message = what;
         const std::string checkpoint = options_.checkpoint_path();
         try {
+            const std::lock_guard<std::mutex> io(io_mutex_);
             write_checkpoint(checkpoint, checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step));
             message += fmt::format("; the last good state (t = {}) is checkpointed in {}", good.time, checkpoint);
         } catch (const Error& error) {
@@ -158,6 +164,7 @@ public:
     }
 
     void write_checkpoint_now() {
+        const std::lock_guard<std::mutex> io(io_mutex_);
         CheckpointData data = make_checkpoint(sim_, case_text_, step_number());
         data.author = options_.author;
         data.observables = observables(sim_.energy(), sim_.flows());
@@ -170,9 +177,35 @@ public:
     }
 
     void finish() {
+        const std::lock_guard<std::mutex> io(io_mutex_);
         writer_.write_parameters(case_text_, statistics_of(sim_.stats(), sim_.integrator().description()));
         writer_.close();
     }
+
+    /// From the stop watchdog's thread, while the run's thread is inside a long call: the
+    /// checkpoint of @p good and the finished file (statistics as of the last frame). Keeps the
+    /// output to itself from then on: the run's thread blocks at its next write until the
+    /// process ends. Returns an error message, empty on success.
+    std::string take_over(const GoodState& good) {
+        io_mutex_.lock();  // never unlocked: the process ends after this
+        std::string error;
+        try {
+            write_checkpoint(options_.checkpoint_path(),
+                             checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step));
+        } catch (const Error& e) {
+            error = std::string("the checkpoint of the last completed step failed: ") + e.what();
+        }
+        try {
+            writer_.write_parameters(case_text_, stats_at_last_frame_);
+            writer_.close();
+        } catch (const Error& e) {
+            error += (error.empty() ? "" : "; ") + std::string(e.what());
+        }
+        return error;
+    }
+
+    /// Frames written (safe from the watchdog's thread once it has taken over).
+    std::int64_t frames_written() const { return writer_.frame_count(); }
 
     std::int64_t frames() const { return writer_.frame_count(); }
 
@@ -206,6 +239,8 @@ private:
     Simulation& sim_;
     const RunOptions& options_;
     const std::string& case_text_;
+    std::mutex io_mutex_;  // the stop watchdog's thread may take the output over
+    SolverStatistics stats_at_last_frame_;
     std::int64_t first_step_;
     H5mdWriter writer_;
     FileIdentity output_identity_;
@@ -262,10 +297,34 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
     require(options.t_end > start, "run.t_end (" + std::to_string(options.t_end) +
                                        ") must lie after the start time " + std::to_string(start));
     const auto wall_start = std::chrono::steady_clock::now();
-    const OutputLock lock(options.output);  // before the writer truncates anything
+    OutputLock lock(options.output);  // before the writer truncates anything
     RunRecorder recorder(sim, options, case_text, continuation.first_step);
     BlowUpDetector detector(sim, recorder.step_number());
     const IntegratorWatch watch(sim, hooks.stop_requested, detector);
+    StopArbiter arbiter;
+    // Declared after what it uses, so it stops before they go.
+    std::unique_ptr<StopWatchdog> watchdog;
+    if (hooks.stop_requested && hooks.on_unanswered_stop) {
+        watchdog = std::make_unique<StopWatchdog>(*hooks.stop_requested, hooks.stop_grace_seconds, arbiter, [&] {
+            const GoodState good = detector.last_good_copy();
+            const std::string error = recorder.take_over(good);
+            lock.release();
+            RunResult ended;
+            ended.interrupted = true;
+            ended.time = good.time;
+            ended.total_steps = good.step;
+            ended.frames = recorder.frames_written();
+            ended.flows = good.flows;
+            ended.output = options.output;
+            ended.checkpoint = options.checkpoint_path();
+            hooks.on_unanswered_stop(ended, error);
+            std::_Exit(EXIT_FAILURE);  // it had to end the process
+        });
+    }
+    // The run's own thread ends the run only when the watchdog has not taken it over.
+    auto own_the_ending = [&] {
+        if (!arbiter.claim_for_run()) StopWatchdog::wait_for_process_end();
+    };
 
     RunResult result;
     result.output = options.output;
@@ -309,6 +368,7 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
                 result.interrupted = true;  // sim stands at its last completed step
                 break;
             } catch (const Error& error) {
+                own_the_ending();
                 recorder.abandon(detector.last_good(), error.what());
             }
             if (part < options.progress_reports_per_frame) report(false, {});
@@ -322,6 +382,7 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
         report(true, energy);
     }
 
+    own_the_ending();
     recorder.write_checkpoint_now();
     recorder.finish();
     result.time = sim.time();

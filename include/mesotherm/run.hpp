@@ -46,6 +46,8 @@ struct RunProgress {
     EnergyParts energy;              ///< only filled when frame_written
 };
 
+struct RunResult;
+
 /// Optional callbacks and a stop flag (set it from a signal handler: the run then stops
 /// within one internal step, abandoning a SUNDIALS step under way at the problem's next
 /// evaluation, writes a checkpoint of the last completed step and finishes the file, and
@@ -53,6 +55,17 @@ struct RunProgress {
 struct RunHooks {
     std::function<void(const RunProgress&)> on_progress;  ///< called at every progress point; may be empty
     const std::atomic<bool>* stop_requested = nullptr;    ///< checked before each advance; null: never stop
+    /// For a program that ends on a stop (a command line tool): called from a second thread
+    /// when stop_requested has been raised for stop_grace_seconds without the run answering,
+    /// because its thread is inside one long library call that cannot be interrupted (a
+    /// sparse factorisation at 1e4 particles takes a minute). By then the checkpoint of the
+    /// last completed step is written and the file finished (statistics as of the last frame);
+    /// @p result is what run_simulation would have returned, @p error names what failed
+    /// (empty: nothing). It must end the process (std::_Exit: the run's thread is still
+    /// inside that call); if it returns, the process exits with EXIT_FAILURE.
+    /// Empty (the default): the run waits for the call under way, however long it takes.
+    std::function<void(const RunResult& result, const std::string& error)> on_unanswered_stop;
+    double stop_grace_seconds = 0.5;  ///< see on_unanswered_stop
 };
 
 /// Where a run starts: its time is the Simulation's; these continue a restarted run's numbering.

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -171,6 +172,28 @@ int run_case(const RunCommandOptions& options) {
 
 }  // namespace
 
+namespace {
+
+/// A stop the run's thread could not answer within the grace period (it is inside one long
+/// factorisation): the watchdog has written the checkpoint and finished the file; exit now.
+[[noreturn]] void end_after_unanswered_stop(int signal, const RunResult& ended, const std::string& error,
+                                             bool progress_line_open) {
+    std::cout.flush();
+    if (progress_line_open) std::cerr << '\n';
+    const char* name = signal == SIGTERM ? "SIGTERM" : "SIGINT";
+    if (!error.empty()) {
+        std::cerr << "mesotherm: error: stopped by " << name << " during a long solver call: " << error
+                  << " (frames written so far are kept in " << ended.output << ")" << std::endl;
+        std::_Exit(exit_failure);
+    }
+    std::cerr << "mesotherm: stopped by " << name << " at t = " << ended.time
+              << " (the last completed step; the solver was inside one long call); continue with: mesotherm restart "
+              << ended.checkpoint << std::endl;
+    std::_Exit(exit_status_after_signal(signal));
+}
+
+}  // namespace
+
 std::string toml_string(const std::string& value) {
     std::string text = "\"";
     for (char c : value) {
@@ -195,6 +218,9 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
     hooks.stop_requested = &stop.requested;
     if (!quiet)
         hooks.on_progress = [terminal, first_step](const RunProgress& p) { show_progress(p, first_step, terminal); };
+    hooks.on_unanswered_stop = [&stop, quiet, terminal](const RunResult& ended, const std::string& error) {
+        end_after_unanswered_stop(stop.signal.load(), ended, error, !quiet && terminal);
+    };
 
     const RunStart start{restarted, simulation.time(), first_step, simulation.flows()};
     RunContinuation continuation;

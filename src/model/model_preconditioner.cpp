@@ -121,7 +121,9 @@ void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPar
     m.add_term_jacobians(t, y, part, sink.on, sink);
     add_identity(hoods, dim, m.velocity_block);
     add_identity(hoods, 1, m.temperature_block);
+    m.throw_if_stop_requested();  // each factorisation is one uninterruptible library call
     factor(m.velocity_solver, column_matrix(m.velocity_block), "velocity");
+    m.throw_if_stop_requested();
     factor(m.temperature_solver, column_matrix(m.temperature_block), "temperature");
     // Without x' = v in the part the x block of P is the identity.
     const bool kinematics = part == RhsPart::Full ||
