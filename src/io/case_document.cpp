@@ -76,7 +76,8 @@ CaseDocument::CaseDocument(const std::string& text, const std::string& name) : n
     }
 }
 
-void CaseDocument::apply_override(const std::string& assignment) {
+void CaseDocument::apply_override(const std::string& assignment,
+                                  const std::function<bool(const std::string&, const std::string&)>& takes_text) {
     const auto bad = [&](const std::string& problem) {
         throw Error(name_ + ": bad --set '" + assignment + "': " + problem);
     };
@@ -97,7 +98,12 @@ void CaseDocument::apply_override(const std::string& assignment) {
     TomlValue value;
     try {
         value = parse_toml("value = " + value_text + "\n", "--set").at("value");
+        if (!value.is_string() && takes_text && takes_text(section, leaf)) value = TomlValue(value_text);
     } catch (const toml::syntax_error&) {
+        // A string option takes any text as itself (run.output=out/a.h5 needs no quotes).
+        if (takes_text && takes_text(section, leaf)) value = TomlValue(value_text);
+    }
+    if (value.is_uninitialized()) {
         // Shells make quoting strings awkward, so a bare word stands for itself.
         if (!is_bare_word(value_text))
             bad("the value is not valid TOML (a string with spaces needs quotes: key='some text')");
@@ -176,6 +182,9 @@ bool is_array_of_tables(const TomlValue& value) {
 }
 
 }  // namespace
+
+std::string toml_inline_text(const TomlValue& value) { return inline_text(value); }
+std::string toml_key_text(const std::string& key) { return key_text(key); }
 
 std::string CaseDocument::as_text() const {
     // Sections as [name] / [[name]] blocks, values inline, numbers at full (shortest

@@ -3,6 +3,7 @@
 /// @brief Private to the case-file reader: the parsed TOML of one case, its `--set`
 /// overrides, and one-line error messages that point at a file, line and key.
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -22,8 +23,11 @@ public:
     CaseDocument(const std::string& text, const std::string& name);
 
     /// Applies one `section.key=value` override (value parsed as TOML, a bare word taken
-    /// as a string). Throws mesotherm::Error on a malformed assignment.
-    void apply_override(const std::string& assignment);
+    /// as a string; for a key @p takes_text says is a string, any value that is not a TOML
+    /// string is taken as the string itself). Throws mesotherm::Error on a malformed assignment.
+    void apply_override(const std::string& assignment,
+                        const std::function<bool(const std::string& section, const std::string& key)>&
+                            takes_text = {});
 
     /// The document (overrides applied) as TOML text that parses back to the same values.
     std::string as_text() const;
@@ -48,5 +52,10 @@ private:
     TomlValue root_;
     std::map<std::string, std::string> override_of_key_;  ///< "section.key" -> the --set text
 };
+
+/// @p value on one line (arrays and tables inline) at full precision, as TOML.
+std::string toml_inline_text(const TomlValue& value);
+/// @p key as a TOML key: bare when it can be, quoted otherwise.
+std::string toml_key_text(const std::string& key);
 
 }  // namespace mesotherm

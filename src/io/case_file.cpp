@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "io/case_document.hpp"
+#include "io/case_schema.hpp"
 #include "io/case_section_reader.hpp"
 #include "io/case_sections.hpp"
 #include "mesotherm/error.hpp"
@@ -107,7 +108,11 @@ std::string Case::annotated_text() const {
 Case parse_case(const std::string& toml_text, const std::string& name,
                 const std::vector<std::string>& overrides) {
     CaseDocument document(toml_text, name);
-    for (const std::string& assignment : overrides) document.apply_override(assignment);
+    const auto takes_text = [](const std::string& section, const std::string& key) {
+        const OptionSpec* option = find_option(section, key);
+        return option != nullptr && option->takes_text;
+    };
+    for (const std::string& assignment : overrides) document.apply_override(assignment, takes_text);
     reject_unknown_sections(document);
 
     Case result;

@@ -1,7 +1,9 @@
+#include <cmath>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "io/case_option_builders.hpp"
 #include "io/case_sections.hpp"
 
 namespace mesotherm {
@@ -36,26 +38,82 @@ Region read_region(SectionReader& group, int dim) {
     return region;
 }
 
-void read_one_group(SectionReader& group, Case& result) {
-    const int dim = result.system.dimension;
-    GroupSpec spec;
-    GroupCondition& condition = spec.condition;
-    condition.group = group.text("name", "");
-    if (group.has("region")) spec.region = read_region(group, dim);
-    condition.hold_velocity = group.has("velocity");
-    if (condition.hold_velocity) condition.velocity = read_vector(group, "velocity", dim);
-    condition.hold_temperature = group.has("temperature");
-    condition.temperature = group.real("temperature", 0.0, Range::non_negative());
-    if (group.has("force")) condition.force = read_vector(group, "force", dim);
-    group.finish();
-    if (condition.group.empty()) group.fail("name", "every [[group]] needs a name");
-    for (const GroupSpec& other : result.groups)
-        if (other.condition.group == condition.group)
-            group.fail("name", "group '" + condition.group + "' is defined twice");
-    result.groups.push_back(spec);
+// The entry being read is the last of Case::groups.
+GroupSpec& current(Case& c) { return c.groups.back(); }
+
+// A D-vector as a TOML array; unbounded region sides as -inf / inf.
+TomlValue vector_value(const Vec3& vector, int dim) {
+    TomlValue::array_type entries;
+    for (int axis = 0; axis < dim; ++axis) {
+        const double x = vector[axis];
+        entries.emplace_back(x <= -1e300 ? -INFINITY : x >= 1e300 ? INFINITY : x);
+    }
+    return TomlValue(entries);
 }
 
 }  // namespace
+
+std::vector<OptionSpec> group_options() {
+    const std::string g = "group";
+    OptionSpec name = custom_option(
+        g, "name", "string", "required", "unique", "group name", "\"left\"",
+        [](SectionReader& group, Case& c) { current(c).condition.group = group.text("name", ""); },
+        [](const Case& c, std::size_t k) { return std::optional<TomlValue>(TomlValue(c.groups[k].condition.group)); });
+    name.takes_text = true;
+    return {
+        std::move(name),
+        custom_option(g, "region", "table `{lo = [...], hi = [...]}`", "everything",
+                      "up to D numbers each; `-inf`/`inf` allowed; lo <= hi",
+                      "particles with lo <= x <= hi on each axis; a missing `lo`/`hi`, or missing trailing entries, "
+                      "are unbounded. Must select at least one particle",
+                      "{lo = [-inf, 2.0], hi = [4.0, inf]}",
+                      [](SectionReader& group, Case& c) {
+                          if (group.has("region")) current(c).region = read_region(group, c.system.dimension);
+                      },
+                      [](const Case& c, std::size_t k) {
+                          TomlValue::table_type region;
+                          region["lo"] = vector_value(c.groups[k].region.lo, c.system.dimension);
+                          region["hi"] = vector_value(c.groups[k].region.hi, c.system.dimension);
+                          return std::optional<TomlValue>(TomlValue(region));
+                      }),
+        custom_option(g, "velocity", "array of D numbers", "not held", "finite",
+                      "held velocity: the group moves rigidly at this velocity (a moving wall, or `[0, 0]` to clamp it)",
+                      "[0.5, 0.0]",
+                      [](SectionReader& group, Case& c) {
+                          GroupCondition& condition = current(c).condition;
+                          condition.hold_velocity = group.has("velocity");
+                          if (condition.hold_velocity)
+                              condition.velocity = read_vector(group, "velocity", c.system.dimension);
+                      },
+                      [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+                          const GroupCondition& condition = c.groups[k].condition;
+                          if (!condition.hold_velocity) return std::nullopt;
+                          return vector_value(condition.velocity, c.system.dimension);
+                      }),
+        custom_option(g, "temperature", "number", "not held", ">= 0",
+                      "held temperature: the group is a heat reservoir", "0.3",
+                      [](SectionReader& group, Case& c) {
+                          GroupCondition& condition = current(c).condition;
+                          condition.hold_temperature = group.has("temperature");
+                          condition.temperature = group.real("temperature", 0.0, Range::non_negative());
+                      },
+                      [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+                          const GroupCondition& condition = c.groups[k].condition;
+                          if (!condition.hold_temperature) return std::nullopt;
+                          return TomlValue(condition.temperature);
+                      }),
+        custom_option(g, "force", "array of D numbers", "none", "finite",
+                      "external force on each free particle of the group", "[0.0, -0.1]",
+                      [](SectionReader& group, Case& c) {
+                          if (group.has("force")) current(c).condition.force = read_vector(group, "force", c.system.dimension);
+                      },
+                      [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+                          const Vec3& force = c.groups[k].condition.force;
+                          if (force.isZero(0.0)) return std::nullopt;
+                          return vector_value(force, c.system.dimension);
+                      }),
+    };
+}
 
 void read_group_array(const CaseDocument& document, Case& result) {
     const TomlValue* groups = document.find_section("group");
@@ -64,8 +122,15 @@ void read_group_array(const CaseDocument& document, Case& result) {
         document.fail("group", groups, "expected [[group]] tables (an array of tables)");
     const auto& entries = groups->as_array();
     for (std::size_t k = 0; k < entries.size(); ++k) {
-        SectionReader group(document, "group[" + std::to_string(k + 1) + "]", &entries[k]);
-        read_one_group(group, result);
+        SectionReader group(document, "group[" + std::to_string(k + 1) + "]", &entries[k], "group");
+        result.groups.emplace_back();
+        read_declared_options("group", group, result);
+        group.finish();
+        const std::string& name = result.groups.back().condition.group;
+        if (name.empty()) group.fail("name", "every [[group]] needs a name");
+        for (std::size_t other = 0; other + 1 < result.groups.size(); ++other)
+            if (result.groups[other].condition.group == name)
+                group.fail("name", "group '" + name + "' is defined twice");
     }
 }
 

@@ -1,35 +1,158 @@
 #include <filesystem>
 
+#include "io/case_option_builders.hpp"
 #include "io/case_sections.hpp"
 #include "mesotherm/io/h5md_writer.hpp"
 
 namespace mesotherm {
+namespace {
 
-void read_integrator_section(SectionReader& section, Case& result) {
-    const IntegratorOptions defaults;
-    IntegratorOptions& options = result.integrator;
-    options.method = section.choice("method", to_string(defaults.method), parse_method);
-    options.linear_solver = section.choice("linear_solver", to_string(defaults.linear_solver), parse_linear_solver);
-    options.rtol = section.real("rtol", defaults.rtol, {0.0, 1.0, true, true});
-    // atol: one number for every block, or {position, velocity, temperature}.
+// atol: one number for every block, or {position, velocity, temperature}.
+void read_atol(SectionReader& section, Case& c) {
+    IntegratorOptions& options = c.integrator;
     const TomlValue* atol = section.raw("atol");
     if (atol != nullptr && !atol->is_table()) {
         const double all = section.real("atol", 0.0, Range::positive());
         options.atol_position = options.atol_velocity = options.atol_temperature = all;
-    } else {
-        SectionReader table = section.table("atol");
-        options.atol_position = table.real("position", defaults.atol_position, Range::positive());
-        options.atol_velocity = table.real("velocity", defaults.atol_velocity, Range::positive());
-        options.atol_temperature = table.real("temperature", defaults.atol_temperature, Range::positive());
-        table.finish();
+        return;
     }
-    options.dt = section.real("dt", defaults.dt, Range::non_negative());
-    options.max_steps = section.integer("max_steps", static_cast<int>(defaults.max_steps), Range::at_least(1));
-    options.initial_step = section.real("initial_step", defaults.initial_step, Range::non_negative());
-    options.max_step = section.real("max_step", defaults.max_step, Range::non_negative());
+    SectionReader table = section.table("atol");
+    options.atol_position = table.real("position", options.atol_position, Range::positive());
+    options.atol_velocity = table.real("velocity", options.atol_velocity, Range::positive());
+    options.atol_temperature = table.real("temperature", options.atol_temperature, Range::positive());
+    table.finish();
+}
+
+std::optional<TomlValue> atol_value(const Case& c, std::size_t) {
+    TomlValue::table_type table;
+    table["position"] = TomlValue(c.integrator.atol_position);
+    table["velocity"] = TomlValue(c.integrator.atol_velocity);
+    table["temperature"] = TomlValue(c.integrator.atol_temperature);
+    return TomlValue(table);
+}
+
+std::optional<TomlValue> output_value(const Case& c, std::size_t) { return TomlValue(c.run.output); }
+
+}  // namespace
+
+std::vector<OptionSpec> integrator_options() {
+    const std::string i = "integrator";
+    const IntegratorOptions defaults;
+    return {
+        choice_option(i, "method", MESOTHERM_CASE_FIELD(integrator.method),
+                      std::vector<std::pair<std::string, Method>>{{"cvode-bdf", Method::CvodeBdf},
+                                                                  {"cvode-adams", Method::CvodeAdams},
+                                                                  {"arkode-erk", Method::ArkodeErk},
+                                                                  {"arkode-dirk", Method::ArkodeDirk},
+                                                                  {"arkode-imex", Method::ArkodeImex},
+                                                                  {"verlet", Method::Verlet}},
+                      parse_method, "integration method", "\"cvode-adams\""),
+        choice_option(i, "linear_solver", MESOTHERM_CASE_FIELD(integrator.linear_solver),
+                      std::vector<std::pair<std::string, LinearSolver>>{{"auto", LinearSolver::Automatic},
+                                                                        {"dense", LinearSolver::Dense},
+                                                                        {"klu", LinearSolver::Klu},
+                                                                        {"gmres", LinearSolver::Gmres}},
+                      parse_linear_solver,
+                      "linear solver of implicit methods (auto: dense up to 100 unknowns, KLU above)", "\"klu\""),
+        real_option(i, "rtol", MESOTHERM_CASE_FIELD(integrator.rtol), {0.0, 1.0, true, true}, "relative tolerance",
+                    "1e-7"),
+        custom_option(i, "atol", "number, or table `{position, velocity, temperature}`",
+                      doc_number(defaults.atol_position) + " each", "> 0",
+                      "absolute tolerances (a number sets all three)", "{position = 1e-9, velocity = 2e-9, temperature = 3e-9}",
+                      read_atol, atol_value),
+        real_option(i, "dt", MESOTHERM_CASE_FIELD(integrator.dt), Range::non_negative(),
+                    "fixed step: required for `verlet`, fixed-step mode for `arkode-*`, must be 0 for `cvode-*`",
+                    "0.01")
+            .with_context({"integrator.method=\"arkode-erk\""}),
+        integer_option(i, "max_steps", MESOTHERM_CASE_FIELD(integrator.max_steps), Range::at_least(1),
+                       "most internal steps between two progress points", "5000"),
+        real_option(i, "initial_step", MESOTHERM_CASE_FIELD(integrator.initial_step), Range::non_negative(),
+                    "first step", "0.001")
+            .with_default("0 (estimated)"),
+        real_option(i, "max_step", MESOTHERM_CASE_FIELD(integrator.max_step), Range::non_negative(), "largest step",
+                    "0.05")
+            .with_default("0 (unlimited)")
+            .with_range(">= 0, >= initial_step"),
+        boolean_option(i, "stop_at_output", MESOTHERM_CASE_FIELD(integrator.stop_at_output),
+                       "true: the solver stops exactly at each output time, so a frame is a genuine step end; "
+                       "false: it steps past and the frame is its interpolant (cheaper, SUNDIALS methods)"),
+        boolean_option(i, "implicit_is_linear", MESOTHERM_CASE_FIELD(integrator.implicit_is_linear),
+                       "`arkode-dirk`, `arkode-imex` only: the implicit part is linear in y, so one Newton iteration "
+                       "per stage suffices (the dissipative heating is quadratic in v: set it only when the model "
+                       "says so)")
+            .with_context({"integrator.method=\"arkode-dirk\""}),
+        boolean_option(i, "use_preconditioner", MESOTHERM_CASE_FIELD(integrator.use_preconditioner),
+                       "`gmres` only: left-precondition with the problem's block preconditioner"),
+        integer_option(i, "krylov_dimension", MESOTHERM_CASE_FIELD(integrator.krylov_dimension), Range::non_negative(),
+                       "`gmres` only: Krylov subspace dimension (0: the SUNDIALS default, 5)", "10"),
+        real_option(i, "skin", MESOTHERM_CASE_FIELD(model.skin), Range::positive(),
+                    "Verlet skin of the neighbour list: neighbours are kept up to range + skin and the list is "
+                    "rebuilt once a particle moved half of it (costs, not results)",
+                    "0.5")
+            .with_range("> 0 (units of r0)"),
+        boolean_option(i, "implicit_kinematics", MESOTHERM_CASE_FIELD(model.implicit_kinematics),
+                       "`arkode-imex` split: true puts x' = v into the implicit part with the dissipation, false "
+                       "keeps it explicit with the conservative forces (docs/theory.md, \"IMEX split\")"),
+    };
+}
+
+std::vector<OptionSpec> run_options() {
+    namespace fs = std::filesystem;
+    const std::string r = "run";
+    OptionSpec output = custom_option(
+        r, "output", "string", "`results/<case stem>.h5`", "ends in `.h5`",
+        "H5MD output, relative to the current directory; its directory is created. `mesotherm run --output "
+        "FILE.h5` overrides it",
+        "\"elsewhere/out.h5\"",
+        [](SectionReader& section, Case& c) {
+            const std::string stem = fs::path(c.name).stem().string();
+            c.run.output = section.text("output", (fs::path("results") / (stem + ".h5")).string());
+        },
+        output_value);
+    output.takes_text = true;
+    OptionSpec checkpoint = text_option(r, "checkpoint", MESOTHERM_CASE_FIELD(run.checkpoint), "checkpoint file",
+                                        "\"elsewhere/state.h5\"")
+                                .with_default("`<output stem>.checkpoint.h5`")
+                                .with_range("ends in `.h5`, differs from `output`");
+    // As run: the path actually used, so the text means the same when the output is renamed.
+    checkpoint.value = [](const Case& c, std::size_t) { return std::optional<TomlValue>(TomlValue(c.run.checkpoint_path())); };
+    OptionSpec author = text_option(r, "author", MESOTHERM_CASE_FIELD(run.author),
+                                    "`/h5md/author` name of the output and the checkpoints", "\"Ada Lovelace\"")
+                            .with_default("the login name (`$USER`)");
+    author.read = [](SectionReader& section, Case& c) { c.run.author = section.text("author", default_author()); };
+    OptionSpec fields = custom_option(
+        r, "fields", "array of strings", "[]", "names below, each once",
+        "per-particle fields stored in each frame as `/particles/all/<name>` and shown by ParaView "
+        "(docs/output.md): `phase` (pair weight alpha, 1 solid-like, 0 liquid-like), `potential_energy` (V0), "
+        "`density` (many-body n_i), `heating_power` (dissipative heating plus conduction, V0/tau), "
+        "`strain_rate` (|S_i|, 1/tau). An unknown name is an error naming `run.fields`",
+        "[\"phase\", \"density\"]",
+        [](SectionReader& section, Case& c) { c.run.fields = section.texts("fields", c.run.fields); },
+        [](const Case& c, std::size_t) { return std::optional<TomlValue>(toml_array(c.run.fields, c.run.fields.size())); });
+    return {
+        real_option(r, "t_end", MESOTHERM_CASE_FIELD(run.t_end), Range::positive(), "final time", "2.5"),
+        real_option(r, "output_interval", MESOTHERM_CASE_FIELD(run.output_interval), Range::positive(),
+                    "time between frames (t_end always gets one)", "0.25"),
+        std::move(output),
+        real_option(r, "checkpoint_interval", MESOTHERM_CASE_FIELD(run.checkpoint_interval), Range::non_negative(),
+                    "time between checkpoints; 0: only at the end or on a stop", "0.5"),
+        std::move(checkpoint),
+        boolean_option(r, "forces", MESOTHERM_CASE_FIELD(run.write_forces),
+                       "also store the force on every particle in each frame"),
+        std::move(fields),
+        std::move(author),
+        integer_option(r, "progress_reports_per_frame", MESOTHERM_CASE_FIELD(run.progress_reports_per_frame),
+                       Range::at_least(1),
+                       "progress reports (the CLI's progress line, Python's progress callback) between two frames",
+                       "2"),
+    };
+}
+
+void read_integrator_section(SectionReader& section, Case& result) {
+    read_declared_options("integrator", section, result);
     section.finish();
     try {
-        options.validate();
+        result.integrator.validate();
     } catch (const Error& error) {
         section.fail("", error.what());
     }
@@ -37,19 +160,9 @@ void read_integrator_section(SectionReader& section, Case& result) {
 
 void read_run_section(SectionReader& section, Case& result) {
     namespace fs = std::filesystem;
-    const RunOptions defaults;
-    RunOptions& options = result.run;
-    options.t_end = section.real("t_end", defaults.t_end, Range::positive());
-    options.output_interval = section.real("output_interval", defaults.output_interval, Range::positive());
-    const std::string stem = fs::path(result.name).stem().string();
-    options.output = section.text("output", (fs::path("results") / (stem + ".h5")).string());
-    options.checkpoint_interval =
-        section.real("checkpoint_interval", defaults.checkpoint_interval, Range::non_negative());
-    options.checkpoint = section.text("checkpoint", "");
-    options.write_forces = section.boolean("forces", defaults.write_forces);
-    options.fields = section.texts("fields", defaults.fields);
-    options.author = section.text("author", default_author());
+    read_declared_options("run", section, result);
     section.finish();
+    RunOptions& options = result.run;
     if (options.output.empty()) section.fail("output", "must name a file");
     if (fs::path(options.output).extension() != ".h5")
         section.fail("output", "must end in .h5, got '" + options.output + "'");

@@ -5,6 +5,9 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <stdexcept>
+
+#include "io/case_schema.hpp"
 
 namespace mesotherm {
 namespace {
@@ -65,13 +68,15 @@ std::string Range::requirement() const {
 
 SectionReader::SectionReader(const CaseDocument& document, std::string section)
     : document_(document), section_(std::move(section)) {
+    if (is_declared_section(section_)) schema_section_ = section_;
     table_ = document_.find_section(section_);
     if (table_ != nullptr && !table_->is_table())
         document_.fail(section_, table_, "expected a [" + section_ + "] table, got " + show(*table_));
 }
 
-SectionReader::SectionReader(const CaseDocument& document, std::string section, const TomlValue* table)
-    : document_(document), section_(std::move(section)), table_(table) {
+SectionReader::SectionReader(const CaseDocument& document, std::string section, const TomlValue* table,
+                             std::string schema_section)
+    : document_(document), section_(std::move(section)), table_(table), schema_section_(std::move(schema_section)) {
     if (table_ != nullptr && !table_->is_table())
         document_.fail(section_, table_, "expected a table, got " + show(*table_));
 }
@@ -113,6 +118,10 @@ std::vector<double> SectionReader::reals(const std::string& key, const std::vect
 }
 
 const TomlValue* SectionReader::lookup(const std::string& key) {
+    // A programming error, not bad input: every key a reader accepts must be declared once.
+    if (!schema_section_.empty() && find_option(schema_section_, key) == nullptr)
+        throw std::logic_error("the case reader asked for " + schema_section_ + "." + key +
+                               ", which src/io/case_options.cpp does not declare");
     known_keys_.insert(key);
     if (table_ == nullptr) return nullptr;
     const auto& table = table_->as_table();
@@ -198,11 +207,16 @@ void SectionReader::fail(const std::string& key, const std::string& problem) con
 
 void SectionReader::finish() const {
     if (table_ == nullptr) return;
+    // A declared section names all its keys, including those this case's branch did not ask for.
+    std::set<std::string> accepted = known_keys_;
+    if (!schema_section_.empty())
+        for (const OptionSpec& option : case_schema())
+            if (option.section == schema_section_) accepted.insert(option.key);
     for (const auto& entry : table_->as_table()) {
         if (known_keys_.count(entry.first) != 0) continue;
         std::string known;
         std::string suggestion;
-        for (const std::string& name : known_keys_) {
+        for (const std::string& name : accepted) {
             known += (known.empty() ? "" : ", ") + name;
             if (suggestion.empty() && edit_distance(entry.first, name) <= 2) suggestion = name;
         }

@@ -2,9 +2,8 @@
 /// @file case_section_reader.hpp
 /// @brief Private to the case-file reader: typed, range-checked access to one section.
 ///
-/// To add a section: write `void read_<name>_section(SectionReader&, Case&)` that asks for
-/// each key with a default, calls finish() (which rejects every key not asked for), then
-/// checks relations between keys; register it in case_file.cpp.
+/// A reader of a top-level section or a [[group]] entry may only ask for keys declared in
+/// the schema (io/case_schema.hpp); finish() rejects every other key of the case.
 
 #include <set>
 #include <string>
@@ -48,8 +47,10 @@ public:
     /// Reader for top-level table @p section of @p document (absent: every key defaults).
     SectionReader(const CaseDocument& document, std::string section);
     /// Reader for @p table (may be null: every key defaults), named @p section in messages;
-    /// used for entries of `[[group]]` and inline tables such as `system.thermal_velocity`.
-    SectionReader(const CaseDocument& document, std::string section, const TomlValue* table);
+    /// used for entries of `[[group]]` (@p schema_section "group": only its declared keys)
+    /// and inline tables such as `system.thermal_velocity` (@p schema_section empty).
+    SectionReader(const CaseDocument& document, std::string section, const TomlValue* table,
+                  std::string schema_section = "");
 
     /// A reader of the inline table at @p key (named "section.key"); absent: every key defaults.
     SectionReader table(const std::string& key);
@@ -108,6 +109,7 @@ private:
     const CaseDocument& document_;
     std::string section_;
     const TomlValue* table_ = nullptr;
+    std::string schema_section_;  ///< declared section whose keys alone may be asked for; empty: any
     std::set<std::string> known_keys_;
 };
 

@@ -2,13 +2,25 @@
 /// @file case_sections.hpp
 /// @brief Private to the case-file reader: one reader function per case-file section.
 ///
-/// Each reads its keys from a SectionReader (which rejects unknown ones) into the Case;
+/// Each reads its declared keys (read_declared_options) into the Case, then checks relations;
 /// case_file.cpp calls them in order, so a later section may use an earlier one's values.
 
+#include <vector>
+
+#include "io/case_schema.hpp"
 #include "io/case_section_reader.hpp"
 #include "mesotherm/io/case_file.hpp"
 
 namespace mesotherm {
+
+/// The declared options of each section (io/case_schema.hpp), in reading order.
+std::vector<OptionSpec> potential_options();
+std::vector<OptionSpec> system_options();       ///< see potential_options()
+std::vector<OptionSpec> dissipation_options();  ///< see potential_options()
+std::vector<OptionSpec> heat_options();         ///< see potential_options()
+std::vector<OptionSpec> group_options();        ///< see potential_options()
+std::vector<OptionSpec> integrator_options();   ///< see potential_options()
+std::vector<OptionSpec> run_options();          ///< see potential_options()
 
 /// `[potential]` into Case::potential, then PotentialParams::validate().
 void read_potential_section(SectionReader& section, Case& result);

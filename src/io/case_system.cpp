@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "io/case_option_builders.hpp"
 #include "io/case_sections.hpp"
 #include "mesotherm/io/h5md_reader.hpp"
 
@@ -16,34 +17,28 @@ Boundary parse_boundary(const std::string& name) {
 
 std::string axes_word(int dim) { return dim == 2 ? "2 entries (x, y)" : "3 entries (x, y, z)"; }
 
-// `thermal_velocity = {temperature = T, seed = s}` or `{speed = u, seed = s}`.
-void read_thermal_velocity(SectionReader& section, SystemSpec& system) {
-    if (!section.has("thermal_velocity")) return;
-    SectionReader table = section.table("thermal_velocity");
-    ThermalVelocitySpec& spec = system.thermal_velocity;
-    spec.enabled = true;
-    const bool by_temperature = table.has("temperature");
-    spec.by_speed = table.has("speed");
-    spec.temperature = table.real("temperature", 0.0, Range::non_negative());
-    spec.speed = table.real("speed", 0.0, Range::non_negative());
-    spec.seed = static_cast<std::uint64_t>(table.integer("seed", 1, Range::non_negative()));
-    table.finish();
-    if (by_temperature == spec.by_speed)
-        section.fail("thermal_velocity", "give exactly one of temperature or speed");
-}
+bool from_file(const Case& c) { return !c.system.initial_state.empty(); }
+
+// The keys the initial_state file replaces.
+constexpr const char* lattice_keys[] = {"lattice", "cells", "spacing", "boundary", "mass"};
 
 // The initial state file, relative to the case file; read once here so a bad file is
 // reported while reading the case.
 void read_initial_state(SectionReader& section, Case& result) {
     namespace fs = std::filesystem;
+    if (!section.has("initial_state")) return;
+    for (const char* key : lattice_keys)
+        if (section.has(key))
+            section.fail(key, "not used with system.initial_state (the file gives the particles, box and masses)");
     SystemSpec& system = result.system;
     const std::string given = section.text("initial_state", "");
-    system.initial_frame = section.integer("initial_frame", -1);
     if (given.empty()) return;
     fs::path path(given);
     if (path.is_relative()) path = fs::path(result.name).parent_path() / path;
     system.initial_state = fs::absolute(path).lexically_normal().string();
     try {
+        // initial_frame is declared before it is read: ask for it here, the file needs it.
+        system.initial_frame = section.integer("initial_frame", -1);
         const H5mdState state = read_state(system.initial_state, system.initial_frame);
         system.dimension = state.box.dim;
     } catch (const Error& error) {
@@ -51,72 +46,195 @@ void read_initial_state(SectionReader& section, Case& result) {
     }
 }
 
-}  // namespace
+void read_initial_frame(SectionReader& section, Case& result) {
+    result.system.initial_frame = section.integer("initial_frame", -1);
+    if (section.has("initial_frame") && !from_file(result))
+        section.fail("initial_frame", "only used with system.initial_state");
+}
 
-void read_system_section(SectionReader& section, Case& result) {
+// dimension and lattice each default from the other; neither given means the 2D hex case.
+void read_dimension(SectionReader& section, Case& result) {
     SystemSpec& system = result.system;
-    if (section.has("initial_state")) {
-        for (const char* key : {"lattice", "cells", "spacing", "boundary", "mass"})
-            if (section.has(key))
-                section.fail(key, "not used with system.initial_state (the file gives the particles, box and masses)");
-        read_initial_state(section, result);
-        const int dimension = section.integer("dimension", system.dimension, Range::between(2, 3));
-        system.temperature_given = section.has("temperature");
-        system.temperature = section.real("temperature", 0.0, Range::non_negative());
-        read_thermal_velocity(section, system);
-        section.finish();
-        if (dimension != system.dimension)
-            section.fail("dimension", "system.dimension = " + std::to_string(dimension) +
-                                          " but the initial_state file is " +
-                                          std::to_string(system.dimension) + "-dimensional");
+    if (!from_file(result)) {
+        system.dimension = section.integer("dimension", 2, Range::between(2, 3));
         return;
     }
-    // dimension and lattice each default from the other; neither given means the 2D hex case.
-    const bool dimension_given = section.has("dimension");
-    const bool lattice_given = section.has("lattice");
-    const int dimension = section.integer("dimension", 2, Range::between(2, 3));
-    const LatticeKind lattice = section.choice("lattice", to_string(reference_lattice(dimension)),
-                                               parse_lattice_kind);
-    system.dimension = lattice_given && !dimension_given ? lattice_dimension(lattice) : dimension;
+    const int dimension = section.integer("dimension", system.dimension, Range::between(2, 3));
+    if (dimension != system.dimension)
+        section.fail("dimension", "system.dimension = " + std::to_string(dimension) + " but the initial_state file is " +
+                                      std::to_string(system.dimension) + "-dimensional");
+}
+
+void read_lattice(SectionReader& section, Case& result) {
+    if (from_file(result)) return;
+    SystemSpec& system = result.system;
+    const LatticeKind lattice =
+        section.choice("lattice", to_string(reference_lattice(system.dimension)), parse_lattice_kind);
+    if (section.has("lattice") && !section.has("dimension")) system.dimension = lattice_dimension(lattice);
     const int dim = system.dimension;
-
-    const std::vector<int> cells = section.integers("cells", std::vector<int>(dim, dim == 2 ? 10 : 5),
-                                                    Range::at_least(1));
-    const double spacing = section.real("spacing", result.potential.r0, Range::positive());
-    const std::vector<std::string> boundary =
-        section.texts("boundary", std::vector<std::string>(dim, "periodic"));
-    system.mass = section.real("mass", 1.0, Range::positive());
-    system.temperature_given = section.has("temperature");
-    system.temperature = section.real("temperature", 0.0, Range::non_negative());
-    read_thermal_velocity(section, system);
-    const bool frame_given = section.has("initial_frame");
-    section.finish();
-    if (frame_given) section.fail("initial_frame", "only used with system.initial_state");
-
-    // Relations between keys, checked once every key is known to be spelled right.
     if (lattice_dimension(lattice) != dim)
-        section.fail("lattice", "lattice '" + to_string(lattice) + "' is " +
-                                    std::to_string(lattice_dimension(lattice)) +
+        section.fail("lattice", "lattice '" + to_string(lattice) + "' is " + std::to_string(lattice_dimension(lattice)) +
                                     "-dimensional but system.dimension = " + std::to_string(dim));
+    system.lattice.kind = lattice;
+}
+
+void read_cells(SectionReader& section, Case& result) {
+    if (from_file(result)) return;
+    const int dim = result.system.dimension;
+    const std::vector<int> cells =
+        section.integers("cells", std::vector<int>(dim, dim == 2 ? 10 : 5), Range::at_least(1));
     if (static_cast<int>(cells.size()) != dim)
         section.fail("cells", "needs " + axes_word(dim) + " in " + std::to_string(dim) + "D, got " +
                                   std::to_string(cells.size()));
+    result.system.lattice.cells = {1, 1, 1};
+    for (int axis = 0; axis < dim; ++axis) result.system.lattice.cells[axis] = cells[axis];
+}
+
+void read_boundary(SectionReader& section, Case& result) {
+    if (from_file(result)) return;
+    const int dim = result.system.dimension;
+    const std::vector<std::string> boundary = section.texts("boundary", std::vector<std::string>(dim, "periodic"));
     if (static_cast<int>(boundary.size()) != dim)
         section.fail("boundary", "needs " + axes_word(dim) + " in " + std::to_string(dim) + "D, got " +
                                      std::to_string(boundary.size()));
-
-    system.lattice.kind = lattice;
-    system.lattice.spacing = spacing;
-    system.lattice.cells = {1, 1, 1};
-    system.lattice.boundary = {Boundary::Periodic, Boundary::Periodic, Boundary::Periodic};
+    result.system.lattice.boundary = {Boundary::Periodic, Boundary::Periodic, Boundary::Periodic};
     for (int axis = 0; axis < dim; ++axis) {
-        system.lattice.cells[axis] = cells[axis];
         try {
-            system.lattice.boundary[axis] = parse_boundary(boundary[axis]);
+            result.system.lattice.boundary[axis] = parse_boundary(boundary[axis]);
         } catch (const Error& error) {
             section.fail("boundary", error.what());
         }
     }
+}
+
+// `thermal_velocity = {temperature = T, seed = s}` or `{speed = u, seed = s}`.
+void read_thermal_velocity(SectionReader& section, Case& result) {
+    if (!section.has("thermal_velocity")) return;
+    SectionReader table = section.table("thermal_velocity");
+    ThermalVelocitySpec& spec = result.system.thermal_velocity;
+    spec.enabled = true;
+    const bool by_temperature = table.has("temperature");
+    spec.by_speed = table.has("speed");
+    spec.temperature = table.real("temperature", 0.0, Range::non_negative());
+    spec.speed = table.real("speed", 0.0, Range::non_negative());
+    spec.seed = static_cast<std::uint64_t>(table.integer("seed", 1, Range::non_negative()));
+    table.finish();
+    if (by_temperature == spec.by_speed) section.fail("thermal_velocity", "give exactly one of temperature or speed");
+}
+
+std::optional<TomlValue> thermal_velocity_value(const Case& c, std::size_t) {
+    const ThermalVelocitySpec& spec = c.system.thermal_velocity;
+    if (!spec.enabled) return std::nullopt;
+    TomlValue::table_type table;
+    if (spec.by_speed)
+        table["speed"] = TomlValue(spec.speed);
+    else
+        table["temperature"] = TomlValue(spec.temperature);
+    table["seed"] = TomlValue(static_cast<std::int64_t>(spec.seed));
+    return TomlValue(table);
+}
+
+// A value written only for a lattice (not with an initial_state file).
+template <class Make>
+auto lattice_only(Make make) {
+    return [make](const Case& c, std::size_t) -> std::optional<TomlValue> {
+        if (from_file(c)) return std::nullopt;
+        return make(c.system);
+    };
+}
+
+std::vector<std::string> boundary_names(const SystemSpec& system) {
+    std::vector<std::string> names;
+    for (int axis = 0; axis < system.dimension; ++axis)
+        names.push_back(system.lattice.boundary[axis] == Boundary::Free ? "free" : "periodic");
+    return names;
+}
+
+}  // namespace
+
+std::vector<OptionSpec> system_options() {
+    const std::string s = "system";
+    OptionSpec mass = real_option(s, "mass", MESOTHERM_CASE_FIELD(system.mass), Range::positive(),
+                                  "mass of every particle", "2.0");
+    mass.read = [](SectionReader& section, Case& c) {
+        if (!from_file(c)) c.system.mass = section.real("mass", c.system.mass, Range::positive());
+    };
+    mass.value = lattice_only([](const SystemSpec& system) { return TomlValue(system.mass); });
+    OptionSpec temperature = real_option(
+        s, "temperature", MESOTHERM_CASE_FIELD(system.temperature), Range::non_negative(),
+        "initial uniform temperature (units of V0 / k_B); also the default `--temperature` of `mesotherm probe` "
+        "and `export lammps` (they take the initial state's temperatures: their mean, with a warning, when they "
+        "differ). With `initial_state`: replaces the file's temperatures when given",
+        "0.2");
+    temperature.read = [](SectionReader& section, Case& c) {
+        c.system.temperature_given = section.has("temperature");
+        c.system.temperature = section.real("temperature", 0.0, Range::non_negative());
+    };
+    temperature.value = [](const Case& c, std::size_t) -> std::optional<TomlValue> {
+        if (from_file(c) && !c.system.temperature_given) return std::nullopt;
+        return TomlValue(c.system.temperature);
+    };
+    std::vector<OptionSpec> options = {
+        custom_option(s, "initial_state", "string (path)", "none: build the lattice",
+                      "an H5MD file written by mesotherm",
+                      "start from a frame of this file instead of a lattice; relative to the case file's "
+                      "directory. The box, masses, positions, velocities and temperatures come from the file (so "
+                      "`lattice`, `cells`, `spacing`, `boundary` and `mass` are not allowed with it); NaN or "
+                      "infinite values are rejected",
+                      // The round-trip test's case lives in tests/data/h5md.
+                      "\"small-run.h5\"", read_initial_state,
+                      [](const Case& c, std::size_t) -> std::optional<TomlValue> {
+                          if (!from_file(c)) return std::nullopt;
+                          return TomlValue(c.system.initial_state);
+                      }),
+        custom_option(s, "initial_frame", "integer", "-1 (the last)", "a frame of the file; negative counts from the end",
+                      "which frame of `initial_state`", "0", read_initial_frame,
+                      [](const Case& c, std::size_t) -> std::optional<TomlValue> {
+                          if (!from_file(c)) return std::nullopt;
+                          return TomlValue(c.system.initial_frame);
+                      })
+            .with_context({"system.initial_state=\"small-run.h5\""}),
+        custom_option(s, "dimension", "integer", "from `lattice` (or the `initial_state` file), else 2", "2 or 3",
+                      "spatial dimension D", "3", read_dimension,
+                      [](const Case& c, std::size_t) { return std::optional<TomlValue>(TomlValue(c.system.dimension)); }),
+        custom_option(s, "lattice", "string", "`\"hex\"` in 2D, `\"fcc\"` in 3D",
+                      "`\"hex\"`, `\"square\"` (2D); `\"fcc\"`, `\"sc\"` (3D)", "crystal to build; must match `dimension`",
+                      "\"square\"", read_lattice,
+                      lattice_only([](const SystemSpec& system) { return TomlValue(to_string(system.lattice.kind)); })),
+        custom_option(s, "cells", "array of D integers", "10 per axis in 2D, 5 per axis in 3D", "each >= 1",
+                      "conventional cells along x, y(, z)", "[6, 4]", read_cells,
+                      lattice_only([](const SystemSpec& system) {
+                          return toml_array(system.lattice.cells, static_cast<std::size_t>(system.dimension));
+                      })),
+        custom_option(s, "spacing", "number", "`potential.r0`", "> 0", "nearest-neighbour distance of the built crystal",
+                      "1.05",
+                      [](SectionReader& section, Case& c) {
+                          if (!from_file(c))
+                              c.system.lattice.spacing = section.real("spacing", c.potential.r0, Range::positive());
+                      },
+                      lattice_only([](const SystemSpec& system) { return TomlValue(system.lattice.spacing); })),
+        custom_option(s, "boundary", "array of D strings", "all `\"periodic\"`", "each `\"periodic\"` or `\"free\"`",
+                      "boundary kind per axis", "[\"free\", \"periodic\"]", read_boundary,
+                      lattice_only([](const SystemSpec& system) {
+                          const std::vector<std::string> names = boundary_names(system);
+                          return toml_array(names, names.size());
+                      })),
+        std::move(mass),
+        std::move(temperature),
+        custom_option(s, "thermal_velocity", "table `{temperature = T}` or `{speed = u}`, plus `seed`",
+                      "none (velocities 0, or the file's)", "T >= 0, u >= 0, seed integer >= 0 (default 1)",
+                      "random Gaussian initial velocities, total momentum removed, scaled so that (1/N) sum m v^2 = "
+                      "D T, or so the RMS speed is u. Same seed, same velocities",
+                      "{temperature = 0.1, seed = 7}", read_thermal_velocity, thermal_velocity_value),
+    };
+    for (OptionSpec& option : options)
+        if (option.key == "initial_state" || option.key == "lattice") option.takes_text = true;
+    return options;
+}
+
+void read_system_section(SectionReader& section, Case& result) {
+    read_declared_options("system", section, result);
+    section.finish();
 }
 
 }  // namespace mesotherm
