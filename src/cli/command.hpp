@@ -102,5 +102,9 @@ Command add_info_command(CLI::App& program);
 Command add_restart_command(CLI::App& program);
 /// `mesotherm check`: analytic Jacobian against finite differences (check_command.cpp).
 Command add_check_command(CLI::App& program);
+/// `mesotherm resolve`: the case with every option resolved, as TOML (schema_command.cpp).
+Command add_resolve_command(CLI::App& program);
+/// `mesotherm schema` (hidden): the case-file option tables of the docs (schema_command.cpp).
+Command add_schema_command(CLI::App& program);
 
 }  // namespace mesotherm::cli

@@ -40,6 +40,8 @@ int run_program(int argc, char** argv) {
     commands.push_back(add_probe_command(program));
     commands.push_back(add_compare_command(program));
     commands.push_back(add_export_command(program));
+    commands.push_back(add_resolve_command(program));
+    commands.push_back(add_schema_command(program));
 
     try {
         program.parse(argc, argv);

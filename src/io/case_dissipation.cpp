@@ -9,7 +9,7 @@ std::vector<OptionSpec> dissipation_options() {
         // A [dissipation] section switches dissipation on unless it says enabled = false.
         custom_option(
             d, "enabled", "boolean", "true when the section is present", "",
-            "false keeps the section but switches dissipation off", "false",
+            "false keeps the section but switches dissipation off", "true",
             [](SectionReader& section, Case& c) {
                 c.model.dissipation_enabled =
                     section.boolean("enabled", c.model.dissipation_enabled || section.present());
