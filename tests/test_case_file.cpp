@@ -253,10 +253,12 @@ TEST(CaseFile, RunTextParsesBackToTheSameCase) {
     const System a = build_system(c), b = build_system(again);
     EXPECT_EQ(a.positions(), b.positions());
     EXPECT_EQ(a.velocities(), b.velocities());
-    // Numbers at their shortest round-trip text, floats stay floats, strings are escaped.
+    // Numbers at their shortest round-trip text (a number option written as a float), strings
+    // are escaped, and every option is written, defaults included (resolved_case_text).
     const Case plain = parse("[potential]\nTm = 0.45\nV0 = 2\n\n[run]\noutput = \"a \\\"b\\\".h5\"\n");
     EXPECT_NE(plain.run_text.find("Tm = 0.45\n"), std::string::npos) << plain.run_text;
-    EXPECT_NE(plain.run_text.find("V0 = 2\n"), std::string::npos) << plain.run_text;
+    EXPECT_NE(plain.run_text.find("V0 = 2.0\n"), std::string::npos) << plain.run_text;
+    EXPECT_NE(plain.run_text.find("kernel_radius = 2.0\n"), std::string::npos) << plain.run_text;
     EXPECT_EQ(parse(plain.run_text).run.output, "a \"b\".h5");
     // A defaulted output is written into the text, so re-reading under another name keeps it.
     EXPECT_NE(parse("").run_text.find("results/test.h5"), std::string::npos);

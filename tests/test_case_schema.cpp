@@ -249,7 +249,7 @@ TEST(CaseSchema, ResolvedTextOfTheDefaultCaseNamesTheDefaults) {
     const std::string text = resolved_case_text(parse_case("", "dir/case.toml"));
     EXPECT_NE(text.find("lattice = \"hex\"\ncells = [10, 10]\nspacing = 1.0\n"), std::string::npos) << text;
     EXPECT_NE(text.find("output = \"results/case.h5\"\n"), std::string::npos) << text;
-    EXPECT_NE(text.find("checkpoint = \"results/case.checkpoint.h5\"\n"), std::string::npos) << text;
+    EXPECT_EQ(text.find("\ncheckpoint = "), std::string::npos) << "a checkpoint not given follows the output: " << text;
     EXPECT_NE(text.find("skin = 0.3\n"), std::string::npos) << text;
     EXPECT_EQ(text.find("initial_state"), std::string::npos) << text;
 }

@@ -1,6 +1,5 @@
 #include "io/case_document.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <sstream>
@@ -169,47 +168,10 @@ std::string inline_text(const TomlValue& value) {
     }
 }
 
-std::string table_body(const TomlValue& table) {
-    std::string text;
-    for (const auto& [key, entry] : table.as_table()) text += key_text(key) + " = " + inline_text(entry) + "\n";
-    return text;
-}
-
-bool is_array_of_tables(const TomlValue& value) {
-    return value.is_array() && !value.as_array().empty() &&
-           std::all_of(value.as_array().begin(), value.as_array().end(),
-                       [](const TomlValue& entry) { return entry.is_table(); });
-}
-
 }  // namespace
 
 std::string toml_inline_text(const TomlValue& value) { return inline_text(value); }
 std::string toml_key_text(const std::string& key) { return key_text(key); }
-
-std::string CaseDocument::as_text() const {
-    // Sections as [name] / [[name]] blocks, values inline, numbers at full (shortest
-    // round-trip) precision, so the text written to an output reproduces the run exactly.
-    std::string text;
-    for (const auto& [name, value] : root_.as_table()) {
-        if (!text.empty()) text += "\n";
-        if (value.is_table()) {
-            text += "[" + key_text(name) + "]\n" + table_body(value);
-        } else if (is_array_of_tables(value)) {
-            for (std::size_t k = 0; k < value.as_array().size(); ++k)
-                text += (k == 0 ? "" : "\n") + ("[[" + key_text(name) + "]]\n") + table_body(value.as_array()[k]);
-        } else {
-            text += key_text(name) + " = " + inline_text(value) + "\n";
-        }
-    }
-    return text;
-}
-
-void CaseDocument::set(const std::string& section, const std::string& key, const TomlValue& value) {
-    auto& top = root_.as_table();
-    auto found = top.find(section);
-    if (found == top.end()) found = top.emplace(section, TomlValue::table_type{}).first;
-    found->second.as_table()[key] = value;
-}
 
 const TomlValue* CaseDocument::find_section(const std::string& section) const {
     const auto& top = root_.as_table();

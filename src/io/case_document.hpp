@@ -29,11 +29,6 @@ public:
                         const std::function<bool(const std::string& section, const std::string& key)>&
                             takes_text = {});
 
-    /// The document (overrides applied) as TOML text that parses back to the same values.
-    std::string as_text() const;
-    /// Sets `section.key` to @p value in place (section created when absent), without
-    /// recording it as an override; used to make paths in the as-run text absolute.
-    void set(const std::string& section, const std::string& key, const TomlValue& value);
 
     /// The name used for the file in messages.
     const std::string& name() const { return name_; }

@@ -10,6 +10,7 @@
 #include "io/case_section_reader.hpp"
 #include "io/case_sections.hpp"
 #include "mesotherm/error.hpp"
+#include "mesotherm/io/case_schema.hpp"
 
 namespace mesotherm {
 namespace {
@@ -128,11 +129,9 @@ Case parse_case(const std::string& toml_text, const std::string& name,
         entry.read(section, result);
     }
     check_relations(document, result);
-    if (!result.system.initial_state.empty())
-        document.set("system", "initial_state", TomlValue(result.system.initial_state));
-    // The resolved default output, so the text means the same whatever it is later called.
-    document.set("run", "output", TomlValue(result.run.output));
-    result.run_text = document.as_text();
+    // Every option at its value, so the text means the same whatever the case is later
+    // called and whatever later versions choose as defaults.
+    result.run_text = resolved_case_text(result);
     return result;
 }
 

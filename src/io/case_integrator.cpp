@@ -114,8 +114,11 @@ std::vector<OptionSpec> run_options() {
                                         "\"elsewhere/state.h5\"")
                                 .with_default("`<output stem>.checkpoint.h5`")
                                 .with_range("ends in `.h5`, differs from `output`");
-    // As run: the path actually used, so the text means the same when the output is renamed.
-    checkpoint.value = [](const Case& c, std::size_t) { return std::optional<TomlValue>(TomlValue(c.run.checkpoint_path())); };
+    // Not given: left out, so the checkpoint keeps following the output (restart --output).
+    checkpoint.value = [](const Case& c, std::size_t) -> std::optional<TomlValue> {
+        if (c.run.checkpoint.empty()) return std::nullopt;
+        return TomlValue(c.run.checkpoint);
+    };
     OptionSpec author = text_option(r, "author", MESOTHERM_CASE_FIELD(run.author),
                                     "`/h5md/author` name of the output and the checkpoints", "\"Ada Lovelace\"")
                             .with_default("the login name (`$USER`)");
