@@ -175,12 +175,12 @@ void bind_case(py::module_& m) {
     py::class_<Case>(m, "Case", R"(A case file read and validated: the system spec, model, integrator and run options.
 
 model, integrator and run are live references (``case.run.t_end = 5`` changes this Case, which
-Simulation(case) then uses); run_text is the case as read (with the overrides applied) and is
-what run_case() records and reruns when given overrides.)")
+Simulation(case) then uses); run_text is the case as read with every option resolved (overrides
+applied, defaults written out) and is what run_case() records and reruns when given overrides.)")
         .def_readonly("name", &Case::name, "The file path (used in messages).")
         .def_readonly("source_text", &Case::source_text, "The TOML text exactly as read.")
         .def_readonly("overrides", &Case::overrides, "The 'section.key=value' overrides applied.")
-        .def_readonly("run_text", &Case::run_text, "The case as run (overrides applied, paths absolute) as TOML.")
+        .def_readonly("run_text", &Case::run_text, "The case as run (every option resolved, overrides applied, paths absolute) as TOML.")
         .def_readwrite("model", &Case::model, "The ModelOptions ([potential], [dissipation], [heat], group conditions).")
         .def_readwrite("integrator", &Case::integrator, "The IntegratorOptions ([integrator]).")
         .def_readwrite("run", &Case::run, "The RunOptions ([run]).")

@@ -2,9 +2,10 @@
 /// @file case_file.hpp
 /// @brief Case files: a TOML description of a run, read strictly into plain structs.
 ///
-/// Every key is documented in docs/case-files.md. Reading is strict: an unknown section or
-/// key, a value of the wrong type or out of range is a mesotherm::Error whose one-line
-/// message names the file, the key as `section.key` and the problem. Reading also builds the
+/// Every key is declared once (src/io/case_schema.hpp) and documented in docs/case-files.md
+/// (mesotherm/io/case_schema.hpp lists them). Reading is strict: an unknown section or key, a
+/// value of the wrong type or out of range is a mesotherm::Error whose one-line message names
+/// the file, the key as `section.key` and the problem. Reading also builds the
 /// initial System once (build_system), so overlapping particles, a group that selects no
 /// particle or a bad initial_state file are reported before any command writes a file.
 
@@ -54,8 +55,9 @@ struct Case {
     std::string name;                     ///< file path (or the name given to parse_case), used in messages
     std::string source_text;              ///< the TOML text exactly as read
     std::vector<std::string> overrides;   ///< the `section.key=value` overrides applied on top, in order
-    /// The case as run: the document with the overrides applied and paths made absolute,
-    /// re-serialised as TOML. Parsing it again gives the same Case; outputs record it.
+    /// The case as run: every option at its value (overrides applied, defaults written out,
+    /// paths absolute) as TOML, from resolved_case_text() (mesotherm/io/case_schema.hpp).
+    /// Parsing it again gives the same Case; outputs record it.
     std::string run_text;
     SystemSpec system;                    ///< `[system]`
     PotentialParams potential;            ///< `[potential]`, validated (also in model.potential)
