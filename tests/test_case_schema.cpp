@@ -245,6 +245,19 @@ TEST(CaseSchema, ResolvedTextParsesBackToTheSameCase) {
     }
 }
 
+TEST(CaseSchema, ResolvedTextOfEveryExampleParsesBackToItself) {
+    int examples = 0;
+    for (const auto& entry : fs::directory_iterator(fs::path(MESOTHERM_SOURCE_DIR) / "examples")) {
+        if (entry.path().extension() != ".toml") continue;
+        SCOPED_TRACE(entry.path().string());
+        const Case c = load_case(entry.path().string());
+        EXPECT_EQ(c.run_text, resolved_case_text(c));
+        EXPECT_EQ(parse_case(c.run_text, entry.path().string()).run_text, c.run_text);
+        ++examples;
+    }
+    EXPECT_GE(examples, 3);
+}
+
 TEST(CaseSchema, ResolvedTextOfTheDefaultCaseNamesTheDefaults) {
     const std::string text = resolved_case_text(parse_case("", "dir/case.toml"));
     EXPECT_NE(text.find("lattice = \"hex\"\ncells = [10, 10]\nspacing = 1.0\n"), std::string::npos) << text;
