@@ -14,6 +14,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "io/case_section_reader.hpp"
@@ -41,7 +42,7 @@ struct OptionSpec {
     /// initial_state); @p entry indexes Case::groups for [[group]] options.
     std::function<std::optional<TomlValue>(const Case& c, std::size_t entry)> value;
 
-    OptionSpec&& with_type(std::string text) && { type = std::move(text); return std::move(*this); }
+    /// Docs' texts and example context that the builders cannot derive (chainable).
     OptionSpec&& with_default(std::string text) && { default_text = std::move(text); return std::move(*this); }
     OptionSpec&& with_range(std::string text) && { range_text = std::move(text); return std::move(*this); }
     OptionSpec&& with_context(std::vector<std::string> context) && {
