@@ -179,14 +179,15 @@ void register_all() {
         benchmark::RegisterBenchmark(("jacobian/2d/" + std::to_string(int(n))).c_str(), jacobian_assembly, n)
             ->Iterations(n > 1.5e4 ? 1 : 3)
             ->Unit(benchmark::kMillisecond);
-    for (double n : {1e3, 3e3})
+    // From 1e2 up: the sizes around the crossover that LinearSolver::Automatic uses.
+    for (double n : {1e2, 3e2, 1e3, 3e3})
         benchmark::RegisterBenchmark(("cvode_bdf_klu_5_steps/2d/" + std::to_string(int(n))).c_str(), bdf_steps,
                                      LinearSolver::Klu, n, 5)
             ->Iterations(1)
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond);
     // 1e4 takes 95 s (preconditioner LU), so the default run stops at 3e3.
-    for (double n : {1e3, 3e3})
+    for (double n : {1e2, 3e2, 1e3, 3e3})
         benchmark::RegisterBenchmark(("cvode_bdf_gmres_5_steps/2d/" + std::to_string(int(n))).c_str(), bdf_steps,
                                      LinearSolver::Gmres, n, 5)
             ->Iterations(1)

@@ -125,8 +125,10 @@ std::string to_string(const IntegratorStats& s) {
 
 LinearSolver resolve_linear_solver(LinearSolver requested, std::int64_t size) {
     if (requested != LinearSolver::Automatic) return requested;
-    // Dense LU is cheapest for tiny systems; beyond that the model's sparsity pays off.
-    return size <= 100 ? LinearSolver::Dense : LinearSolver::Klu;
+    // Dense LU is cheapest for tiny systems; then sparse LU, until its fill-in costs more than
+    // GMRES with the block preconditioner (equal at 1600 unknowns: docs/performance.md).
+    if (size <= 100) return LinearSolver::Dense;
+    return size <= 1600 ? LinearSolver::Klu : LinearSolver::Gmres;
 }
 
 std::unique_ptr<Integrator> Integrator::create(OdeProblem& problem, const IntegratorOptions& options,

@@ -20,7 +20,7 @@ std::unique_ptr<Integrator> make_arkstep_integrator(OdeProblem& problem, const I
                                                     double t0, const double* y0);
 
 /// What LinearSolver::Automatic means for an implicit method on @p size unknowns
-/// (Dense up to 100 unknowns, Klu above); explicit choices are returned unchanged.
+/// (Dense up to 100 unknowns, Klu up to 1600, Gmres above); explicit choices are returned unchanged.
 LinearSolver resolve_linear_solver(LinearSolver requested, std::int64_t size);
 
 }  // namespace mesotherm
