@@ -652,7 +652,7 @@ TEST_F(H5mdTest, AFileImageInMemoryReadsAsTheFileDoes) {
 // left open, read from disk or from memory.
 TEST_F(H5mdTest, DamagedFilesFromTheFuzzerAreANamedErrorAndLeaveNoIdentifierOpen) {
     for (const char* name : {"damaged-object-header.h5", "damaged-object-header-2.h5", "damaged-local-heap-size.h5",
-                             "damaged-dataset-layout.h5"}) {
+                             "damaged-dataset-layout.h5", "damaged-huge-lower-corner.h5"}) {
         const std::string path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/" + name;
         const std::string bytes = read_text(path);
         ASSERT_GT(bytes.size(), 1000u) << path;
@@ -666,6 +666,15 @@ TEST_F(H5mdTest, DamagedFilesFromTheFuzzerAreANamedErrorAndLeaveNoIdentifierOpen
         EXPECT_NE(message.find(std::string("H5MD file '") + name + "': "), std::string::npos) << message;
         EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << name << ": an HDF5 identifier was left open";
     }
+}
+
+TEST_F(H5mdTest, ADatasetClaimingMoreThanItStoresIsRefusedBeforeAnythingIsAllocated) {
+    // The fuzzer's input: a box/lower_corner of 134,217,730 values in 16 stored bytes.
+    const std::string path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/damaged-huge-lower-corner.h5";
+    const std::string message = message_of([&] { (void)H5mdReader(path); });
+    EXPECT_NE(message.find("box lower_corner (one value per axis) declares 134217730 elements but stores only 16 bytes"),
+              std::string::npos)
+        << message;
 }
 
 TEST_F(H5mdTest, H5pyOpensTheFile) {

@@ -166,10 +166,8 @@ CheckpointData read_checkpoint(const std::string& path) {
             data.counters[name] = hdf5::read_int64_attribute(counters.get(), name);
         if (hdf5::path_exists(group.get(), "position")) {
             Handle position = hdf5::open_dataset(group.get(), "position");
-            const std::vector<double> exact = hdf5::read_doubles(position.get());
-            if (static_cast<Eigen::Index>(exact.size()) != data.x.size())
-                throw Error("/checkpoint/position holds " + std::to_string(exact.size()) + " values, expected " +
-                            std::to_string(data.x.size()));
+            const std::vector<double> exact = hdf5::read_doubles(
+                position.get(), static_cast<std::size_t>(data.x.size()), "/checkpoint/position");
             data.x = Eigen::Map<const Matrix>(exact.data(), data.x.rows(), data.x.cols());
         }
     } catch (const Error& error) {

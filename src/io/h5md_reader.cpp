@@ -186,21 +186,19 @@ void H5mdReader::Impl::read_box() {
     std::vector<double> lower(static_cast<std::size_t>(box.dim), 0.0);
     if (hdf5::path_exists(box_group.get(), "lower_corner")) {
         Handle lower_dataset = hdf5::open_dataset(box_group.get(), "lower_corner");
-        lower = hdf5::read_doubles(lower_dataset.get());
-        if (static_cast<int>(lower.size()) != box.dim) fail("box lower_corner must hold one value per axis");
+        lower = hdf5::read_doubles(lower_dataset.get(), lower.size(), "box lower_corner (one value per axis)");
     }
     // mesotherm's files keep the fixed upper corner (their edges are time-dependent, for
     // MDAnalysis); other fixed boxes have edges as one dataset.
     std::vector<double> upper(lower);
     if (hdf5::path_exists(box_group.get(), "upper_corner")) {
         Handle upper_dataset = hdf5::open_dataset(box_group.get(), "upper_corner");
-        upper = hdf5::read_doubles(upper_dataset.get());
-        if (static_cast<int>(upper.size()) != box.dim) fail("box upper_corner must hold one value per axis");
+        upper = hdf5::read_doubles(upper_dataset.get(), upper.size(), "box upper_corner (one value per axis)");
     } else {
         if (hdf5::path_exists(box_group.get(), "edges/value")) fail("a time-dependent box is not supported");
         Handle edges_dataset = hdf5::open_dataset(box_group.get(), "edges");
-        const std::vector<double> edges = hdf5::read_doubles(edges_dataset.get());
-        if (static_cast<int>(edges.size()) != box.dim) fail("box edges must hold one length per axis");
+        const std::vector<double> edges =
+            hdf5::read_doubles(edges_dataset.get(), lower.size(), "box edges (one length per axis)");
         for (int axis = 0; axis < box.dim; ++axis) upper[axis] = lower[axis] + edges[axis];
     }
     for (int axis = 0; axis < box.dim; ++axis) {
@@ -238,10 +236,9 @@ void H5mdReader::Impl::open_particles() {
 
     if (!hdf5::path_exists(file.get(), "particles/all/mass")) fail("no /particles/all/mass");
     Handle mass = hdf5::open_dataset(file.get(), "particles/all/mass");
-    const std::vector<double> values = hdf5::read_doubles(mass.get());
-    if (static_cast<std::int64_t>(values.size()) != particle_count)
-        fail("mass holds " + std::to_string(values.size()) + " values for " + std::to_string(particle_count) +
-             " particles");
+    // Checked against its stored bytes, mass bounds the particle count that sizes every frame read.
+    const std::vector<double> values =
+        hdf5::read_doubles(mass.get(), static_cast<std::size_t>(particle_count), "mass (one value per particle)");
     masses = Eigen::Map<const Vector>(values.data(), static_cast<Eigen::Index>(values.size()));
 
     frames = std::min({complete_entries(position), complete_entries(velocity), complete_entries(temperature)});

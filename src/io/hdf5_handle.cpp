@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include "mesotherm/error.hpp"
@@ -310,9 +311,28 @@ std::vector<hsize_t> dataset_dims(hid_t dataset) {
     return dims;
 }
 
-std::vector<double> read_doubles(hid_t dataset) {
-    hsize_t count = 1;
-    for (hsize_t extent : dataset_dims(dataset)) count *= extent;
+std::uint64_t stored_element_count(hid_t dataset, std::size_t element_size, const std::string& what) {
+    std::uint64_t count = 1;
+    for (hsize_t extent : dataset_dims(dataset)) {
+        if (extent != 0 && count > std::numeric_limits<std::uint64_t>::max() / element_size / extent)
+            throw Error(what + " declares more elements than any file can hold");
+        count *= extent;
+    }
+    Handle creation(H5Dget_create_plist(dataset), H5Pclose);
+    if (creation.get() < 0) check(-1, "cannot read the properties of " + what);
+    const int filters = H5Pget_nfilters(creation.get());
+    if (filters < 0) check(-1, "cannot read the filters of " + what);
+    // Uncompressed data takes its full size on disk; mesotherm writes every element.
+    if (filters == 0 && H5Dget_storage_size(dataset) < count * element_size)
+        throw Error(what + " declares " + std::to_string(count) + " elements but stores only " +
+                    std::to_string(H5Dget_storage_size(dataset)) + " bytes (a damaged or unfinished file)");
+    return count;
+}
+
+std::vector<double> read_doubles(hid_t dataset, std::size_t expected, const std::string& what) {
+    const std::uint64_t count = stored_element_count(dataset, sizeof(double), what);
+    if (count != expected)
+        throw Error(what + " holds " + std::to_string(count) + " values, expected " + std::to_string(expected));
     std::vector<double> values(static_cast<std::size_t>(count));
     if (count > 0)
         check(H5Dread(dataset, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),

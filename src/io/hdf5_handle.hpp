@@ -121,8 +121,13 @@ void write_double_dataset(hid_t location, const std::string& name,
 void write_string_dataset(hid_t location, const std::string& name, const std::string& text);
 /// Current dimensions of dataset @p dataset.
 std::vector<hsize_t> dataset_dims(hid_t dataset);
-/// Reads a whole double dataset.
-std::vector<double> read_doubles(hid_t dataset);
+/// Number of elements of dataset @p dataset; throws mesotherm::Error when the product of its
+/// dimensions overflows or its unfiltered storage holds fewer bytes than @p element_size times
+/// that (a damaged file claiming a huge dataset must not make the reader allocate it).
+std::uint64_t stored_element_count(hid_t dataset, std::size_t element_size, const std::string& what);
+/// Reads a whole double dataset, which must hold @p expected values (checked before
+/// anything is allocated); @p what names it in the error.
+std::vector<double> read_doubles(hid_t dataset, std::size_t expected, const std::string& what);
 /// Reads a scalar string dataset (fixed or variable length).
 std::string read_string_dataset(hid_t dataset);
 
