@@ -44,17 +44,7 @@ System viscous_crystal() {
     return testing::disordered_crystal(testing::small_spec(2, 5, true), 0.05, 3, 0.2, 0.4, 0.2);
 }
 
-ModelOptions viscous_options() {
-    ModelOptions o;
-    o.potential.pair_cutoff = 1.8;
-    o.potential.kernel_radius = 1.8;
-    o.dissipation_enabled = true;
-    o.dissipation.eta = 0.5;
-    o.dissipation.radius = 1.7;
-    o.heat.conductivity = 0.4;
-    o.heat.radius = 1.6;
-    return o;
-}
+ModelOptions viscous_options() { return testing::viscous_conducting_options(); }
 
 /// The energy of (t, y) from a model that never saw a stop.
 EnergyParts fresh_energy(const System& system, const double* y, double t) {

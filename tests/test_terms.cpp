@@ -19,18 +19,7 @@ System tethered_crystal() {
     return testing::disordered_crystal(testing::small_spec(2, 5, true), 0.05, 7, 0.2, 0.4, 0.2);
 }
 
-ModelOptions viscous_conducting() {
-    ModelOptions o;
-    o.potential.pair_cutoff = 1.8;
-    o.potential.kernel_radius = 1.8;
-    o.dissipation_enabled = true;
-    o.dissipation.eta = 0.5;
-    o.dissipation.zeta = 0.3;
-    o.dissipation.radius = 1.7;
-    o.heat.conductivity = 0.4;
-    o.heat.radius = 1.6;
-    return o;
-}
+ModelOptions viscous_conducting() { return testing::viscous_conducting_options(); }
 
 std::unique_ptr<Term> tether(const System& s, SplitPart part) {
     // Anchors a little off the particles, so the tether pulls from the start.

@@ -110,16 +110,11 @@ Command add_check_command(CLI::App& program) {
     auto options = std::make_shared<CheckOptions>();
     CLI::App* check = program.add_subcommand(
         "check", "Compare the model's analytic Jacobian with finite differences at the case's initial state");
-    check->add_option("case", options->case_path, "case file (TOML)")->required();
+    add_case_arguments(check, options->case_path, options->overrides);
     check->add_option("--perturb", options->perturb,
                       "displace positions at random by up to this times the spacing (default 0)");
     check->add_option("--seed", options->seed, "seed of the random displacement (default 1)");
     check->add_flag("--json", options->json, "print {\"blocks\": {...}, \"max\": e}");
-    check->add_option("--set", options->overrides,
-                      "override a case-file key: section.key=value (value in TOML; repeatable)")
-        ->expected(1)
-        ->allow_extra_args(false)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     return Command{check, [options] { return run_check(*options); }};
 }
 

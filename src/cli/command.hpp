@@ -41,6 +41,16 @@ struct Command {
     std::function<int()> run;  ///< returns the exit status; may throw mesotherm::Error
 };
 
+/// Adds the positional case file and the repeatable `--set section.key=value` every
+/// case-reading command takes.
+inline void add_case_arguments(CLI::App* command, std::string& case_path, std::vector<std::string>& overrides) {
+    command->add_option("case", case_path, "case file (TOML)")->required();
+    command->add_option("--set", overrides, "override a case-file key: section.key=value (value in TOML; repeatable)")
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
 /// load_case, turning every mesotherm::Error into an InputError.
 inline Case load_case_input(const std::string& path, const std::vector<std::string>& overrides) {
     try {

@@ -114,7 +114,7 @@ Command add_compare_command(CLI::App& program) {
     auto args = std::make_shared<CompareArguments>();
     CLI::App* cmd = program.add_subcommand(
         "compare", "Run a case with several methods and tolerances against a tight reference (work-precision)");
-    cmd->add_option("case", args->case_path, "case file (TOML)")->required();
+    add_case_arguments(cmd, args->case_path, args->overrides);
     cmd->add_option("--methods", args->methods, "method specs, e.g. cvode-bdf:klu,arkode-imex:gmres,verlet:dt=1e-3")
         ->required()
         ->delimiter(',');
@@ -125,10 +125,6 @@ Command add_compare_command(CLI::App& program) {
     cmd->add_option("--reference-cache", args->reference_cache,
                     "file caching the reference solution (default results/<case>-reference.h5)");
     cmd->add_option("--repeats", args->repeats, "time each run this many times, keep the fastest (default 1)");
-    cmd->add_option("--set", args->overrides, "override a case-file key: section.key=value (repeatable)")
-        ->expected(1)
-        ->allow_extra_args(false)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     return Command{cmd, [args] { return run_compare(*args); }};
 }
 

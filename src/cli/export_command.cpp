@@ -58,7 +58,7 @@ Command add_export_command(CLI::App& program) {
     CLI::App* lammps = exporter->add_subcommand(
         "lammps", "The case's potential at uniform T as a LAMMPS eam/alloy (setfl) file and its initial state "
                   "(lattice or system.initial_state) as an atom_style atomic data file (units lj)");
-    lammps->add_option("case", options->case_path, "case file (TOML)")->required();
+    add_case_arguments(lammps, options->case_path, options->overrides);
     lammps->add_option("--potential", options->potential_path, "setfl file to write (FILE.eam.alloy)")->required();
     lammps->add_option("--data", options->data_path, "LAMMPS data file to write (FILE.data)")->required();
     lammps->add_option_function<double>(
@@ -68,11 +68,6 @@ Command add_export_command(CLI::App& program) {
             options->temperature_given = true;
         },
         "uniform temperature of the tables (default: the initial state's, their mean when they differ)");
-    lammps->add_option("--set", options->overrides,
-                       "override a case-file key: section.key=value (value in TOML; repeatable)")
-        ->expected(1)
-        ->allow_extra_args(false)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     // main() runs the command whose parser was parsed: the outer `export` (the inner one is required).
     return Command{exporter, [options] { return run_export_lammps(*options); }};
 }

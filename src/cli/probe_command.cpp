@@ -79,7 +79,7 @@ Command add_probe_command(CLI::App& program) {
     CLI::App* probe = program.add_subcommand(
         "probe", "Static properties of the case's potential on its perfect reference lattice "
                  "(hex in 2D, fcc in 3D): zero-pressure spacing, energies, bulk and shear moduli");
-    probe->add_option("case", options->case_path, "case file (TOML)")->required();
+    add_case_arguments(probe, options->case_path, options->overrides);
     probe->add_option_function<double>(
         "--temperature,-T",
         [options](double value) {
@@ -88,11 +88,6 @@ Command add_probe_command(CLI::App& program) {
         },
         "uniform temperature (default: the initial state's, their mean when they differ)");
     probe->add_flag("--json", options->json, "print one JSON object instead of a table");
-    probe->add_option("--set", options->overrides,
-                      "override a case-file key: section.key=value (value in TOML; repeatable)")
-        ->expected(1)
-        ->allow_extra_args(false)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     return Command{probe, [options] { return run_probe(*options); }};
 }
 

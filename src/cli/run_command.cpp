@@ -253,13 +253,8 @@ Command add_run_command(CLI::App& program) {
     auto options = std::make_shared<RunCommandOptions>();
     CLI::App* run = program.add_subcommand(
         "run", "Integrate a case to run.t_end, writing H5MD frames, observables and checkpoints");
-    run->add_option("case", options->case_path, "case file (TOML)")->required();
+    add_case_arguments(run, options->case_path, options->overrides);
     run->add_option("--output,-o", options->output, "H5MD output file (default: the case's run.output)");
-    run->add_option("--set", options->overrides,
-                    "override a case-file key: section.key=value (value in TOML; repeatable)")
-        ->expected(1)
-        ->allow_extra_args(false)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     run->add_flag("--quiet,-q", options->quiet, "no progress display");
     return Command{run, [options] { return run_case(*options); }};
 }

@@ -74,12 +74,7 @@ Command add_resolve_command(CLI::App& program) {
     auto options = std::make_shared<ResolveOptions>();
     CLI::App* resolve = program.add_subcommand(
         "resolve", "Print the case with every option resolved (defaults written out) as TOML");
-    resolve->add_option("case", options->case_path, "case file (TOML)")->required();
-    resolve->add_option("--set", options->overrides,
-                        "override a case-file key: section.key=value (value in TOML; repeatable)")
-        ->expected(1)
-        ->allow_extra_args(false)
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    add_case_arguments(resolve, options->case_path, options->overrides);
     return Command{resolve, [options] {
                        std::cout << resolved_case_text(load_case_input(options->case_path, options->overrides));
                        return exit_success;

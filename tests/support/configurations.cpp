@@ -20,6 +20,19 @@ System disordered_crystal(const LatticeSpec& spec, double amplitude, std::uint64
     return system;
 }
 
+ModelOptions viscous_conducting_options() {
+    ModelOptions o;
+    o.potential.pair_cutoff = 1.8;
+    o.potential.kernel_radius = 1.8;
+    o.dissipation_enabled = true;
+    o.dissipation.eta = 0.5;
+    o.dissipation.zeta = 0.3;
+    o.dissipation.radius = 1.7;
+    o.heat.conductivity = 0.4;
+    o.heat.radius = 1.6;
+    return o;
+}
+
 LatticeSpec small_spec(int dim, int cells, bool periodic) {
     LatticeSpec spec;
     spec.kind = dim == 2 ? LatticeKind::Hex : LatticeKind::Fcc;

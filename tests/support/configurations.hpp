@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "mesotherm/lattice.hpp"
+#include "mesotherm/model_options.hpp"
 #include "mesotherm/system.hpp"
 
 namespace mesotherm::testing {
@@ -17,5 +18,9 @@ System disordered_crystal(const LatticeSpec& spec, double amplitude, std::uint64
 /// A small spec: hex (2D) or fcc (3D) with @p cells cells per axis and spacing 1, every axis
 /// periodic or every axis free.
 LatticeSpec small_spec(int dim, int cells, bool periodic);
+
+/// Every term on at moderate strength, with radii that fit small_spec(2, 5, true): viscous
+/// (eta 0.5, zeta 0.3) and conducting (0.4).
+ModelOptions viscous_conducting_options();
 
 }  // namespace mesotherm::testing
