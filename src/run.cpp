@@ -150,7 +150,7 @@ public:
         const std::string checkpoint = options_.checkpoint_path();
         try {
             const std::lock_guard<std::mutex> io(io_mutex_);
-            write_checkpoint(checkpoint, checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step));
+            checkpoint_good_state(good);
             message += fmt::format("; the last good state (t = {}) is checkpointed in {}", good.time, checkpoint);
         } catch (const Error& error) {
             message += std::string("; the checkpoint of the last good state failed too: ") + error.what();
@@ -178,8 +178,7 @@ public:
 
     void finish() {
         const std::lock_guard<std::mutex> io(io_mutex_);
-        writer_.write_parameters(case_text_, statistics_of(sim_.stats(), sim_.integrator().description()));
-        writer_.close();
+        close_output(statistics_of(sim_.stats(), sim_.integrator().description()));
     }
 
     /// From the stop watchdog's thread, while the run's thread is inside a long call: the
@@ -190,26 +189,34 @@ public:
         io_mutex_.lock();  // never unlocked: the process ends after this
         std::string error;
         try {
-            write_checkpoint(options_.checkpoint_path(),
-                             checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step));
+            checkpoint_good_state(good);
         } catch (const Error& e) {
             error = std::string("the checkpoint of the last completed step failed: ") + e.what();
         }
         try {
-            writer_.write_parameters(case_text_, stats_at_last_frame_);
-            writer_.close();
+            close_output(stats_at_last_frame_);
         } catch (const Error& e) {
             error += (error.empty() ? "" : "; ") + std::string(e.what());
         }
         return error;
     }
 
-    /// Frames written (safe from the watchdog's thread once it has taken over).
-    std::int64_t frames_written() const { return writer_.frame_count(); }
-
+    /// Frames written (from the watchdog's thread too, once it has taken over).
     std::int64_t frames() const { return writer_.frame_count(); }
 
 private:
+    /// Checkpoints @p good (the caller holds io_mutex_).
+    void checkpoint_good_state(const GoodState& good) {
+        write_checkpoint(options_.checkpoint_path(),
+                         checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step));
+    }
+
+    /// Writes the case and @p statistics under /parameters and closes the file (the caller holds io_mutex_).
+    void close_output(const SolverStatistics& statistics) {
+        writer_.write_parameters(case_text_, statistics);
+        writer_.close();
+    }
+
     FileIdentity identity_of_output() const {
         struct stat status {};
         if (::stat(options_.output.c_str(), &status) != 0)
@@ -313,7 +320,7 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
             ended.interrupted = true;
             ended.time = good.time;
             ended.total_steps = good.step;
-            ended.frames = recorder.frames_written();
+            ended.frames = recorder.frames();
             ended.flows = good.flows;
             ended.output = options.output;
             ended.checkpoint = options.checkpoint_path();
