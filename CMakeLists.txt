@@ -42,6 +42,10 @@ find_package(toml11 REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 # Threads: owner-computes loops over particles (GCC's libgomp); OMP_NUM_THREADS sets the count.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# The AMG block preconditioner (src/linear): hypre's BoomerAMG, which Debian builds with MPI.
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(HYPRE REQUIRED)
+find_package(MPI REQUIRED COMPONENTS C)
 # std::thread: the run's stop watchdog (src/stop_watchdog.hpp).
 find_package(Threads REQUIRED)
 

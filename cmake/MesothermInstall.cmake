@@ -35,6 +35,7 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/package/mesothermConfigVe
 install(FILES
   ${PROJECT_BINARY_DIR}/package/mesothermConfig.cmake
   ${PROJECT_BINARY_DIR}/package/mesothermConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/FindHYPRE.cmake
   DESTINATION ${MESOTHERM_PACKAGE_DIR})
 install(FILES ${PROJECT_SOURCE_DIR}/docs/library.md
   DESTINATION ${CMAKE_INSTALL_DOCDIR})

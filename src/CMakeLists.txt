@@ -16,6 +16,9 @@ target_link_libraries(mesotherm
           SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspgmr_shared
           SUNDIALS::sunnonlinsolnewton_shared
-          HDF5::HDF5 toml11::toml11 fmt::fmt OpenMP::OpenMP_CXX Threads::Threads)
+          HDF5::HDF5 toml11::toml11 fmt::fmt OpenMP::OpenMP_CXX Threads::Threads
+          HYPRE::HYPRE MPI::MPI_C)
 target_compile_options(mesotherm PRIVATE -Wall -Wextra -Wpedantic)
 target_compile_definitions(mesotherm PRIVATE MESOTHERM_VERSION="${PROJECT_VERSION}")
+# The C API of MPI only: no C++ bindings (their library is not linked).
+target_compile_definitions(mesotherm PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)

@@ -27,6 +27,21 @@ struct GroupCondition {
     Vec3 force = Vec3::Zero();           ///< external force per particle
 };
 
+/// How the block preconditioner (GMRES) solves its velocity and temperature blocks.
+enum class BlockSolver {
+    Automatic,  ///< SparseLu up to largest_sparse_lu_preconditioner particles, Amg above
+    SparseLu,   ///< exact sparse LU (Eigen): few Krylov iterations, cost and memory superlinear in N
+    Amg         ///< one BoomerAMG V-cycle (hypre): approximate, cost linear in N; needs MPI (see docs/library.md)
+};
+
+/// Particles up to which BlockSolver::Automatic picks SparseLu (measured, docs/performance.md).
+inline constexpr int largest_sparse_lu_preconditioner = 700;
+
+/// "auto", "lu" or "amg".
+std::string to_string(BlockSolver solver);
+/// Inverse of to_string(BlockSolver); throws mesotherm::Error listing the valid names.
+BlockSolver parse_block_solver(const std::string& name);
+
 /// Everything the model needs besides the System itself.
 struct ModelOptions {
     PotentialParams potential;           ///< the conservative energy E(x, T)
@@ -39,6 +54,8 @@ struct ModelOptions {
     /// (the fast damped [x, v] subsystem is then solved implicitly as a whole); false keeps it
     /// explicit with the conservative forces. See docs/theory.md, "IMEX split".
     bool implicit_kinematics = true;
+    /// How the GMRES block preconditioner solves its blocks (costs, not results).
+    BlockSolver block_solver = BlockSolver::Automatic;
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.
     void validate() const;

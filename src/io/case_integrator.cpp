@@ -83,6 +83,15 @@ std::vector<OptionSpec> integrator_options() {
             .with_context({"integrator.method=\"arkode-dirk\""}),
         boolean_option(i, "use_preconditioner", MESOTHERM_CASE_FIELD(integrator.use_preconditioner),
                        "`gmres` only: left-precondition with the problem's block preconditioner"),
+        choice_option(i, "preconditioner", MESOTHERM_CASE_FIELD(model.block_solver),
+                      std::vector<std::pair<std::string, BlockSolver>>{{"auto", BlockSolver::Automatic},
+                                                                       {"lu", BlockSolver::SparseLu},
+                                                                       {"amg", BlockSolver::Amg}},
+                      parse_block_solver,
+                      "`gmres` only: how the block preconditioner solves its velocity and temperature blocks: "
+                      "`lu` exactly (sparse LU), `amg` by one BoomerAMG V-cycle (hypre; linear in N), `auto` LU up "
+                      "to 700 particles, AMG above (docs/performance.md)",
+                      "\"amg\""),
         integer_option(i, "krylov_dimension", MESOTHERM_CASE_FIELD(integrator.krylov_dimension), Range::non_negative(),
                        "`gmres` only: Krylov subspace dimension (0: the SUNDIALS default, 5)", "10"),
         real_option(i, "skin", MESOTHERM_CASE_FIELD(model.skin), Range::positive(),

@@ -2,12 +2,12 @@
 // Internal state of mesotherm::Model, shared by its translation units.
 
 #include <Eigen/SparseCore>
-#include <Eigen/SparseLU>
 #include <array>
 #include <atomic>
 #include <memory>
 #include <vector>
 
+#include "linear/block_solver.hpp"
 #include "mesotherm/model.hpp"
 #include "mesotherm/neighbors.hpp"
 #include "mesotherm/pair_geometry.hpp"
@@ -53,7 +53,6 @@ struct DerivativeChannels {
     bool any() const { return force || heat || gradient || position; }
 };
 
-using SparseColumnMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, std::int64_t>;
 
 struct Model::Impl {
     Impl(const System& system, const ModelOptions& options);
@@ -123,8 +122,8 @@ struct Model::Impl {
 
     CsrMatrix velocity_block, temperature_block;   // I - gamma J_vv and I - gamma J_TT, on the hoods
     std::int64_t blocks_built_at = -1;              // neighbour build count their patterns belong to
-    Eigen::SparseLU<SparseColumnMatrix> velocity_solver;
-    Eigen::SparseLU<SparseColumnMatrix> temperature_solver;
+    // Made at the first preconditioner setup (an AMG solver starts MPI, see linear/mpi_runtime.hpp).
+    std::unique_ptr<BlockSolverBackend> velocity_solver, temperature_solver;
     double preconditioner_gamma = 0.0;
 
     EnergyFlows flows;

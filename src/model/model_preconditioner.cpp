@@ -2,9 +2,11 @@
 // assembled on their own (the terms skip every position coupling for it).
 //
 // P = [[I, -gamma I, 0], [0, I - gamma J_vv, 0], [0, 0, I - gamma J_TT]] is block upper
-// triangular, so P z = r is solved by two sparse LU solves and one update of the x block.
+// triangular, so P z = r is solved by two block solves (sparse LU or one AMG V-cycle,
+// ModelOptions::block_solver) and one update of the x block.
 
 #include "mesotherm/error.hpp"
+#include "linear/block_solver.hpp"
 #include "model/model_impl.hpp"
 
 namespace mesotherm {
@@ -87,18 +89,13 @@ void add_identity(const TwoHopNeighbourhoods& hoods, int width, CsrMatrix& block
     }
 }
 
-/// The column matrix SparseLU factorises, from a CSR block.
-SparseColumnMatrix column_matrix(const CsrMatrix& block) {
-    const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor, std::int64_t>> rows(
-        block.rows, block.cols, block.nonzeros(), block.row_start.data(), block.col_index.data(), block.values.data());
-    return SparseColumnMatrix(rows);
-}
-
-void factor(Eigen::SparseLU<SparseColumnMatrix>& solver, const SparseColumnMatrix& m, const char* block) {
-    solver.analyzePattern(m);
-    solver.factorize(m);
-    require(solver.info() == Eigen::Success,
-            std::string("preconditioner: the ") + block + " block could not be factorised");
+void factor(BlockSolverBackend& solver, const CsrMatrix& block, int unknowns_per_node, const char* name) {
+    try {
+        solver.factor(block, unknowns_per_node);
+    } catch (const Error& error) {
+        throw Error(std::string("preconditioner: the ") + name + " block could not be factorised (" + error.what() +
+                    ")");
+    }
 }
 
 }  // namespace
@@ -122,9 +119,14 @@ void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPar
     add_identity(hoods, dim, m.velocity_block);
     add_identity(hoods, 1, m.temperature_block);
     m.throw_if_stop_requested();  // each factorisation is one uninterruptible library call
-    factor(m.velocity_solver, column_matrix(m.velocity_block), "velocity");
+    if (!m.velocity_solver) {
+        const BlockSolver kind = resolve_block_solver(m.options.block_solver, n);
+        m.velocity_solver = make_block_solver(kind);
+        m.temperature_solver = make_block_solver(kind);
+    }
+    factor(*m.velocity_solver, m.velocity_block, dim, "velocity");
     m.throw_if_stop_requested();
-    factor(m.temperature_solver, column_matrix(m.temperature_block), "temperature");
+    factor(*m.temperature_solver, m.temperature_block, 1, "temperature");
     // Without x' = v in the part the x block of P is the identity.
     const bool kinematics = part == RhsPart::Full ||
                             (part == RhsPart::Implicit) == m.options.implicit_kinematics;
@@ -134,14 +136,11 @@ void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPar
 void Model::preconditioner_solve(const double* r, double* z) {
     Impl& m = *impl_;
     const StateLayout& L = m.layout;
-    const std::int64_t nv = L.block_size(Block::Velocity), nt = L.block_size(Block::Temperature);
-    const Eigen::Map<const Eigen::VectorXd> rv(r + L.offset(Block::Velocity), nv);
-    const Eigen::Map<const Eigen::VectorXd> rt(r + L.offset(Block::Temperature), nt);
+    const std::int64_t nv = L.block_size(Block::Velocity);
+    m.velocity_solver->solve(r + L.offset(Block::Velocity), z + L.offset(Block::Velocity));
+    m.temperature_solver->solve(r + L.offset(Block::Temperature), z + L.offset(Block::Temperature));
     Eigen::Map<Eigen::VectorXd> zx(z + L.offset(Block::Position), nv);
-    Eigen::Map<Eigen::VectorXd> zv(z + L.offset(Block::Velocity), nv);
-    Eigen::Map<Eigen::VectorXd> zt(z + L.offset(Block::Temperature), nt);
-    zv = m.velocity_solver.solve(rv);
-    zt = m.temperature_solver.solve(rt);
+    const Eigen::Map<const Eigen::VectorXd> zv(z + L.offset(Block::Velocity), nv);
     zx = Eigen::Map<const Eigen::VectorXd>(r + L.offset(Block::Position), nv) + m.preconditioner_gamma * zv;
 }
 

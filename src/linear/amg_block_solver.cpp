@@ -1,0 +1,182 @@
+// Approximate block solves by one BoomerAMG V-cycle (hypre, on one process).
+//
+// The pattern (row lengths, rows, 32-bit columns for HYPRE_BigInt) is converted when it
+// changes; each factor() refreshes the values in place and redoes the AMG setup.
+#include <mpi.h>
+#include <HYPRE.h>
+#include <HYPRE_IJ_mv.h>
+#include <HYPRE_parcsr_ls.h>
+
+#include <limits>
+#include <numeric>
+#include <vector>
+
+#include "linear/block_solver.hpp"
+#include "linear/mpi_runtime.hpp"
+#include "mesotherm/error.hpp"
+
+namespace mesotherm {
+namespace {
+
+void check(HYPRE_Int code, const char* call) {
+    if (code == 0) return;
+    char message[256] = {0};
+    HYPRE_DescribeError(code, message);
+    HYPRE_ClearAllErrors();
+    throw Error(std::string("AMG preconditioner: ") + call + " failed: " + message);
+}
+
+/// hypre's row, column and vector handles for one pattern.
+class HypreSystem {
+public:
+    explicit HypreSystem(HYPRE_BigInt size) : size_(size) {
+        const HYPRE_BigInt last = size - 1;
+        check(HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, last, 0, last, &matrix_), "HYPRE_IJMatrixCreate");
+        check(HYPRE_IJMatrixSetObjectType(matrix_, HYPRE_PARCSR), "HYPRE_IJMatrixSetObjectType");
+        for (HYPRE_IJVector* v : {&rhs_, &solution_}) {
+            check(HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, last, v), "HYPRE_IJVectorCreate");
+            check(HYPRE_IJVectorSetObjectType(*v, HYPRE_PARCSR), "HYPRE_IJVectorSetObjectType");
+            check(HYPRE_IJVectorInitialize(*v), "HYPRE_IJVectorInitialize");
+            check(HYPRE_IJVectorAssemble(*v), "HYPRE_IJVectorAssemble");
+        }
+        indices_.resize(std::size_t(size));
+        std::iota(indices_.begin(), indices_.end(), HYPRE_BigInt(0));
+    }
+    HypreSystem(const HypreSystem&) = delete;
+    HypreSystem& operator=(const HypreSystem&) = delete;
+    ~HypreSystem() {
+        HYPRE_IJVectorDestroy(solution_);
+        HYPRE_IJVectorDestroy(rhs_);
+        HYPRE_IJMatrixDestroy(matrix_);
+    }
+
+    HYPRE_BigInt size() const { return size_; }
+
+    void set_values(const std::vector<HYPRE_Int>& row_lengths, const std::vector<HYPRE_BigInt>& columns,
+                    const double* values) {
+        check(HYPRE_IJMatrixSetRowSizes(matrix_, row_lengths.data()), "HYPRE_IJMatrixSetRowSizes");
+        check(HYPRE_IJMatrixInitialize(matrix_), "HYPRE_IJMatrixInitialize");
+        std::vector<HYPRE_Int> lengths = row_lengths;  // hypre takes them as non-const
+        check(HYPRE_IJMatrixSetValues(matrix_, HYPRE_Int(size_), lengths.data(), indices_.data(), columns.data(),
+                                      values),
+              "HYPRE_IJMatrixSetValues");
+        check(HYPRE_IJMatrixAssemble(matrix_), "HYPRE_IJMatrixAssemble");
+    }
+
+    HYPRE_ParCSRMatrix matrix() const { return object<HYPRE_ParCSRMatrix>(matrix_); }
+    HYPRE_ParVector rhs(const double* r) {
+        check(HYPRE_IJVectorSetValues(rhs_, HYPRE_Int(size_), indices_.data(), r), "HYPRE_IJVectorSetValues");
+        return vector(rhs_);
+    }
+    HYPRE_ParVector zero_solution() {
+        zeros_.assign(std::size_t(size_), 0.0);
+        check(HYPRE_IJVectorSetValues(solution_, HYPRE_Int(size_), indices_.data(), zeros_.data()),
+              "HYPRE_IJVectorSetValues");
+        return vector(solution_);
+    }
+    void read_solution(double* z) {
+        check(HYPRE_IJVectorGetValues(solution_, HYPRE_Int(size_), indices_.data(), z), "HYPRE_IJVectorGetValues");
+    }
+
+private:
+    template <class Object, class Handle>
+    static Object object(Handle handle) {
+        void* raw = nullptr;
+        if constexpr (std::is_same_v<Handle, HYPRE_IJMatrix>)
+            check(HYPRE_IJMatrixGetObject(handle, &raw), "HYPRE_IJMatrixGetObject");
+        else
+            check(HYPRE_IJVectorGetObject(handle, &raw), "HYPRE_IJVectorGetObject");
+        return static_cast<Object>(raw);
+    }
+    static HYPRE_ParVector vector(HYPRE_IJVector v) { return object<HYPRE_ParVector>(v); }
+
+    HYPRE_BigInt size_;
+    HYPRE_IJMatrix matrix_ = nullptr;
+    HYPRE_IJVector rhs_ = nullptr, solution_ = nullptr;
+    std::vector<HYPRE_BigInt> indices_;
+    std::vector<double> zeros_;
+};
+
+// A fixed number of V-cycles keeps the preconditioner one linear operator, as GMRES needs.
+// Fewer cycles make the Newton solves inexact enough that CVODE takes far more steps
+// (4000-particle viscous squeeze: 1 cycle 455 steps, 2: 206, 3: 179, 5: 175; sparse LU 161).
+constexpr int v_cycles_per_solve = 3;
+
+/// BoomerAMG as a preconditioner: v_cycles_per_solve V-cycles, no convergence test; HMIS
+/// coarsening with extended+i interpolation (hypre's advice for 2D/3D elliptic blocks), the
+/// particle's velocity components as one node (systems AMG).
+class AmgHierarchy {
+public:
+    AmgHierarchy(int unknowns_per_node, const HypreSystem& system) {
+        check(HYPRE_BoomerAMGCreate(&solver_), "HYPRE_BoomerAMGCreate");
+        HYPRE_BoomerAMGSetPrintLevel(solver_, 0);
+        HYPRE_BoomerAMGSetMaxIter(solver_, v_cycles_per_solve);
+        HYPRE_BoomerAMGSetTol(solver_, 0.0);
+        HYPRE_BoomerAMGSetCoarsenType(solver_, 10);
+        HYPRE_BoomerAMGSetInterpType(solver_, 6);
+        HYPRE_BoomerAMGSetPMaxElmts(solver_, 4);
+        HYPRE_BoomerAMGSetRelaxType(solver_, 8);  // l1-scaled symmetric Gauss-Seidel
+        HYPRE_BoomerAMGSetStrongThreshold(solver_, unknowns_per_node == 3 ? 0.5 : 0.25);
+        if (unknowns_per_node > 1) HYPRE_BoomerAMGSetNumFunctions(solver_, unknowns_per_node);
+        HypreSystem& s = const_cast<HypreSystem&>(system);
+        std::vector<double> zeros(std::size_t(s.size()), 0.0);
+        check(HYPRE_BoomerAMGSetup(solver_, s.matrix(), s.rhs(zeros.data()), s.zero_solution()),
+              "HYPRE_BoomerAMGSetup");
+    }
+    AmgHierarchy(const AmgHierarchy&) = delete;
+    AmgHierarchy& operator=(const AmgHierarchy&) = delete;
+    ~AmgHierarchy() { HYPRE_BoomerAMGDestroy(solver_); }
+
+    void apply(HypreSystem& system, const double* r, double* z) {
+        HYPRE_ParVector b = system.rhs(r);
+        HYPRE_ParVector x = system.zero_solution();
+        check(HYPRE_BoomerAMGSolve(solver_, system.matrix(), b, x), "HYPRE_BoomerAMGSolve");
+        system.read_solution(z);
+    }
+
+private:
+    HYPRE_Solver solver_ = nullptr;
+};
+
+class AmgBlockSolver final : public BlockSolverBackend {
+public:
+    AmgBlockSolver() { require_mpi_and_hypre(); }
+
+    void factor(const CsrMatrix& block, int unknowns_per_node) override {
+        require(block.rows <= std::numeric_limits<HYPRE_BigInt>::max() &&
+                    block.nonzeros() <= std::numeric_limits<HYPRE_Int>::max(),
+                "AMG preconditioner: the block is too large for hypre's 32-bit indices");
+        hierarchy_.reset();
+        if (!system_ || system_->size() != block.rows || columns_.size() != block.col_index.size() ||
+            !std::equal(columns_.begin(), columns_.end(), block.col_index.begin()))
+            convert_pattern(block);
+        system_->set_values(row_lengths_, columns_, block.values.data());
+        hierarchy_ = std::make_unique<AmgHierarchy>(unknowns_per_node, *system_);
+    }
+
+    void solve(const double* r, double* z) override {
+        require_invariant(hierarchy_ != nullptr, "AMG preconditioner: solve before factor");
+        hierarchy_->apply(*system_, r, z);
+    }
+
+private:
+    void convert_pattern(const CsrMatrix& block) {
+        hierarchy_.reset();
+        system_ = std::make_unique<HypreSystem>(HYPRE_BigInt(block.rows));
+        row_lengths_.resize(std::size_t(block.rows));
+        for (std::int64_t row = 0; row < block.rows; ++row)
+            row_lengths_[std::size_t(row)] = HYPRE_Int(block.row_start[row + 1] - block.row_start[row]);
+        columns_.assign(block.col_index.begin(), block.col_index.end());
+    }
+
+    std::unique_ptr<HypreSystem> system_;
+    std::unique_ptr<AmgHierarchy> hierarchy_;
+    std::vector<HYPRE_Int> row_lengths_;
+    std::vector<HYPRE_BigInt> columns_;
+};
+
+}  // namespace
+
+std::unique_ptr<BlockSolverBackend> make_amg_block_solver() { return std::make_unique<AmgBlockSolver>(); }
+
+}  // namespace mesotherm

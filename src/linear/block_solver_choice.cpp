@@ -1,0 +1,36 @@
+#include "linear/block_solver.hpp"
+#include "mesotherm/error.hpp"
+
+namespace mesotherm {
+
+BlockSolver resolve_block_solver(BlockSolver choice, int particles) {
+    if (choice != BlockSolver::Automatic) return choice;
+    return particles <= largest_sparse_lu_preconditioner ? BlockSolver::SparseLu : BlockSolver::Amg;
+}
+
+std::unique_ptr<BlockSolverBackend> make_block_solver(BlockSolver resolved) {
+    switch (resolved) {
+    case BlockSolver::SparseLu: return make_sparse_lu_block_solver();
+    case BlockSolver::Amg: return make_amg_block_solver();
+    case BlockSolver::Automatic: break;
+    }
+    throw Error("block solver: resolve Automatic before making one");
+}
+
+std::string to_string(BlockSolver solver) {
+    switch (solver) {
+    case BlockSolver::Automatic: return "auto";
+    case BlockSolver::SparseLu: return "lu";
+    case BlockSolver::Amg: return "amg";
+    }
+    return "?";
+}
+
+BlockSolver parse_block_solver(const std::string& name) {
+    if (name == "auto") return BlockSolver::Automatic;
+    if (name == "lu") return BlockSolver::SparseLu;
+    if (name == "amg") return BlockSolver::Amg;
+    throw Error("unknown preconditioner '" + name + "' (known: auto, lu, amg)");
+}
+
+}  // namespace mesotherm

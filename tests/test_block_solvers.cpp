@@ -1,0 +1,117 @@
+// The block preconditioner's two ways of solving its stiff blocks: exact sparse LU and
+// BoomerAMG (hypre). AMG must approximate the exact solve closely, leave the trajectory where
+// LU's is (the preconditioner changes costs, not results) and be chosen by size on "auto".
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "linear/block_solver.hpp"
+#include "mesotherm/error.hpp"
+#include "mesotherm/io/case_file.hpp"
+#include "mesotherm/model.hpp"
+#include "mesotherm/simulation.hpp"
+#include "support/configurations.hpp"
+
+namespace mesotherm {
+namespace {
+
+using testing::disordered_crystal;
+using testing::small_spec;
+using testing::viscous_conducting_options;
+
+/// Very viscous (eta = zeta = 1e3), conducting: I - gamma J_vv is dominated by the viscous
+/// operator, the case AMG is for.
+ModelOptions stiff_options(BlockSolver solver) {
+    ModelOptions o = viscous_conducting_options();
+    o.dissipation.eta = o.dissipation.zeta = 1e3;
+    o.heat.conductivity = 50.0;
+    o.block_solver = solver;
+    return o;
+}
+
+System stiff_crystal(int dim, bool periodic) {
+    return disordered_crystal(small_spec(dim, dim == 2 ? 8 : 4, periodic), 0.04, 17, 0.1, 0.3, 0.05);
+}
+
+Vector preconditioned(const System& system, BlockSolver solver, const Vector& r) {
+    Model model(system, stiff_options(solver));
+    const Vector y = model.initial_state();
+    model.preconditioner_setup(0.0, y.data(), 0.05, RhsPart::Full);
+    Vector z(r.size());
+    model.preconditioner_solve(r.data(), z.data());
+    return z;
+}
+
+class AmgBlocks : public ::testing::TestWithParam<int> {};
+
+TEST_P(AmgBlocks, ApproximateTheExactBlockSolveToAFewPercent) {
+    const System system = stiff_crystal(GetParam(), true);
+    const Eigen::Index n = Model(system, stiff_options(BlockSolver::SparseLu)).layout().size();
+    Vector r(n);
+    for (Eigen::Index k = 0; k < n; ++k) r[k] = std::cos(0.37 * double(k)) + 0.2 * std::sin(1.3 * double(k));
+    const Vector exact = preconditioned(system, BlockSolver::SparseLu, r);
+    const Vector amg = preconditioned(system, BlockSolver::Amg, r);
+    const double relative = (amg - exact).norm() / exact.norm();
+    std::printf("%dD, %lld unknowns: |z_amg - z_lu| / |z_lu| = %.2e\n", GetParam(), static_cast<long long>(n),
+                relative);
+    EXPECT_LT(relative, 5e-2);  // three V-cycles: 0.7 % in 2D, 2.8 % in 3D; a wrong block gives O(1)
+    EXPECT_GT(relative, 0.0);  // it is AMG that ran, not a second LU
+}
+
+INSTANTIATE_TEST_SUITE_P(Dimensions, AmgBlocks, ::testing::Values(2, 3),
+                         [](const auto& info) { return std::to_string(info.param) + "d"; });
+
+TEST(BlockSolvers, AmgAndLuGiveTheSameTrajectory) {
+    const System system = stiff_crystal(2, false);
+    IntegratorOptions integrator;
+    integrator.method = Method::CvodeBdf;
+    integrator.linear_solver = LinearSolver::Gmres;
+    integrator.rtol = 1e-8;
+    integrator.atol_position = integrator.atol_velocity = integrator.atol_temperature = 1e-10;
+    const auto run = [&](BlockSolver solver) {
+        Simulation sim(system, stiff_options(solver), integrator);
+        sim.advance_to(0.5);
+        EXPECT_GT(sim.stats().preconditioner_setups, 0);
+        return Vector(Eigen::Map<const Vector>(sim.state(), sim.model().layout().size()));
+    };
+    const Vector lu = run(BlockSolver::SparseLu);
+    const Vector amg = run(BlockSolver::Amg);
+    const double difference = (amg - lu).cwiseAbs().maxCoeff();
+    std::printf("|amg - lu| at t = 0.5: %.2e (state scale %.2e)\n", difference, lu.cwiseAbs().maxCoeff());
+    EXPECT_LT(difference, 1e-5 * lu.cwiseAbs().maxCoeff());
+}
+
+TEST(BlockSolvers, AutomaticChoosesLuForSmallSystemsAndAmgAboveTheCrossover) {
+    EXPECT_EQ(resolve_block_solver(BlockSolver::Automatic, 100), BlockSolver::SparseLu);
+    EXPECT_EQ(resolve_block_solver(BlockSolver::Automatic, largest_sparse_lu_preconditioner), BlockSolver::SparseLu);
+    EXPECT_EQ(resolve_block_solver(BlockSolver::Automatic, largest_sparse_lu_preconditioner + 1), BlockSolver::Amg);
+    EXPECT_EQ(resolve_block_solver(BlockSolver::SparseLu, 1000000), BlockSolver::SparseLu);
+    EXPECT_EQ(resolve_block_solver(BlockSolver::Amg, 10), BlockSolver::Amg);
+}
+
+TEST(BlockSolvers, NamesRoundTripAndAnUnknownNameListsTheKnownOnes) {
+    for (BlockSolver s : {BlockSolver::Automatic, BlockSolver::SparseLu, BlockSolver::Amg})
+        EXPECT_EQ(parse_block_solver(to_string(s)), s);
+    try {
+        parse_block_solver("ilu");
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("auto, lu, amg"), std::string::npos) << e.what();
+    }
+}
+
+TEST(BlockSolvers, TheCaseFileKeyReachesTheModel) {
+    const Case c = parse_case("[integrator]\nlinear_solver = \"gmres\"\npreconditioner = \"amg\"\n", "amg.toml");
+    EXPECT_EQ(c.model.block_solver, BlockSolver::Amg);
+    EXPECT_NE(c.run_text.find("preconditioner = \"amg\""), std::string::npos) << c.run_text;
+    try {
+        parse_case("[integrator]\npreconditioner = \"jacobi\"\n", "bad.toml");
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("integrator.preconditioner"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace mesotherm
