@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
+#include <thread>
 
 #include "linear/block_solver.hpp"
 #include "mesotherm/error.hpp"
@@ -12,6 +14,23 @@
 #include "mesotherm/model.hpp"
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
+
+// Under the sanitizers: the AMG tests start Open MPI (for hypre), which leaks at MPI_Finalize
+// inside its plugins. Kept loaded (no dlclose) and unwound slowly, those stacks name Open MPI's
+// libraries, and only they are suppressed; a leak in mesotherm's code still fails the test.
+extern "C" const char* __asan_default_options() { return "fast_unwind_on_malloc=0"; }
+extern "C" const char* __lsan_default_suppressions() {
+    return "leak:libopen-pal.so\nleak:libopen-rte.so\nleak:libmpi.so\nleak:libpmix.so\nleak:libhwloc.so\n"
+           "leak:libevent\nleak:/openmpi/lib/openmpi3/\nleak:/openmpi/lib/pmix/\n";
+}
+
+namespace {
+[[maybe_unused]] const bool open_mpi_keeps_its_plugins = [] {
+    setenv("OMPI_MCA_mca_base_component_disable_dlclose", "1", 0);
+    setenv("PMIX_MCA_mca_base_component_disable_dlclose", "1", 0);
+    return true;
+}();
+}  // namespace
 
 namespace mesotherm {
 namespace {
@@ -62,21 +81,38 @@ TEST_P(AmgBlocks, ApproximateTheExactBlockSolveToAFewPercent) {
 INSTANTIATE_TEST_SUITE_P(Dimensions, AmgBlocks, ::testing::Values(2, 3),
                          [](const auto& info) { return std::to_string(info.param) + "d"; });
 
-TEST(BlockSolvers, AmgAndLuGiveTheSameTrajectory) {
-    const System system = stiff_crystal(2, false);
+IntegratorOptions gmres_bdf() {
     IntegratorOptions integrator;
     integrator.method = Method::CvodeBdf;
     integrator.linear_solver = LinearSolver::Gmres;
     integrator.rtol = 1e-8;
     integrator.atol_position = integrator.atol_velocity = integrator.atol_temperature = 1e-10;
-    const auto run = [&](BlockSolver solver) {
-        Simulation sim(system, stiff_options(solver), integrator);
-        sim.advance_to(0.5);
-        EXPECT_GT(sim.stats().preconditioner_setups, 0);
-        return Vector(Eigen::Map<const Vector>(sim.state(), sim.model().layout().size()));
-    };
-    const Vector lu = run(BlockSolver::SparseLu);
-    const Vector amg = run(BlockSolver::Amg);
+    return integrator;
+}
+
+Vector state_after(const System& system, BlockSolver solver, double t) {
+    Simulation sim(system, stiff_options(solver), gmres_bdf());
+    sim.advance_to(t);
+    EXPECT_GT(sim.stats().preconditioner_setups, 0);
+    return Vector(Eigen::Map<const Vector>(sim.state(), sim.model().layout().size()));
+}
+
+TEST(BlockSolvers, TwoAmgSimulationsOnTwoThreadsGetTheirSolitaryResults) {
+    const System system = stiff_crystal(2, true);
+    const Vector alone = state_after(system, BlockSolver::Amg, 0.2);
+    Vector first, second;
+    std::thread a([&] { first = state_after(system, BlockSolver::Amg, 0.2); });
+    std::thread b([&] { second = state_after(system, BlockSolver::Amg, 0.2); });
+    a.join();
+    b.join();
+    EXPECT_EQ(first, alone);
+    EXPECT_EQ(second, alone);
+}
+
+TEST(BlockSolvers, AmgAndLuGiveTheSameTrajectory) {
+    const System system = stiff_crystal(2, false);
+    const Vector lu = state_after(system, BlockSolver::SparseLu, 0.5);
+    const Vector amg = state_after(system, BlockSolver::Amg, 0.5);
     const double difference = (amg - lu).cwiseAbs().maxCoeff();
     std::printf("|amg - lu| at t = 0.5: %.2e (state scale %.2e)\n", difference, lu.cwiseAbs().maxCoeff());
     EXPECT_LT(difference, 1e-5 * lu.cwiseAbs().maxCoeff());

@@ -140,7 +140,7 @@ void bind_model_options(py::module_& m) {
     py::class_<ModelOptions> c(m, "ModelOptions", R"(The physics of a run besides the System itself.
 
 ModelOptions(potential=Potential(...), dissipation=Dissipation(...), heat=Heat(...),
-conditions=[GroupCondition(...), ...], skin=0.3, implicit_kinematics=True). Passing
+conditions=[GroupCondition(...), ...], skin=0.3, implicit_kinematics=True, block_solver='auto'). Passing
 `dissipation` switches dissipation on (as a [dissipation] section does in a case file) unless
 dissipation_enabled=False is given too. The nested options are live references:
 ``options.heat.conductivity = 2.0`` changes these options.)");
@@ -171,6 +171,9 @@ dissipation_enabled=False is given too. The nested options are live references:
     MESOTHERM_NUMBER(c, ModelOptions, skin, "Verlet skin of the neighbour list, units of r0 (default 0.3).");
     MESOTHERM_VALUE(c, ModelOptions, implicit_kinematics,
                     "IMEX split: x' = v in the implicit part (default True); see docs/theory.md.");
+    MESOTHERM_NAMED(c, ModelOptions, block_solver, parse_block_solver,
+                    "How the GMRES block preconditioner solves its blocks: 'lu', 'amg' (hypre BoomerAMG) or "
+                    "'auto' (default: LU up to 700 particles).");
 }
 
 py::dict atol_dict(const IntegratorOptions& o) {

@@ -89,7 +89,7 @@ std::vector<OptionSpec> integrator_options() {
                                                                        {"amg", BlockSolver::Amg}},
                       parse_block_solver,
                       "`gmres` only: how the block preconditioner solves its velocity and temperature blocks: "
-                      "`lu` exactly (sparse LU), `amg` by one BoomerAMG V-cycle (hypre; linear in N), `auto` LU up "
+                      "`lu` exactly (sparse LU), `amg` by three BoomerAMG V-cycles (hypre; cost linear in N), `auto` LU up "
                       "to 700 particles, AMG above (docs/performance.md)",
                       "\"amg\""),
         integer_option(i, "krylov_dimension", MESOTHERM_CASE_FIELD(integrator.krylov_dimension), Range::non_negative(),

@@ -99,7 +99,8 @@ private:
 
 // A fixed number of V-cycles keeps the preconditioner one linear operator, as GMRES needs.
 // Fewer cycles make the Newton solves inexact enough that CVODE takes far more steps
-// (4000-particle viscous squeeze: 1 cycle 455 steps, 2: 206, 3: 179, 5: 175; sparse LU 161).
+// (bench/cases/viscous-squeeze-2000.toml: 1 cycle 455 steps, 2: 206, 3: 179, 5: 175;
+// sparse LU 161).
 constexpr int v_cycles_per_solve = 3;
 
 /// BoomerAMG as a preconditioner: v_cycles_per_solve V-cycles, no convergence test; HMIS
@@ -141,8 +142,16 @@ private:
 class AmgBlockSolver final : public BlockSolverBackend {
 public:
     AmgBlockSolver() { require_mpi_and_hypre(); }
+    AmgBlockSolver(const AmgBlockSolver&) = delete;
+    AmgBlockSolver& operator=(const AmgBlockSolver&) = delete;
+    ~AmgBlockSolver() override {
+        const auto lock = lock_hypre();
+        hierarchy_.reset();
+        system_.reset();
+    }
 
     void factor(const CsrMatrix& block, int unknowns_per_node) override {
+        const auto lock = lock_hypre();
         require(block.rows <= std::numeric_limits<HYPRE_BigInt>::max() &&
                     block.nonzeros() <= std::numeric_limits<HYPRE_Int>::max(),
                 "AMG preconditioner: the block is too large for hypre's 32-bit indices");
@@ -156,6 +165,7 @@ public:
 
     void solve(const double* r, double* z) override {
         require_invariant(hierarchy_ != nullptr, "AMG preconditioner: solve before factor");
+        const auto lock = lock_hypre();
         hierarchy_->apply(*system_, r, z);
     }
 

@@ -41,4 +41,9 @@ void require_mpi_and_hypre() {
     std::call_once(started, start);
 }
 
+std::unique_lock<std::mutex> lock_hypre() {
+    static std::mutex hypre;
+    return std::unique_lock<std::mutex>(hypre);
+}
+
 }  // namespace mesotherm
