@@ -336,6 +336,101 @@ void jacobian(const DissipationParams& p, HeatingMode heating, const GradientSte
     }
 }
 
+/// Pass 1 of the product, particle i's own changes along the direction: M_i, h_ij, dS_i
+/// and d(w_i chi_i). Pass 2 gathers, for each particle k, the change of every dD_i/dv_k
+/// (dP = d(weight) sigma c + weight (d sigma c + sigma dc), dc = -M c + h) through the reverse
+/// entries, so each thread writes only its own particles.
+template <int Dim>
+void product_changes(const GradientStencil& st, const ConstMatrixRef& v, const ConstVectorRef& w,
+                     const ConstMatrixRef& dx, const ConstMatrixRef& dv, const ConstVectorRef& dw,
+                     DissipationProductWorkspace& work) {
+    const int n = st.particles;
+#pragma omp parallel for schedule(static) if (worth_threading(n))
+    for (int i = 0; i < n; ++i) {
+        Eigen::Map<Mat<Dim>> M(work.moment_change.col(i).data());
+        Eigen::Map<Mat<Dim>> dstrain(work.strain_change.col(i).data());
+        Eigen::Map<Vec<Dim>> h_sum(work.change_sum.col(i).data());
+        M.setZero();
+        dstrain.setZero();
+        h_sum.setZero();
+        work.weight_change[i] = 0.0;
+        const double chi = st.confidence[i];
+        if (chi <= 0.0) continue;
+        const Mat<Dim> Ainv = Eigen::Map<const Mat<Dim>>(st.inverse_moment.col(i).data());
+        const Vec<Dim> vi = v.col(i), dvi = dv.col(i), dxi = dx.col(i);
+        Mat<Dim> L = -vi * Vec<Dim>(st.coefficient_sum.col(i)).transpose();
+        Mat<Dim> Lu = -dvi * Vec<Dim>(st.coefficient_sum.col(i)).transpose();
+        Mat<Dim> dA = Mat<Dim>::Zero();
+        Mat<Dim> uh = Mat<Dim>::Zero();  // sum_j u_ij h_ij^T
+        for (std::int64_t e = st.offsets[i]; e < st.offsets[i + 1]; ++e) {
+            const int j = st.neighbors[e];
+            const Vec<Dim> g = st.coefficient.col(e);
+            L.noalias() += Vec<Dim>(v.col(j)) * g.transpose();
+            Lu.noalias() += Vec<Dim>(dv.col(j)) * g.transpose();
+            const Vec<Dim> d = st.displacement.col(e);
+            const Vec<Dim> delta = Vec<Dim>(dx.col(j)) - dxi;
+            const double phi = st.weight[e];
+            const double dphi = st.weight_slope[e] * d.dot(delta) / d.norm();
+            dA.noalias() += dphi * d * d.transpose() + phi * (delta * d.transpose() + d * delta.transpose());
+            const Vec<Dim> h = Ainv * (dphi * d + phi * delta);
+            Eigen::Map<Vec<Dim>>(work.entry_change.col(e).data()) = h;
+            h_sum += h;
+            uh.noalias() += (Vec<Dim>(v.col(j)) - vi) * h.transpose();
+        }
+        M = Ainv * dA;
+        const double drho = st.isotropy[i] * (M.trace() - Dim * dA.trace() / st.moment_trace[i]);
+        dstrain = symmetric<Dim>(Mat<Dim>(-L * M.transpose() + uh)) + symmetric<Dim>(Lu);
+        work.weight_change[i] = w[i] * st.confidence_slope[i] * drho + dw[i] * chi;
+    }
+}
+
+template <int Dim>
+void product(const DissipationParams& p, HeatingMode heating, const GradientStencil& st, const ConstMatrixRef& v,
+             const ConstVectorRef& w, const DissipationEvaluation& ev, const ConstMatrixRef& dx,
+             const ConstMatrixRef& dv, const ConstVectorRef& dw, DissipationProductWorkspace& work,
+             Eigen::Ref<Matrix> force, Eigen::Ref<Vector> heat) {
+    const int n = st.particles;
+    const std::int64_t entries = static_cast<std::int64_t>(st.coefficient.cols());
+    fit(work.entry_change, Dim, entries);
+    fit(work.change_sum, Dim, n);
+    fit(work.moment_change, Dim * Dim, n);
+    fit(work.strain_change, Dim * Dim, n);
+    fit(work.weight_change, n);
+    product_changes<Dim>(st, v, w, dx, dv, dw, work);
+    const Rheology<Dim> rheology{p.eta, p.zeta};
+    // dP for member coefficient c of stencil i, with dc = -M_i c + extra.
+    const auto change = [&](int i, const Vec<Dim>& c, const Vec<Dim>& extra) -> Vec<Dim> {
+        const double weight = w[i] * st.confidence[i];
+        const double dweight = work.weight_change[i];
+        if (st.confidence[i] <= 0.0 || (weight <= 0.0 && dweight == 0.0)) return Vec<Dim>::Zero();
+        const Mat<Dim> sigma = Eigen::Map<const Mat<Dim>>(ev.stress.col(i).data());
+        const Mat<Dim> dsigma = rheology.stress(Eigen::Map<const Mat<Dim>>(work.strain_change.col(i).data()));
+        const Mat<Dim> M = Eigen::Map<const Mat<Dim>>(work.moment_change.col(i).data());
+        return dweight * (sigma * c) + weight * (dsigma * c + sigma * (extra - M * c));
+    };
+#pragma omp parallel for schedule(static) if (worth_threading(n))
+    for (int k = 0; k < n; ++k) {
+        Vec<Dim> dP = change(k, -Vec<Dim>(st.coefficient_sum.col(k)), -Vec<Dim>(work.change_sum.col(k)));
+        for (std::int64_t e = st.offsets[k]; e < st.offsets[k + 1]; ++e) {
+            const std::int64_t back = st.reverse[e];  // entry (j, k) of j's stencil
+            dP += change(st.neighbors[e], st.coefficient.col(back), work.entry_change.col(back));
+        }
+        force.col(k) -= dP;
+        if (heating == HeatingMode::Paper) {
+            // q_k = v_k . P_k with P_k = -F_k.
+            heat[k] += Vec<Dim>(v.col(k)).dot(dP) - Vec<Dim>(dv.col(k)).dot(Vec<Dim>(ev.forces.col(k)));
+        } else {
+            // q_k = 2 w_k chi_k Q(S_k): dq = 2 (d(weight) Q + weight sigma : dS).
+            const double chi = st.confidence[k];
+            if (chi <= 0.0) continue;
+            const double sigma_dS = Eigen::Map<const Mat<Dim>>(ev.stress.col(k).data())
+                                        .cwiseProduct(Eigen::Map<const Mat<Dim>>(work.strain_change.col(k).data()))
+                                        .sum();
+            heat[k] += 2.0 * (work.weight_change[k] * ev.form[k] + w[k] * chi * sigma_dS);
+        }
+    }
+}
+
 template <int Dim>
 void weight_chain(HeatingMode heating, const GradientStencil& st, const DissipationEvaluation& ev,
                   const ConstMatrixRef& v, int i, Block var, int m, const double* dw, JacobianSink& sink) {
@@ -365,6 +460,21 @@ void weight_chain(HeatingMode heating, const GradientStencil& st, const Dissipat
 }
 
 }  // namespace
+
+void add_dissipation_product(const DissipationParams& params, HeatingMode heating, const GradientStencil& stencil,
+                             const ConstMatrixRef& velocities, const ConstVectorRef& weights,
+                             const DissipationEvaluation& evaluation, const ConstMatrixRef& dx,
+                             const ConstMatrixRef& dv, const ConstVectorRef& dw, DissipationProductWorkspace& work,
+                             Eigen::Ref<Matrix> force, Eigen::Ref<Vector> heat) {
+    const int n = stencil.particles, dim = stencil.dim;
+    require(dx.rows() == dim && dx.cols() == n && dv.rows() == dim && dv.cols() == n && dw.size() == n &&
+                force.rows() == dim && force.cols() == n && heat.size() == n,
+            "dissipation product: direction and outputs must match the stencil's particles");
+    if (dim == 2)
+        product<2>(params, heating, stencil, velocities, weights, evaluation, dx, dv, dw, work, force, heat);
+    else
+        product<3>(params, heating, stencil, velocities, weights, evaluation, dx, dv, dw, work, force, heat);
+}
 
 Vector dissipation_weights(DissipationWeight kind, const ConstVectorRef& potential_shares, double V0) {
     if (kind == DissipationWeight::Unit) return Vector::Constant(potential_shares.size(), V0);

@@ -73,6 +73,28 @@ void add_dissipation_jacobian(const DissipationParams& params, HeatingMode heati
                               const GradientStencil& stencil, const ConstMatrixRef& velocities,
                               const ConstVectorRef& weights, DissipationJacobianWorkspace& work, JacobianSink& sink);
 
+/// Scratch of add_dissipation_product(), kept between calls (allocation-free once grown).
+struct DissipationProductWorkspace {
+    Matrix entry_change;      ///< D x entries: h_ij, the change of g_ij beyond the A_i^-1 term
+    Matrix change_sum;        ///< D x N: sum_j h_ij
+    Matrix moment_change;     ///< D*D x N: M_i = A_i^-1 dA_i (d A_i^-1 = -M_i A_i^-1)
+    Matrix strain_change;     ///< D*D x N: dS_i
+    Vector weight_change;     ///< d(w_i chi_i)
+};
+
+/// The directional derivative of the dissipative forces and heating along positions @p dx and
+/// velocities @p dv (D x N each), with the weights moving by @p dw (one per particle; zeros when
+/// they do not move), added to @p force (D x N) and @p heat (N), without forming any block:
+/// the same as applying the blocks of add_dissipation_jacobian() and add_weight_chain_rule()
+/// to the direction, at the cost of about two evaluations. @p evaluation comes from
+/// evaluate_dissipation() at the same state. Owner computes, threaded; same bits for any
+/// thread count.
+void add_dissipation_product(const DissipationParams& params, HeatingMode heating, const GradientStencil& stencil,
+                             const ConstMatrixRef& velocities, const ConstVectorRef& weights,
+                             const DissipationEvaluation& evaluation, const ConstMatrixRef& dx,
+                             const ConstMatrixRef& dv, const ConstVectorRef& dw, DissipationProductWorkspace& work,
+                             Eigen::Ref<Matrix> force, Eigen::Ref<Vector> heat);
+
 /// Adds the chain-rule terms through weight w_i: d(F^d, q)/d var_m += d(F^d, q)/dw_i dw_i/dvar_m.
 /// @p dw_dvar holds dw_i / d var_m (D entries for Position or Velocity, 1 for Temperature);
 /// @p evaluation must come from evaluate_dissipation at the same state.

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "physics/terms/product_sink.hpp"
 
 namespace mesotherm {
 
@@ -72,8 +71,31 @@ void DissipationTerm::add_weight_dependence(const TermState& state, JacobianSink
 }
 
 void DissipationTerm::apply_jacobian(const TermState& state, const TermDirection& direction, TermOutputs& d) {
-    ProductSink product(direction, d, static_cast<int>(state.x.rows()));
-    add_jacobian(state, product);
+    const int n = static_cast<int>(state.x.cols());
+    if (weight_change_.size() != n) weight_change_.resize(n);
+    weight_change_.setZero();
+    if (params_.weight == DissipationWeight::PotentialShare) weigh_direction(state, direction);
+    add_dissipation_product(params_, heating_, stencil_, state.v, weights_, evaluation_, direction.dx, direction.dv,
+                            weight_change_, product_work_, d.force, d.heat);
+}
+
+void DissipationTerm::weigh_direction(const TermState& state, const TermDirection& direction) {
+    // w_i = |e_i|: dw_i = sign(e_i) (de_i/dx . dx + de_i/dT dT) over the particles e_i depends on.
+    const ConservativeWorkspace& work = conservative_.workspace();
+    particle_energy_jacobian(conservative_.potential(), state.pairs, work, energy_jacobian_);
+    const ParticleEnergyJacobian& de = energy_jacobian_;
+    const int n = static_cast<int>(state.x.cols());
+    for (int i = 0; i < n; ++i) {
+        const double e = work.particle_energy[i];
+        const double sign = e > 0.0 ? 1.0 : (e < 0.0 ? -1.0 : 0.0);
+        if (sign == 0.0) continue;
+        double change = 0.0;
+        for (std::int64_t k = de.offsets[i]; k < de.offsets[i + 1]; ++k) {
+            const int m = de.particle[k];
+            change += de.d_position.col(k).dot(direction.dx.col(m)) + de.d_temperature[k] * direction.dT[m];
+        }
+        weight_change_[i] = sign * change;
+    }
 }
 
 }  // namespace mesotherm

@@ -29,6 +29,8 @@ public:
 
 private:
     void add_weight_dependence(const TermState& state, JacobianSink& sink);
+    /// weight_change_ = the change of the potential-share weights along @p direction.
+    void weigh_direction(const TermState& state, const TermDirection& direction);
 
     DissipationParams params_;
     HeatingMode heating_;
@@ -40,6 +42,8 @@ private:
     Vector weights_;
     ParticleEnergyJacobian energy_jacobian_;
     DissipationJacobianWorkspace scratch_;
+    DissipationProductWorkspace product_work_;
+    Vector weight_change_;
 };
 
 }  // namespace mesotherm
