@@ -347,6 +347,50 @@ TEST_P(DissipationJacobian, WeightChainRuleMatchesFiniteDifferences) {
     expect_blocks_match(sink.J, fd, layout, true);
 }
 
+TEST_P(DissipationJacobian, ProductWithoutBlocksIsTheBlocksTimesTheDirection) {
+    // add_dissipation_product contracts the direction before anything is summed; it must equal
+    // the blocks applied to (dx, dv), free surfaces on the smooth step of chi included, plus
+    // the change of the weights.
+    const auto [c, mode] = GetParam();
+    DissipationParams p;
+    if (!c.periodic) {
+        p.isotropy_floor = 0.55;
+        p.isotropy_full = 0.95;
+    }
+    Scene s(c.dim, c.periodic, 29, p);
+    const StateLayout layout{s.dim(), s.n()};
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Matrix dx(s.dim(), s.n()), dv(s.dim(), s.n());
+    Vector dw(s.n()), direction = Vector::Zero(layout.size());
+    for (Eigen::Index k = 0; k < dx.size(); ++k) dx.data()[k] = u(rng);
+    for (Eigen::Index k = 0; k < dv.size(); ++k) dv.data()[k] = u(rng);
+    for (Eigen::Index k = 0; k < dw.size(); ++k) dw[k] = 0.4 * u(rng);  // w + dw stays > 0
+    layout.positions(direction.data()) = dx;
+    layout.velocities(direction.data()) = dv;
+    const Matrix& v = s.sys.velocities();
+    const DissipationEvaluation e = evaluate_dissipation(s.params, mode, s.stencil, v, s.weights);
+    DenseSink sink(s.dim(), s.n());
+    add_dissipation_jacobian(s.params, mode, s.stencil, v, s.weights, sink);
+    Vector expected = sink.J * direction;
+    const DissipationEvaluation up = evaluate_dissipation(s.params, mode, s.stencil, v, s.weights + dw);
+    // F and q are linear in w: F(w + dw) - F(w) is the weight part exactly.
+    expected.head(s.n() * s.dim()) += (up.forces - e.forces).reshaped();
+    expected.tail(s.n()) += up.heating - e.heating;
+
+    DissipationProductWorkspace work;
+    for (int call = 0; call < 2; ++call) {  // a second call reuses the workspace
+        Matrix force = Matrix::Zero(s.dim(), s.n());
+        Vector heat = Vector::Zero(s.n());
+        add_dissipation_product(s.params, mode, s.stencil, v, s.weights, e, dx, dv, dw, work, force, heat);
+        const double scale = expected.cwiseAbs().maxCoeff();
+        const double force_error = (force.reshaped() - expected.head(s.n() * s.dim())).cwiseAbs().maxCoeff() / scale;
+        const double heat_error = (heat - expected.tail(s.n())).cwiseAbs().maxCoeff() / scale;
+        EXPECT_LT(force_error, 1e-12) << "call " << call;
+        EXPECT_LT(heat_error, 1e-12) << "call " << call;
+    }
+}
+
 const Case kCases[] = {{2, true}, {2, false}, {3, true}, {3, false}};
 
 std::string case_name(const Case& c) { return std::to_string(c.dim) + "D" + (c.periodic ? "Periodic" : "Free"); }
