@@ -41,6 +41,7 @@ public:
         }
         indices_.resize(std::size_t(size));
         std::iota(indices_.begin(), indices_.end(), HYPRE_BigInt(0));
+        zeros_.assign(std::size_t(size), 0.0);
     }
     HypreSystem(const HypreSystem&) = delete;
     HypreSystem& operator=(const HypreSystem&) = delete;
@@ -52,12 +53,12 @@ public:
 
     HYPRE_BigInt size() const { return size_; }
 
-    void set_values(const std::vector<HYPRE_Int>& row_lengths, const std::vector<HYPRE_BigInt>& columns,
+    /// @p row_lengths is not changed, but hypre's SetValues takes it as non-const.
+    void set_values(std::vector<HYPRE_Int>& row_lengths, const std::vector<HYPRE_BigInt>& columns,
                     const double* values) {
         check(HYPRE_IJMatrixSetRowSizes(matrix_, row_lengths.data()), "HYPRE_IJMatrixSetRowSizes");
         check(HYPRE_IJMatrixInitialize(matrix_), "HYPRE_IJMatrixInitialize");
-        std::vector<HYPRE_Int> lengths = row_lengths;  // hypre takes them as non-const
-        check(HYPRE_IJMatrixSetValues(matrix_, HYPRE_Int(size_), lengths.data(), indices_.data(), columns.data(),
+        check(HYPRE_IJMatrixSetValues(matrix_, HYPRE_Int(size_), row_lengths.data(), indices_.data(), columns.data(),
                                       values),
               "HYPRE_IJMatrixSetValues");
         check(HYPRE_IJMatrixAssemble(matrix_), "HYPRE_IJMatrixAssemble");
@@ -69,11 +70,11 @@ public:
         return vector(rhs_);
     }
     HYPRE_ParVector zero_solution() {
-        zeros_.assign(std::size_t(size_), 0.0);
         check(HYPRE_IJVectorSetValues(solution_, HYPRE_Int(size_), indices_.data(), zeros_.data()),
               "HYPRE_IJVectorSetValues");
         return vector(solution_);
     }
+    HYPRE_ParVector zero_rhs() { return rhs(zeros_.data()); }
     void read_solution(double* z) {
         check(HYPRE_IJVectorGetValues(solution_, HYPRE_Int(size_), indices_.data(), z), "HYPRE_IJVectorGetValues");
     }
@@ -108,7 +109,7 @@ constexpr int v_cycles_per_solve = 3;
 /// particle's velocity components as one node (systems AMG).
 class AmgHierarchy {
 public:
-    AmgHierarchy(int unknowns_per_node, const HypreSystem& system) {
+    AmgHierarchy(int unknowns_per_node, HypreSystem& system) {
         check(HYPRE_BoomerAMGCreate(&solver_), "HYPRE_BoomerAMGCreate");
         HYPRE_BoomerAMGSetPrintLevel(solver_, 0);
         HYPRE_BoomerAMGSetMaxIter(solver_, v_cycles_per_solve);
@@ -119,9 +120,8 @@ public:
         HYPRE_BoomerAMGSetRelaxType(solver_, 8);  // l1-scaled symmetric Gauss-Seidel
         HYPRE_BoomerAMGSetStrongThreshold(solver_, unknowns_per_node == 3 ? 0.5 : 0.25);
         if (unknowns_per_node > 1) HYPRE_BoomerAMGSetNumFunctions(solver_, unknowns_per_node);
-        HypreSystem& s = const_cast<HypreSystem&>(system);
-        std::vector<double> zeros(std::size_t(s.size()), 0.0);
-        check(HYPRE_BoomerAMGSetup(solver_, s.matrix(), s.rhs(zeros.data()), s.zero_solution()),
+        // The set-up reads only the matrix; the vectors give it the layout.
+        check(HYPRE_BoomerAMGSetup(solver_, system.matrix(), system.zero_rhs(), system.zero_solution()),
               "HYPRE_BoomerAMGSetup");
     }
     AmgHierarchy(const AmgHierarchy&) = delete;
