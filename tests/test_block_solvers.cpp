@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <string>
 #include <thread>
 
@@ -14,23 +13,7 @@
 #include "mesotherm/model.hpp"
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
-
-// Under the sanitizers: the AMG tests start Open MPI (for hypre), which leaks at MPI_Finalize
-// inside its plugins. Kept loaded (no dlclose) and unwound slowly, those stacks name Open MPI's
-// libraries, and only they are suppressed; a leak in mesotherm's code still fails the test.
-extern "C" const char* __asan_default_options() { return "fast_unwind_on_malloc=0"; }
-extern "C" const char* __lsan_default_suppressions() {
-    return "leak:libopen-pal.so\nleak:libopen-rte.so\nleak:libmpi.so\nleak:libpmix.so\nleak:libhwloc.so\n"
-           "leak:libevent\nleak:/openmpi/lib/openmpi3/\nleak:/openmpi/lib/pmix/\n";
-}
-
-namespace {
-[[maybe_unused]] const bool open_mpi_keeps_its_plugins = [] {
-    setenv("OMPI_MCA_mca_base_component_disable_dlclose", "1", 0);
-    setenv("PMIX_MCA_mca_base_component_disable_dlclose", "1", 0);
-    return true;
-}();
-}  // namespace
+#include "support/open_mpi_leak_hooks.hpp"
 
 namespace mesotherm {
 namespace {
