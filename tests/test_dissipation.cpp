@@ -281,15 +281,20 @@ void expect_blocks_match(const Matrix& J, const Matrix& fd, const StateLayout& l
 
 class DissipationJacobian : public ::testing::TestWithParam<std::tuple<Case, HeatingMode>> {};
 
-TEST_P(DissipationJacobian, EveryBlockMatchesFiniteDifferences) {
-    const auto [c, mode] = GetParam();
-    // A wide blending band puts free-surface particles on the smooth step, so d chi/dx is tested too.
+/// With free surfaces, a wide blending band puts surface particles on the smooth step of chi,
+/// so d chi/dx is tested too.
+DissipationParams blending_params(bool periodic) {
     DissipationParams p;
-    if (!c.periodic) {
+    if (!periodic) {
         p.isotropy_floor = 0.55;
         p.isotropy_full = 0.95;
     }
-    Scene s(c.dim, c.periodic, 21, p);
+    return p;
+}
+
+TEST_P(DissipationJacobian, EveryBlockMatchesFiniteDifferences) {
+    const auto [c, mode] = GetParam();
+    Scene s(c.dim, c.periodic, 21, blending_params(c.periodic));
     int blending = 0;
     for (int i = 0; i < s.n(); ++i) blending += s.stencil.confidence[i] > 0 && s.stencil.confidence[i] < 1;
     if (!c.periodic) {
@@ -352,12 +357,7 @@ TEST_P(DissipationJacobian, ProductWithoutBlocksIsTheBlocksTimesTheDirection) {
     // the blocks applied to (dx, dv), free surfaces on the smooth step of chi included, plus
     // the change of the weights.
     const auto [c, mode] = GetParam();
-    DissipationParams p;
-    if (!c.periodic) {
-        p.isotropy_floor = 0.55;
-        p.isotropy_full = 0.95;
-    }
-    Scene s(c.dim, c.periodic, 29, p);
+    Scene s(c.dim, c.periodic, 29, blending_params(c.periodic));
     const StateLayout layout{s.dim(), s.n()};
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
