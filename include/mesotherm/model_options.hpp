@@ -31,7 +31,7 @@ struct GroupCondition {
 enum class BlockSolver {
     Automatic,  ///< SparseLu up to largest_sparse_lu_preconditioner particles, Amg above
     SparseLu,   ///< exact sparse LU (Eigen): few Krylov iterations, cost and memory superlinear in N
-    Amg         ///< one BoomerAMG V-cycle (hypre): approximate, cost linear in N; needs MPI (see docs/library.md)
+    Amg         ///< three BoomerAMG V-cycles (hypre): approximate, cost linear in N; needs MPI (see docs/library.md)
 };
 
 /// Particles up to which BlockSolver::Automatic picks SparseLu (measured, docs/performance.md).

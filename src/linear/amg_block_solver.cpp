@@ -1,4 +1,4 @@
-// Approximate block solves by one BoomerAMG V-cycle (hypre, on one process).
+// Approximate block solves by BoomerAMG V-cycles (hypre, on one process).
 //
 // The pattern (row lengths, rows, 32-bit columns for HYPRE_BigInt) is converted when it
 // changes; each factor() refreshes the values in place and redoes the AMG setup.
@@ -171,7 +171,6 @@ public:
 
 private:
     void convert_pattern(const CsrMatrix& block) {
-        hierarchy_.reset();
         system_ = std::make_unique<HypreSystem>(HYPRE_BigInt(block.rows));
         row_lengths_.resize(std::size_t(block.rows));
         for (std::int64_t row = 0; row < block.rows; ++row)

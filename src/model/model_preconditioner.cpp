@@ -2,7 +2,7 @@
 // assembled on their own (the terms skip every position coupling for it).
 //
 // P = [[I, -gamma I, 0], [0, I - gamma J_vv, 0], [0, 0, I - gamma J_TT]] is block upper
-// triangular, so P z = r is solved by two block solves (sparse LU or one AMG V-cycle,
+// triangular, so P z = r is solved by two block solves (sparse LU or three AMG V-cycles,
 // ModelOptions::block_solver) and one update of the x block.
 
 #include "mesotherm/error.hpp"
