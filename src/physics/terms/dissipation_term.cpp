@@ -33,6 +33,7 @@ void DissipationTerm::evaluate(const TermState& state, TermOutputs& out) {
     }
     fill_gradient_stencil(state.pairs, params_, r0_, stencil_);
     evaluate_dissipation(params_, heating_, stencil_, state.v, weights_, evaluation_);
+    energy_jacobian_current_ = false;
     out.force += evaluation_.forces;
     out.heat += evaluation_.heating;
     out.dissipation_rate += evaluation_.total;
@@ -53,8 +54,7 @@ void DissipationTerm::add_weight_dependence(const TermState& state, JacobianSink
     const ConservativeWorkspace& work = conservative_.workspace();
     const int n = static_cast<int>(state.x.cols());
     const int dim = static_cast<int>(state.x.rows());
-    particle_energy_jacobian(conservative_.potential(), state.pairs, work, energy_jacobian_);
-    const ParticleEnergyJacobian& de = energy_jacobian_;
+    const ParticleEnergyJacobian& de = energy_jacobian(state);
     for (int i = 0; i < n; ++i) {
         const double e = work.particle_energy[i];
         const double sign = e > 0.0 ? 1.0 : (e < 0.0 ? -1.0 : 0.0);
@@ -70,6 +70,14 @@ void DissipationTerm::add_weight_dependence(const TermState& state, JacobianSink
     }
 }
 
+const ParticleEnergyJacobian& DissipationTerm::energy_jacobian(const TermState& state) {
+    if (!energy_jacobian_current_) {
+        particle_energy_jacobian(conservative_.potential(), state.pairs, conservative_.workspace(), energy_jacobian_);
+        energy_jacobian_current_ = true;
+    }
+    return energy_jacobian_;
+}
+
 void DissipationTerm::apply_jacobian(const TermState& state, const TermDirection& direction, TermOutputs& d) {
     const int n = static_cast<int>(state.x.cols());
     if (weight_change_.size() != n) weight_change_.resize(n);
@@ -82,8 +90,7 @@ void DissipationTerm::apply_jacobian(const TermState& state, const TermDirection
 void DissipationTerm::weigh_direction(const TermState& state, const TermDirection& direction) {
     // w_i = |e_i|: dw_i = sign(e_i) (de_i/dx . dx + de_i/dT dT) over the particles e_i depends on.
     const ConservativeWorkspace& work = conservative_.workspace();
-    particle_energy_jacobian(conservative_.potential(), state.pairs, work, energy_jacobian_);
-    const ParticleEnergyJacobian& de = energy_jacobian_;
+    const ParticleEnergyJacobian& de = energy_jacobian(state);
     const int n = static_cast<int>(state.x.cols());
     for (int i = 0; i < n; ++i) {
         const double e = work.particle_energy[i];

@@ -29,6 +29,9 @@ public:
 
 private:
     void add_weight_dependence(const TermState& state, JacobianSink& sink);
+    /// de_i/d(x, T) at the state of the last evaluate(), computed once for all the products
+    /// and Jacobians taken there (GMRES asks for many products at one state).
+    const ParticleEnergyJacobian& energy_jacobian(const TermState& state);
     /// weight_change_ = the change of the potential-share weights along @p direction.
     void weigh_direction(const TermState& state, const TermDirection& direction);
 
@@ -41,6 +44,7 @@ private:
     DissipationEvaluation evaluation_;
     Vector weights_;
     ParticleEnergyJacobian energy_jacobian_;
+    bool energy_jacobian_current_ = false;  // energy_jacobian_ belongs to the last evaluate()
     DissipationJacobianWorkspace scratch_;
     DissipationProductWorkspace product_work_;
     Vector weight_change_;
