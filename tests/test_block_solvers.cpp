@@ -3,6 +3,7 @@
 // LU's is (the preconditioner changes costs, not results) and be chosen by size on "auto".
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <thread>
@@ -63,6 +64,46 @@ TEST_P(AmgBlocks, ApproximateTheExactBlockSolveToAFewPercent) {
 
 INSTANTIATE_TEST_SUITE_P(Dimensions, AmgBlocks, ::testing::Values(2, 3),
                          [](const auto& info) { return std::to_string(info.param) + "d"; });
+
+/// A 1D Laplacian-plus-shift block of @p n rows (tridiagonal; @p wide adds the second
+/// neighbours, another pattern), its values scaled by @p scale.
+CsrMatrix shifted_laplacian(int n, double scale, bool wide) {
+    CsrMatrix a;
+    a.rows = a.cols = n;
+    a.row_start.assign(1, 0);
+    for (int i = 0; i < n; ++i) {
+        for (int j = std::max(0, i - 2); j <= std::min(n - 1, i + 2); ++j) {
+            const int distance = std::abs(i - j);
+            if (distance == 2 && !wide) continue;
+            a.col_index.push_back(j);
+            a.values.push_back(distance == 0 ? scale * (wide ? 4.5 : 2.5) : distance == 1 ? -scale : -0.25 * scale);
+        }
+        a.row_start.push_back(a.nonzeros());
+    }
+    return a;
+}
+
+Vector amg_solution(BlockSolverBackend& solver, const CsrMatrix& a) {
+    Vector r(a.rows), z(a.rows);
+    for (Eigen::Index k = 0; k < r.size(); ++k) r[k] = std::sin(0.7 * double(k)) + 1.0;
+    solver.factor(a, 1);
+    solver.solve(r.data(), z.data());
+    return z;
+}
+
+TEST(BlockSolvers, AmgRefactoredWithNewValuesOrANewPatternSolvesAsAFreshOne) {
+    const CsrMatrix first = shifted_laplacian(300, 1.0, false), scaled = shifted_laplacian(300, 7.0, false),
+                    wide = shifted_laplacian(300, 2.0, true);
+    auto reused = make_amg_block_solver();
+    const Vector z_first = amg_solution(*reused, first);
+    // The same pattern: values written in place into hypre's matrix.
+    const Vector z_scaled = amg_solution(*reused, scaled);
+    EXPECT_EQ(z_scaled, amg_solution(*make_amg_block_solver(), scaled));
+    EXPECT_NEAR((z_scaled * 7.0 - z_first).norm() / z_first.norm(), 0.0, 1e-12);  // A/7 solved: 7 z
+    // Another pattern: converted again.
+    EXPECT_EQ(amg_solution(*reused, wide), amg_solution(*make_amg_block_solver(), wide));
+    EXPECT_EQ(amg_solution(*reused, first), z_first);
+}
 
 IntegratorOptions gmres_bdf() {
     IntegratorOptions integrator;

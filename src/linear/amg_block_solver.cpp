@@ -1,12 +1,16 @@
 // Approximate block solves by BoomerAMG V-cycles (hypre, on one process).
 //
-// The pattern (row lengths, rows, 32-bit columns for HYPRE_BigInt) is converted when it
-// changes; each factor() refreshes the values in place and redoes the AMG setup.
+// The pattern goes through hypre's IJ interface once, when it changes. Later factor() calls
+// write the values straight into the ParCSR matrix through a slot map made then (IJ SetValues
+// searches every row for every entry, quadratic in the row length: 18 % of a 1e4-particle run),
+// and redo the AMG setup.
 #include <mpi.h>
 #include <HYPRE.h>
 #include <HYPRE_IJ_mv.h>
 #include <HYPRE_parcsr_ls.h>
+#include <_hypre_parcsr_mv.h>  // the ParCSR arrays, for the in-place value refresh
 
+#include <algorithm>
 #include <limits>
 #include <numeric>
 #include <vector>
@@ -53,15 +57,38 @@ public:
 
     HYPRE_BigInt size() const { return size_; }
 
-    /// @p row_lengths is not changed, but hypre's SetValues takes it as non-const.
-    void set_values(std::vector<HYPRE_Int>& row_lengths, const std::vector<HYPRE_BigInt>& columns,
-                    const double* values) {
+    /// Sets pattern and values of @p block through the IJ interface and makes the slot map.
+    void set_pattern_and_values(const CsrMatrix& block) {
+        std::vector<HYPRE_Int> row_lengths(static_cast<std::size_t>(size_));
+        for (std::int64_t row = 0; row < size_; ++row)
+            row_lengths[std::size_t(row)] = HYPRE_Int(block.row_start[row + 1] - block.row_start[row]);
+        const std::vector<HYPRE_BigInt> columns(block.col_index.begin(), block.col_index.end());
         check(HYPRE_IJMatrixSetRowSizes(matrix_, row_lengths.data()), "HYPRE_IJMatrixSetRowSizes");
         check(HYPRE_IJMatrixInitialize(matrix_), "HYPRE_IJMatrixInitialize");
         check(HYPRE_IJMatrixSetValues(matrix_, HYPRE_Int(size_), row_lengths.data(), indices_.data(), columns.data(),
-                                      values),
+                                      block.values.data()),
               "HYPRE_IJMatrixSetValues");
         check(HYPRE_IJMatrixAssemble(matrix_), "HYPRE_IJMatrixAssemble");
+        map_slots(block);
+    }
+
+    /// Writes the values of @p block into the matrix in place; false (nothing usable written)
+    /// when its pattern is not the matrix's.
+    bool refresh_values(const CsrMatrix& block) {
+        const hypre_CSRMatrix* diag = local_block();
+        const HYPRE_Int* start = hypre_CSRMatrixI(diag);
+        const HYPRE_Int* column = hypre_CSRMatrixJ(diag);
+        double* data = hypre_CSRMatrixData(diag);
+        if (block.rows != size_ || std::size_t(block.nonzeros()) != slots_.size()) return false;
+        for (std::int64_t row = 0; row < size_; ++row) {
+            if (block.row_start[row + 1] - block.row_start[row] != start[row + 1] - start[row]) return false;
+            for (std::int64_t k = block.row_start[row]; k < block.row_start[row + 1]; ++k) {
+                const HYPRE_Int slot = slots_[std::size_t(k)];
+                if (column[slot] != block.col_index[k]) return false;
+                data[slot] = block.values[k];
+            }
+        }
+        return true;
     }
 
     HYPRE_ParCSRMatrix matrix() const { return object<HYPRE_ParCSRMatrix>(matrix_); }
@@ -91,11 +118,38 @@ private:
     }
     static HYPRE_ParVector vector(HYPRE_IJVector v) { return object<HYPRE_ParVector>(v); }
 
+    /// The rows of this process (all of them: one process, so no off-process columns).
+    hypre_CSRMatrix* local_block() const {
+        hypre_ParCSRMatrix* par = static_cast<hypre_ParCSRMatrix*>(static_cast<void*>(matrix()));
+        require_invariant(hypre_CSRMatrixNumCols(hypre_ParCSRMatrixOffd(par)) == 0,
+                          "AMG preconditioner: off-process columns on one process");
+        return hypre_ParCSRMatrixDiag(par);
+    }
+
+    /// slots_[k]: where entry k of @p block sits in the assembled matrix (hypre stores the
+    /// diagonal first in each row, so the orders differ).
+    void map_slots(const CsrMatrix& block) {
+        const hypre_CSRMatrix* diag = local_block();
+        const HYPRE_Int* start = hypre_CSRMatrixI(diag);
+        const HYPRE_Int* column = hypre_CSRMatrixJ(diag);
+        slots_.assign(std::size_t(block.nonzeros()), -1);
+        std::vector<HYPRE_Int> slot_of_column(std::size_t(size_), -1);
+        for (std::int64_t row = 0; row < size_; ++row) {
+            for (HYPRE_Int p = start[row]; p < start[row + 1]; ++p) slot_of_column[std::size_t(column[p])] = p;
+            for (std::int64_t k = block.row_start[row]; k < block.row_start[row + 1]; ++k)
+                slots_[std::size_t(k)] = slot_of_column[std::size_t(block.col_index[k])];
+            for (HYPRE_Int p = start[row]; p < start[row + 1]; ++p) slot_of_column[std::size_t(column[p])] = -1;
+        }
+        require_invariant(std::find(slots_.begin(), slots_.end(), -1) == slots_.end(),
+                          "AMG preconditioner: hypre dropped an entry of the pattern");
+    }
+
     HYPRE_BigInt size_;
     HYPRE_IJMatrix matrix_ = nullptr;
     HYPRE_IJVector rhs_ = nullptr, solution_ = nullptr;
     std::vector<HYPRE_BigInt> indices_;
     std::vector<double> zeros_;
+    std::vector<HYPRE_Int> slots_;   // entry k of the block -> its place in the ParCSR arrays
 };
 
 // A fixed number of V-cycles keeps the preconditioner one linear operator, as GMRES needs.
@@ -156,10 +210,11 @@ public:
                     block.nonzeros() <= std::numeric_limits<HYPRE_Int>::max(),
                 "AMG preconditioner: the block is too large for hypre's 32-bit indices");
         hierarchy_.reset();
-        if (!system_ || system_->size() != block.rows || columns_.size() != block.col_index.size() ||
-            !std::equal(columns_.begin(), columns_.end(), block.col_index.begin()))
-            convert_pattern(block);
-        system_->set_values(row_lengths_, columns_, block.values.data());
+        if (!system_ || !system_->refresh_values(block)) {
+            system_.reset();
+            system_ = std::make_unique<HypreSystem>(HYPRE_BigInt(block.rows));
+            system_->set_pattern_and_values(block);
+        }
         hierarchy_ = std::make_unique<AmgHierarchy>(unknowns_per_node, *system_);
     }
 
@@ -170,18 +225,8 @@ public:
     }
 
 private:
-    void convert_pattern(const CsrMatrix& block) {
-        system_ = std::make_unique<HypreSystem>(HYPRE_BigInt(block.rows));
-        row_lengths_.resize(std::size_t(block.rows));
-        for (std::int64_t row = 0; row < block.rows; ++row)
-            row_lengths_[std::size_t(row)] = HYPRE_Int(block.row_start[row + 1] - block.row_start[row]);
-        columns_.assign(block.col_index.begin(), block.col_index.end());
-    }
-
     std::unique_ptr<HypreSystem> system_;
     std::unique_ptr<AmgHierarchy> hierarchy_;
-    std::vector<HYPRE_Int> row_lengths_;
-    std::vector<HYPRE_BigInt> columns_;
 };
 
 }  // namespace

@@ -17,7 +17,11 @@ namespace {
 void build_block_pattern(const TwoHopNeighbourhoods& hoods, int particles, int width, CsrMatrix& block) {
     block.rows = block.cols = std::int64_t(particles) * width;
     block.row_start.assign(1, 0);
+    block.row_start.reserve(std::size_t(block.rows) + 1);
+    // Exact sizes: growth by doubling would leave up to half the largest array unused.
     block.col_index.clear();
+    block.col_index.shrink_to_fit();
+    block.col_index.reserve(std::size_t(hoods.members.size()) * width * width);
     for (int i = 0; i < particles; ++i)
         for (int r = 0; r < width; ++r) {
             for (std::int64_t m = hoods.start[i]; m < hoods.start[i + 1]; ++m)
