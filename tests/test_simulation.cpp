@@ -5,11 +5,14 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "mesotherm/error.hpp"
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
+#include "support/open_mpi_leak_hooks.hpp"
 
 namespace mesotherm {
 namespace {
@@ -109,6 +112,25 @@ double rms_difference(const Matrix& a, const Matrix& b) {
     return std::sqrt((a - b).squaredNorm() / double(a.size()));
 }
 
+/// The linear solves an implicit run can use: the default (dense or KLU at these sizes) and
+/// GMRES preconditioned by AMG on the stiff blocks (the path of large systems, forced here).
+struct SolverChoice {
+    const char* name;
+    bool amg;
+};
+
+std::vector<SolverChoice> solver_choices() { return {{"default direct solver", false}, {"gmres + amg", true}}; }
+
+ModelOptions with(ModelOptions o, const SolverChoice& solver) {
+    if (solver.amg) o.block_solver = BlockSolver::Amg;
+    return o;
+}
+
+IntegratorOptions with(IntegratorOptions o, const SolverChoice& solver) {
+    if (solver.amg) o.linear_solver = LinearSolver::Gmres;
+    return o;
+}
+
 TEST(StiffViscousCase, ImplicitMethodsNeedAHundredTimesFewerStepsThanStableVerlet) {
     const ModelOptions model = dissipative_options(4.0e5);
     const double t_end = 2.0;
@@ -141,18 +163,37 @@ TEST(StiffViscousCase, ImplicitMethodsNeedAHundredTimesFewerStepsThanStableVerle
     IntegratorOptions reference_options = method_options(Method::CvodeBdf, 1e-10);
     Simulation reference(small_crystal(0.0), model, reference_options);
     reference.advance_to(t_end);
-    for (Method method : {Method::CvodeBdf, Method::ArkodeImex, Method::ArkodeDirk}) {
-        IntegratorOptions o = method_options(method, 1e-6);
-        Simulation sim(small_crystal(0.0), model, o);
-        sim.advance_to(t_end);
-        const double steps = double(sim.stats().steps);
-        std::printf("%s: %.0f steps\n", to_string(method).c_str(), steps);
-        EXPECT_LT(100.0 * steps, verlet_steps) << to_string(method);
-        const double scale = std::sqrt(reference.velocities().squaredNorm() / double(reference.velocities().size()));
-        EXPECT_LT(rms_difference(sim.positions(), reference.positions()), 1e-4) << to_string(method);
-        EXPECT_LT(rms_difference(sim.velocities(), reference.velocities()), 1e-4 * std::max(scale, 1e-2));
-        EXPECT_LT(rms_difference(sim.temperatures(), reference.temperatures()), 1e-4);
-    }
+    for (Method method : {Method::CvodeBdf, Method::ArkodeImex, Method::ArkodeDirk})
+        for (const SolverChoice& solver : solver_choices()) {
+            const std::string name = to_string(method) + " + " + solver.name;
+            Simulation sim(small_crystal(0.0), with(model, solver), with(method_options(method, 1e-6), solver));
+            sim.advance_to(t_end);
+            const double steps = double(sim.stats().steps);
+            std::printf("%s: %.0f steps\n", name.c_str(), steps);
+            EXPECT_LT(100.0 * steps, verlet_steps) << name;
+            const double scale =
+                std::sqrt(reference.velocities().squaredNorm() / double(reference.velocities().size()));
+            EXPECT_LT(rms_difference(sim.positions(), reference.positions()), 1e-4) << name;
+            EXPECT_LT(rms_difference(sim.velocities(), reference.velocities()), 1e-4 * std::max(scale, 1e-2)) << name;
+            EXPECT_LT(rms_difference(sim.temperatures(), reference.temperatures()), 1e-4) << name;
+            if (solver.amg) EXPECT_GT(sim.stats().preconditioner_setups, 0) << name;
+        }
+}
+
+TEST(ImplicitMethods, DissipationTurnsKineticEnergyIntoHeatWithEveryLinearSolver) {
+    for (Method method : {Method::CvodeBdf, Method::ArkodeImex, Method::ArkodeDirk})
+        for (const SolverChoice& solver : solver_choices()) {
+            const std::string name = to_string(method) + " + " + solver.name;
+            Simulation sim(small_crystal(0.3), with(dissipative_options(0.5), solver),
+                           with(method_options(method, 1e-7), solver));
+            const EnergyParts start = sim.energy();
+            sim.advance_to(1.0);
+            const EnergyParts end = sim.energy();
+            const double dissipated = sim.flows().dissipated;
+            EXPECT_GT(dissipated, 0.05 * start.kinetic) << name;
+            EXPECT_NEAR(end.thermal - start.thermal, dissipated, 1e-3 * dissipated) << name;
+            EXPECT_LT(std::abs(end.total() - start.total()), 1e-3 * dissipated) << name;
+        }
 }
 
 TEST(LinearSolvers, KluAndDenseGiveTheSameTrajectory) {

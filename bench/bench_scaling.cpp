@@ -1,0 +1,155 @@
+// Scaling of the stiff solve with the particle count (issue 14, docs/performance.md "Scaling"):
+// the viscous liquid layers of bench/cases/scaling-{2d,3d}.toml at 1e3 .. 1e6 particles (2D) and
+// 1e3 .. 1e5 (3D) under cvode-bdf + GMRES + AMG: `steps` internal steps timed after `warm_up`
+// untimed ones (the first step starts MPI for hypre, about 0.5 s, and sets the neighbour list up).
+//
+// Peak memory is per process, so scripts/bench runs every size in a process of its own
+// (--benchmark_filter); run together, the larger sizes report the peak of the largest so far.
+
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "mesotherm/error.hpp"
+#include "mesotherm/io/case_file.hpp"
+#include "mesotherm/simulation.hpp"
+
+namespace {
+
+using namespace mesotherm;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// Peak resident set of this process so far, in bytes.
+double peak_rss_bytes() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return double(usage.ru_maxrss) * 1024.0;  // Linux reports kB
+}
+
+/// Current resident set, in bytes (the baseline the run's memory is counted from).
+double current_rss_bytes() {
+    long pages = 0, resident = 0;
+    if (FILE* f = std::fopen("/proc/self/statm", "r")) {
+        if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+        std::fclose(f);
+    }
+    return double(resident) * 4096.0;
+}
+
+struct ScalingRun {
+    std::string case_file;        // under bench/cases
+    std::array<int, 3> cells;     // the system.cells override
+    int dimension;
+};
+
+std::string cells_override(const ScalingRun& run) {
+    std::string text = "system.cells=[" + std::to_string(run.cells[0]) + "," + std::to_string(run.cells[1]);
+    if (run.dimension == 3) text += "," + std::to_string(run.cells[2]);
+    return text + "]";
+}
+
+/// Mean wall time of one full right-hand side at the initial state (each call at a new t, so
+/// none is served from the model's last evaluation).
+double seconds_per_rhs(Model& model, const Vector& y) {
+    Vector ydot(y.size());
+    const int calls = 3;
+    model.rhs(0.0, y.data(), ydot.data(), RhsPart::Full);  // builds the list and buffers once
+    const auto start = Clock::now();
+    for (int k = 1; k <= calls; ++k) model.rhs(1e-9 * k, y.data(), ydot.data(), RhsPart::Full);
+    return seconds_since(start) / calls;
+}
+
+/// The counters of @p after that were not yet in @p before.
+IntegratorStats difference(const IntegratorStats& after, const IntegratorStats& before) {
+    IntegratorStats d;
+    d.steps = after.steps - before.steps;
+    d.rhs_evaluations = after.rhs_evaluations - before.rhs_evaluations;
+    d.preconditioner_setups = after.preconditioner_setups - before.preconditioner_setups;
+    d.newton_iterations = after.newton_iterations - before.newton_iterations;
+    d.linear_iterations = after.linear_iterations - before.linear_iterations;
+    return d;
+}
+
+void scaling(benchmark::State& state, ScalingRun run, int warm_up, int steps) {
+    const double baseline = current_rss_bytes();
+    IntegratorStats stats;
+    double elapsed = 0.0, rhs_seconds = 0.0, setup_seconds = 0.0, simulated_to = 0.0;
+    std::int64_t particles = 0;
+    for (auto _ : state) {
+        try {
+            const auto setup_start = Clock::now();
+            const Case c = load_case(std::string(MESOTHERM_SOURCE_DIR) + "/bench/cases/" + run.case_file,
+                                     {cells_override(run)});
+            const System system = build_system(c);
+            particles = system.size();
+            {
+                Model probe(system, c.model);
+                rhs_seconds = seconds_per_rhs(probe, probe.initial_state());
+            }
+            Simulation sim(system, c.model, c.integrator);
+            setup_seconds = seconds_since(setup_start);
+            for (int k = 0; k < warm_up; ++k) sim.step();
+            const IntegratorStats before = sim.stats();
+            const auto start = Clock::now();
+            for (int k = 0; k < steps; ++k) sim.step();
+            elapsed = seconds_since(start);
+            state.SetIterationTime(elapsed);
+            stats = difference(sim.stats(), before);
+            simulated_to = sim.time();
+        } catch (const Error& error) {
+            state.SkipWithError(error.what());
+            return;
+        }
+    }
+    const double n_steps = double(stats.steps), newton = double(stats.newton_iterations);
+    const double per_step = elapsed / n_steps;
+    state.counters["particles"] = double(particles);
+    state.counters["steps"] = n_steps;
+    state.counters["seconds_per_step"] = per_step;
+    state.counters["newton_per_step"] = newton / n_steps;
+    state.counters["krylov_per_newton"] = double(stats.linear_iterations) / newton;
+    state.counters["rhs_per_step"] = double(stats.rhs_evaluations) / n_steps;
+    state.counters["psetups_per_step"] = double(stats.preconditioner_setups) / n_steps;
+    state.counters["seconds_per_rhs"] = rhs_seconds;
+    state.counters["step_in_rhs_evaluations"] = per_step / rhs_seconds;
+    state.counters["setup_seconds"] = setup_seconds;
+    state.counters["simulated_to_t"] = simulated_to;
+    state.counters["peak_rss_MB"] = peak_rss_bytes() / 1e6;
+    state.counters["peak_rss_per_particle_kB"] = (peak_rss_bytes() - baseline) / 1e3 / double(particles);
+}
+
+const bool registered = [] {
+    const int warm_up = 5, steps = 30;
+    const std::vector<ScalingRun> runs = {
+        {"scaling-2d.toml", {32, 16, 1}, 2},      // 1,024
+        {"scaling-2d.toml", {100, 50, 1}, 2},     // 10,000
+        {"scaling-2d.toml", {316, 158, 1}, 2},    // 99,856
+        {"scaling-2d.toml", {1000, 500, 1}, 2},   // 1,000,000
+        {"scaling-3d.toml", {6, 6, 7}, 3},        // 1,008
+        {"scaling-3d.toml", {14, 14, 13}, 3},     // 10,192
+        {"scaling-3d.toml", {29, 29, 30}, 3},     // 100,920
+    };
+    for (const ScalingRun& run : runs) {
+        const int lattice_sites = run.dimension == 2 ? 2 : 4;
+        const long n = long(lattice_sites) * run.cells[0] * run.cells[1] * (run.dimension == 3 ? run.cells[2] : 1);
+        const std::string name = "scaling/" + std::to_string(run.dimension) + "d/" + std::to_string(n);
+        benchmark::RegisterBenchmark(name.c_str(), scaling, run, warm_up, steps)
+            ->UseManualTime()
+            ->Iterations(1)
+            ->Unit(benchmark::kSecond);
+    }
+    return true;
+}();
+
+}  // namespace
+
+BENCHMARK_MAIN();
