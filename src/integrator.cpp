@@ -107,6 +107,7 @@ std::string to_string(const IntegratorStats& s) {
         "rhs evaluations        {}\n"
         "jacobian setups        {}\n"
         "preconditioner setups  {}\n"
+        "preconditioner rescales {}\n"
         "preconditioner solves  {}\n"
         "newton iterations      {}\n"
         "linear iterations      {}\n"
@@ -118,7 +119,7 @@ std::string to_string(const IntegratorStats& s) {
         "time linear solve      {:.6f} s\n"
         "time total             {:.6f} s\n",
         s.steps, s.failed_steps, s.rhs_evaluations, s.jacobian_setups, s.preconditioner_setups,
-        s.preconditioner_solves, s.newton_iterations, s.linear_iterations, s.neighbor_rebuilds,
+        s.preconditioner_rescales, s.preconditioner_solves, s.newton_iterations, s.linear_iterations, s.neighbor_rebuilds,
         s.model_evaluations, s.klu_symbolic_analyses, s.rhs_seconds, s.jacobian_seconds, s.linear_solve_seconds,
         s.total_seconds);
 }

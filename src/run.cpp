@@ -44,6 +44,7 @@ SolverStatistics statistics_of(const IntegratorStats& s, const std::string& back
             {"rhs_evaluations", s.rhs_evaluations},
             {"jacobian_setups", s.jacobian_setups},
             {"preconditioner_setups", s.preconditioner_setups},
+            {"preconditioner_rescales", s.preconditioner_rescales},
             {"preconditioner_solves", s.preconditioner_solves},
             {"newton_iterations", s.newton_iterations},
             {"linear_iterations", s.linear_iterations},

@@ -105,6 +105,27 @@ TEST(BlockSolvers, AmgRefactoredWithNewValuesOrANewPatternSolvesAsAFreshOne) {
     EXPECT_EQ(amg_solution(*reused, first), z_first);
 }
 
+TEST(BlockPreconditioner, RescaledToANewGammaSolvesAsAFreshSetupThere) {
+    const System system = stiff_crystal(2, true);
+    Model fresh(system, stiff_options(BlockSolver::SparseLu)), rescaled(system, stiff_options(BlockSolver::SparseLu));
+    const Vector y = fresh.initial_state();
+    EXPECT_FALSE(rescaled.preconditioner_rescale(0.05, RhsPart::Full)) << "nothing set up to rescale";
+    rescaled.preconditioner_setup(0.0, y.data(), 0.02, RhsPart::Full);
+    EXPECT_FALSE(rescaled.preconditioner_rescale(0.05, RhsPart::Implicit)) << "blocks of another part";
+    ASSERT_TRUE(rescaled.preconditioner_rescale(0.05, RhsPart::Full));
+    fresh.preconditioner_setup(0.0, y.data(), 0.05, RhsPart::Full);
+    Vector r(y.size()), z_fresh(y.size()), z_rescaled(y.size());
+    for (Eigen::Index k = 0; k < r.size(); ++k) r[k] = std::cos(0.37 * double(k));
+    fresh.preconditioner_solve(r.data(), z_fresh.data());
+    rescaled.preconditioner_solve(r.data(), z_rescaled.data());
+    EXPECT_LT((z_rescaled - z_fresh).norm(), 1e-12 * z_fresh.norm());
+    // gamma 0.02 would give another z: the rescale did change the blocks.
+    rescaled.preconditioner_setup(0.0, y.data(), 0.02, RhsPart::Full);
+    Vector z_old(y.size());
+    rescaled.preconditioner_solve(r.data(), z_old.data());
+    EXPECT_GT((z_old - z_fresh).norm(), 1e-3 * z_fresh.norm());
+}
+
 IntegratorOptions gmres_bdf() {
     IntegratorOptions integrator;
     integrator.method = Method::CvodeBdf;

@@ -176,7 +176,10 @@ TEST(StiffViscousCase, ImplicitMethodsNeedAHundredTimesFewerStepsThanStableVerle
             EXPECT_LT(rms_difference(sim.positions(), reference.positions()), 1e-4) << name;
             EXPECT_LT(rms_difference(sim.velocities(), reference.velocities()), 1e-4 * std::max(scale, 1e-2)) << name;
             EXPECT_LT(rms_difference(sim.temperatures(), reference.temperatures()), 1e-4) << name;
-            if (solver.amg) EXPECT_GT(sim.stats().preconditioner_setups, 0) << name;
+            if (solver.amg) {
+                EXPECT_GT(sim.stats().preconditioner_setups, 0) << name;
+                EXPECT_GT(sim.stats().preconditioner_rescales, 0) << name << ": SUNDIALS' jok was never taken";
+            }
         }
 }
 

@@ -90,7 +90,9 @@ struct IntegratorStats {
     std::int64_t failed_steps = 0;           ///< error-test plus nonlinear-convergence failures
     std::int64_t rhs_evaluations = 0;        ///< evaluations of f (explicit and implicit parts)
     std::int64_t jacobian_setups = 0;        ///< Jacobian matrix evaluations
-    std::int64_t preconditioner_setups = 0;  ///< preconditioner_setup calls
+    std::int64_t preconditioner_setups = 0;  ///< preconditioner setups with new Jacobian data
+    /// Setups that only rescaled the last preconditioner to a new gamma (SUNDIALS' jok).
+    std::int64_t preconditioner_rescales = 0;
     std::int64_t preconditioner_solves = 0;  ///< preconditioner_solve calls
     std::int64_t newton_iterations = 0;      ///< nonlinear (Newton or fixed-point) iterations
     std::int64_t linear_iterations = 0;      ///< Krylov iterations (GMRES)

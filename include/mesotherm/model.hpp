@@ -113,6 +113,7 @@ public:
     const CsrMatrix* jacobian_pattern() override;
     void jacobian_values(double t, const double* y, RhsPart part, double* values) override;
     void preconditioner_setup(double t, const double* y, double gamma, RhsPart part) override;
+    bool preconditioner_rescale(double gamma, RhsPart part) override;
     void preconditioner_solve(const double* r, double* z) override;
     void step_accepted(double t, const double* y) override;
     double energy(double t, const double* y) override;

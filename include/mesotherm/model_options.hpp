@@ -35,7 +35,7 @@ enum class BlockSolver {
 };
 
 /// Particles up to which BlockSolver::Automatic picks SparseLu (measured, docs/performance.md).
-inline constexpr int largest_sparse_lu_preconditioner = 700;
+inline constexpr int largest_sparse_lu_preconditioner = 500;
 
 /// "auto", "lu" or "amg".
 std::string to_string(BlockSolver solver);

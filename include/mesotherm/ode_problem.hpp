@@ -58,6 +58,11 @@ public:
     /// Prepares a solve of (I - gamma J_part) z = r, with J_part approximated by its exact
     /// velocity-velocity and temperature-temperature blocks (x block: identity coupling).
     virtual void preconditioner_setup(double t, const double* y, double gamma, RhsPart part) = 0;
+    /// Turns the preconditioner of the last preconditioner_setup for @p part into the one for
+    /// @p gamma, keeping its Jacobian data (SUNDIALS allows it while that data is recent: its
+    /// `jok`), which skips the assembly. False when the problem cannot (then the integrator
+    /// calls preconditioner_setup); the default cannot.
+    virtual bool preconditioner_rescale(double /*gamma*/, RhsPart /*part*/) { return false; }
     /// z = P^-1 r for the preconditioner set up last.
     virtual void preconditioner_solve(const double* r, double* z) = 0;
 

@@ -117,6 +117,7 @@ py::dict stats_dict(const IntegratorStats& s) {
     d["rhs_evaluations"] = s.rhs_evaluations;
     d["jacobian_setups"] = s.jacobian_setups;
     d["preconditioner_setups"] = s.preconditioner_setups;
+    d["preconditioner_rescales"] = s.preconditioner_rescales;
     d["preconditioner_solves"] = s.preconditioner_solves;
     d["newton_iterations"] = s.newton_iterations;
     d["linear_iterations"] = s.linear_iterations;
@@ -148,7 +149,10 @@ void bind_stats(py::module_& m) {
         .def_readonly("failed_steps", &IntegratorStats::failed_steps, "Error-test plus convergence failures.")
         .def_readonly("rhs_evaluations", &IntegratorStats::rhs_evaluations, "Evaluations of f.")
         .def_readonly("jacobian_setups", &IntegratorStats::jacobian_setups, "Jacobian evaluations.")
-        .def_readonly("preconditioner_setups", &IntegratorStats::preconditioner_setups, "Preconditioner setups.")
+        .def_readonly("preconditioner_setups", &IntegratorStats::preconditioner_setups,
+                      "Preconditioner setups with new Jacobian data.")
+        .def_readonly("preconditioner_rescales", &IntegratorStats::preconditioner_rescales,
+                      "Setups that only rescaled the last preconditioner to a new gamma (SUNDIALS' jok).")
         .def_readonly("preconditioner_solves", &IntegratorStats::preconditioner_solves, "Preconditioner solves.")
         .def_readonly("newton_iterations", &IntegratorStats::newton_iterations, "Nonlinear iterations.")
         .def_readonly("linear_iterations", &IntegratorStats::linear_iterations, "Krylov iterations.")

@@ -90,7 +90,7 @@ std::vector<OptionSpec> integrator_options() {
                       parse_block_solver,
                       "`gmres` only: how the block preconditioner solves its velocity and temperature blocks: "
                       "`lu` exactly (sparse LU), `amg` by three BoomerAMG V-cycles (hypre; cost linear in N), `auto` LU up "
-                      "to 700 particles, AMG above (docs/performance.md)",
+                      "to 500 particles, AMG above (docs/performance.md)",
                       "\"amg\""),
         integer_option(i, "krylov_dimension", MESOTHERM_CASE_FIELD(integrator.krylov_dimension), Range::non_negative(),
                        "`gmres` only: Krylov subspace dimension (0: the SUNDIALS default, 5)", "10"),

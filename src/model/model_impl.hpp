@@ -124,7 +124,9 @@ struct Model::Impl {
     std::int64_t blocks_built_at = -1;              // neighbour build count their patterns belong to
     // Made at the first preconditioner setup (an AMG solver starts MPI, see linear/mpi_runtime.hpp).
     std::unique_ptr<BlockSolverBackend> velocity_solver, temperature_solver;
-    double preconditioner_gamma = 0.0;
+    double preconditioner_gamma = 0.0;     // coupling of the x block to z_v (0 when x' = v is not in the part)
+    double blocks_gamma = 0.0;             // the gamma the blocks hold, 0: none set up
+    int blocks_part = -1;                  // the RhsPart they are for
 
     EnergyFlows flows;
     FlowRates last_rates;
@@ -175,6 +177,8 @@ struct Model::Impl {
     const CsrMatrix& current_pattern();
     /// Row scales of d y'/d y for the evaluated state: 1/m_i, 1/c_i, -P_i/c_i^2 (0 for held rows).
     void update_row_scales();
+    /// Factorises the preconditioner's blocks, which now hold I - gamma J for @p part.
+    void factor_blocks(double gamma, RhsPart part);
     /// Has every term f_part needs add its Jacobian blocks at (t, y) (after evaluate) to @p sink,
     /// setting @p on (the sink's channel switches) to that term's channels first.
     void add_term_jacobians(double t, const double* y, RhsPart part, DerivativeChannels& on, JacobianSink& sink);

@@ -93,6 +93,16 @@ void add_identity(const TwoHopNeighbourhoods& hoods, int width, CsrMatrix& block
     }
 }
 
+/// I - gamma J becomes I - (ratio gamma) J: every entry times ratio, plus 1 - ratio on the
+/// diagonal. The J part then carries an absolute error of about 1e-16, nothing beside 1.
+void rescale_block(const TwoHopNeighbourhoods& hoods, int width, double ratio, CsrMatrix& block) {
+    for (double& value : block.values) value *= ratio;
+    for (std::int64_t row = 0; row < block.rows; ++row) {
+        const int i = static_cast<int>(row / width);
+        block.values[block.row_start[row] + hoods.position(i, i) * width + row % width] += 1.0 - ratio;
+    }
+}
+
 void factor(BlockSolverBackend& solver, const CsrMatrix& block, int unknowns_per_node, const char* name) {
     try {
         solver.factor(block, unknowns_per_node);
@@ -106,6 +116,7 @@ void factor(BlockSolverBackend& solver, const CsrMatrix& block, int unknowns_per
 
 void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPart part) {
     Impl& m = *impl_;
+    m.blocks_gamma = 0.0;  // until the new blocks are factorised
     m.evaluate(t, y, part, true);
     m.update_row_scales();
     const int n = m.layout.particles, dim = m.layout.dim;
@@ -128,13 +139,34 @@ void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPar
         m.velocity_solver = make_block_solver(kind);
         m.temperature_solver = make_block_solver(kind);
     }
-    factor(*m.velocity_solver, m.velocity_block, dim, "velocity");
+    m.factor_blocks(gamma, part);
+}
+
+bool Model::preconditioner_rescale(double gamma, RhsPart part) {
+    Impl& m = *impl_;
+    if (m.blocks_gamma <= 0.0 || m.blocks_part != static_cast<int>(part) ||
+        m.blocks_built_at != m.neighbors.build_count() || !(gamma > 0.0))
+        return false;
+    const double ratio = gamma / m.blocks_gamma;
+    m.blocks_gamma = 0.0;  // until the factorisations below succeed
+    const TwoHopNeighbourhoods& hoods = m.current_hoods();
+    rescale_block(hoods, m.layout.dim, ratio, m.velocity_block);
+    rescale_block(hoods, 1, ratio, m.temperature_block);
     m.throw_if_stop_requested();
-    factor(*m.temperature_solver, m.temperature_block, 1, "temperature");
+    m.factor_blocks(gamma, part);
+    return true;
+}
+
+void Model::Impl::factor_blocks(double gamma, RhsPart part) {
+    factor(*velocity_solver, velocity_block, layout.dim, "velocity");
+    throw_if_stop_requested();
+    factor(*temperature_solver, temperature_block, 1, "temperature");
     // Without x' = v in the part the x block of P is the identity.
     const bool kinematics = part == RhsPart::Full ||
-                            (part == RhsPart::Implicit) == m.options.implicit_kinematics;
-    m.preconditioner_gamma = kinematics ? gamma : 0.0;
+                            (part == RhsPart::Implicit) == options.implicit_kinematics;
+    preconditioner_gamma = kinematics ? gamma : 0.0;
+    blocks_gamma = gamma;
+    blocks_part = static_cast<int>(part);
 }
 
 void Model::preconditioner_solve(const double* r, double* z) {

@@ -105,13 +105,19 @@ int jacobian_times_trampoline(N_Vector v, N_Vector jv, realtype t, N_Vector y, N
     });
 }
 
-int preconditioner_setup_trampoline(realtype t, N_Vector y, N_Vector /*fy*/, booleantype /*jok*/,
+int preconditioner_setup_trampoline(realtype t, N_Vector y, N_Vector /*fy*/, booleantype jok,
                                     booleantype* jacobian_current, realtype gamma, void* user_data) {
     CallbackContext& context = context_of(user_data);
     ScopedPhaseTimer timer(context.seconds.jacobian);
-    // The seam gives no cheap way to reuse old blocks with a new gamma, so always rebuild.
-    *jacobian_current = SUNTRUE;
     return guarded(context, "preconditioner setup", t, [&] {
+        // jacobian_current false tells SUNDIALS the data is old: a Newton failure then brings
+        // a fresh setup (jok false) instead of a smaller step.
+        if (jok && context.problem->preconditioner_rescale(gamma, context.jacobian_part)) {
+            *jacobian_current = SUNFALSE;
+            ++context.preconditioner_rescales;
+            return;
+        }
+        *jacobian_current = SUNTRUE;
         context.problem->preconditioner_setup(t, data_of(y), gamma, context.jacobian_part);
     });
 }

@@ -33,6 +33,7 @@ struct CallbackContext {
     RhsPart jacobian_part = RhsPart::Full;   ///< part whose Jacobian the Newton iteration needs
     JacobianAssembler* assembler = nullptr;  ///< set for matrix-based linear solvers
     PhaseSeconds seconds;                    ///< per-phase wall time
+    std::int64_t preconditioner_rescales = 0;  ///< setups served by OdeProblem::preconditioner_rescale
     std::string callback_error;              ///< last exception caught in a callback
     std::string solver_message;              ///< last error reported by SUNDIALS itself
     const std::atomic<bool>* stop_flag = nullptr;  ///< raised: every callback returns -1 at once
@@ -52,7 +53,8 @@ int jacobian_trampoline(realtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void
 /// Jacobian-vector product (CVLsJacTimesVecFn / ARKLsJacTimesVecFn).
 int jacobian_times_trampoline(N_Vector v, N_Vector jv, realtype t, N_Vector y, N_Vector fy,
                               void* user_data, N_Vector tmp);
-/// Preconditioner setup (CVLsPrecSetupFn / ARKLsPrecSetupFn); always recomputes.
+/// Preconditioner setup (CVLsPrecSetupFn / ARKLsPrecSetupFn): rescales the last one to the new
+/// gamma when SUNDIALS allows it (jok) and the problem can, else recomputes.
 int preconditioner_setup_trampoline(realtype t, N_Vector y, N_Vector fy, booleantype jok,
                                     booleantype* jacobian_current, realtype gamma, void* user_data);
 /// Preconditioner solve (CVLsPrecSolveFn / ARKLsPrecSolveFn).

@@ -231,6 +231,7 @@ void SundialsIntegrator::reset(double t, const double* y) {
     reached_ = t;
     showing_output_ = false;
     callbacks_.seconds = PhaseSeconds{};
+    callbacks_.preconditioner_rescales = 0;
     callbacks_.callback_error.clear();
     callbacks_.solver_message.clear();
     last_recovered_error_.clear();
@@ -244,6 +245,7 @@ IntegratorStats SundialsIntegrator::stats() const {
     s.neighbor_rebuilds = problem_.neighbor_rebuilds();
     s.model_evaluations = problem_.model_evaluations();
     s.klu_symbolic_analyses = assembler_ ? assembler_->symbolic_analyses() : 0;
+    s.preconditioner_rescales = callbacks_.preconditioner_rescales;
     s.rhs_seconds = callbacks_.seconds.rhs;
     s.jacobian_seconds = callbacks_.seconds.jacobian;
     s.linear_solve_seconds = callbacks_.seconds.linear_solve;
