@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -58,10 +59,10 @@ std::string cells_override(const ScalingRun& run) {
 }
 
 /// Mean wall time of one full right-hand side at the initial state (each call at a new t, so
-/// none is served from the model's last evaluation).
-double seconds_per_rhs(Model& model, const Vector& y) {
+/// none is served from the model's last evaluation); about 3e5 particle-evaluations, at least 3.
+double seconds_per_rhs(Model& model, const Vector& y, std::int64_t particles) {
     Vector ydot(y.size());
-    const int calls = 3;
+    const int calls = int(std::clamp<std::int64_t>(300000 / particles, 3, 300));
     model.rhs(0.0, y.data(), ydot.data(), RhsPart::Full);  // builds the list and buffers once
     const auto start = Clock::now();
     for (int k = 1; k <= calls; ++k) model.rhs(1e-9 * k, y.data(), ydot.data(), RhsPart::Full);
@@ -74,6 +75,7 @@ IntegratorStats difference(const IntegratorStats& after, const IntegratorStats& 
     d.steps = after.steps - before.steps;
     d.rhs_evaluations = after.rhs_evaluations - before.rhs_evaluations;
     d.preconditioner_setups = after.preconditioner_setups - before.preconditioner_setups;
+    d.preconditioner_rescales = after.preconditioner_rescales - before.preconditioner_rescales;
     d.newton_iterations = after.newton_iterations - before.newton_iterations;
     d.linear_iterations = after.linear_iterations - before.linear_iterations;
     return d;
@@ -93,7 +95,7 @@ void scaling(benchmark::State& state, ScalingRun run, int warm_up, int steps) {
             particles = system.size();
             {
                 Model probe(system, c.model);
-                rhs_seconds = seconds_per_rhs(probe, probe.initial_state());
+                rhs_seconds = seconds_per_rhs(probe, probe.initial_state(), particles);
             }
             Simulation sim(system, c.model, c.integrator);
             setup_seconds = seconds_since(setup_start);
@@ -119,6 +121,7 @@ void scaling(benchmark::State& state, ScalingRun run, int warm_up, int steps) {
     state.counters["krylov_per_newton"] = double(stats.linear_iterations) / newton;
     state.counters["rhs_per_step"] = double(stats.rhs_evaluations) / n_steps;
     state.counters["psetups_per_step"] = double(stats.preconditioner_setups) / n_steps;
+    state.counters["rescales_per_step"] = double(stats.preconditioner_rescales) / n_steps;
     state.counters["seconds_per_rhs"] = rhs_seconds;
     state.counters["step_in_rhs_evaluations"] = per_step / rhs_seconds;
     state.counters["setup_seconds"] = setup_seconds;
