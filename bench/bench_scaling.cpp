@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_registration.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/case_file.hpp"
 #include "mesotherm/simulation.hpp"
@@ -145,10 +146,7 @@ const bool registered = [] {
         const int lattice_sites = run.dimension == 2 ? 2 : 4;
         const long n = long(lattice_sites) * run.cells[0] * run.cells[1] * (run.dimension == 3 ? run.cells[2] : 1);
         const std::string name = "scaling/" + std::to_string(run.dimension) + "d/" + std::to_string(n);
-        benchmark::RegisterBenchmark(name.c_str(), scaling, run, warm_up, steps)
-            ->UseManualTime()
-            ->Iterations(1)
-            ->Unit(benchmark::kSecond);
+        bench::register_whole_run(name, scaling, run, warm_up, steps);
     }
     return true;
 }();

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <string>
 
+#include "bench_registration.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/case_file.hpp"
 #include "mesotherm/simulation.hpp"
@@ -90,11 +91,7 @@ const bool registered = [] {
     } runs[] = {{Method::CvodeBdf, 1.0},   {Method::ArkodeImex, 1.0}, {Method::ArkodeDirk, 1.0},
                 {Method::CvodeAdams, 0.01}, {Method::ArkodeErk, 0.01}, {Method::Verlet, 0.01}};
     for (const auto& run : runs) {
-        benchmark::RegisterBenchmark(("viscous_squeeze/" + to_string(run.method)).c_str(), squeeze, run.method,
-                                     run.fraction)
-            ->UseManualTime()
-            ->Iterations(1)
-            ->Unit(benchmark::kSecond);
+        bench::register_whole_run("viscous_squeeze/" + to_string(run.method), squeeze, run.method, run.fraction);
     }
     return true;
 }();
