@@ -14,7 +14,7 @@
 #include "mesotherm/model.hpp"
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
-#include "support/open_mpi_leak_hooks.hpp"
+#include "linear/open_mpi_leak_hooks.hpp"
 
 namespace mesotherm {
 namespace {

@@ -12,7 +12,7 @@
 
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
-#include "support/open_mpi_leak_hooks.hpp"  // 1088 particles on GMRES: the AMG blocks
+#include "linear/open_mpi_leak_hooks.hpp"  // 1088 particles on GMRES: the AMG blocks
 #include "threading.hpp"
 
 namespace mesotherm {
