@@ -1,10 +1,10 @@
 #pragma once
 // Include in exactly one source of an executable that may run the AMG preconditioner, which
 // starts Open MPI (for hypre): the test programs that reach it, and the CLI in sanitized builds
-// (src/cli/sanitize/, which the CLI tests run as a child process). Under the sanitizers Open MPI leaks at MPI_Finalize inside its
-// plugins; kept loaded (no dlclose) and unwound slowly, those stacks name Open MPI's libraries,
-// and only they are suppressed, so a leak in mesotherm's code still fails the test. Without
-// the sanitizers the hooks are never called.
+// (src/cli/sanitize/; the CLI tests run it as a child process). Under the sanitizers Open MPI
+// leaks at MPI_Finalize inside its plugins; kept loaded (no dlclose) and unwound slowly, those
+// stacks name Open MPI's libraries, and only they are suppressed, so a leak in mesotherm's code
+// still fails. Without the sanitizers the hooks are never called.
 #include <cstdlib>
 
 extern "C" const char* __asan_default_options() { return "fast_unwind_on_malloc=0"; }

@@ -85,11 +85,11 @@ private:
     CsrMatrix& temperature_;
 };
 
-/// Adds the identity to @p block (every row holds its diagonal: i is in hood(i)).
-void add_identity(const TwoHopNeighbourhoods& hoods, int width, CsrMatrix& block) {
+/// Adds @p amount times the identity to @p block (every row holds its diagonal: i is in hood(i)).
+void add_to_diagonal(const TwoHopNeighbourhoods& hoods, int width, double amount, CsrMatrix& block) {
     for (std::int64_t row = 0; row < block.rows; ++row) {
         const int i = static_cast<int>(row / width);
-        block.values[block.row_start[row] + hoods.position(i, i) * width + row % width] += 1.0;
+        block.values[block.row_start[row] + hoods.position(i, i) * width + row % width] += amount;
     }
 }
 
@@ -97,10 +97,7 @@ void add_identity(const TwoHopNeighbourhoods& hoods, int width, CsrMatrix& block
 /// diagonal. The J part then carries an absolute error of about 1e-16, nothing beside 1.
 void rescale_block(const TwoHopNeighbourhoods& hoods, int width, double ratio, CsrMatrix& block) {
     for (double& value : block.values) value *= ratio;
-    for (std::int64_t row = 0; row < block.rows; ++row) {
-        const int i = static_cast<int>(row / width);
-        block.values[block.row_start[row] + hoods.position(i, i) * width + row % width] += 1.0 - ratio;
-    }
+    add_to_diagonal(hoods, width, 1.0 - ratio, block);
 }
 
 void factor(BlockSolverBackend& solver, const CsrMatrix& block, int unknowns_per_node, const char* name) {
@@ -131,8 +128,8 @@ void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPar
     StiffBlockSink sink(dim, gamma, {m.force_scale, m.heat_scale, m.gradient_scale}, hoods, m.velocity_block,
                         m.temperature_block);
     m.add_term_jacobians(t, y, part, sink.on, sink);
-    add_identity(hoods, dim, m.velocity_block);
-    add_identity(hoods, 1, m.temperature_block);
+    add_to_diagonal(hoods, dim, 1.0, m.velocity_block);
+    add_to_diagonal(hoods, 1, 1.0, m.temperature_block);
     m.throw_if_stop_requested();  // each factorisation is one uninterruptible library call
     if (!m.velocity_solver) {
         const BlockSolver kind = resolve_block_solver(m.options.block_solver, n);
