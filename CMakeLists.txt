@@ -76,9 +76,9 @@ if(MESOTHERM_BUILD_TESTS)
   endif()
   if(MESOTHERM_BUILD_CHECKS)
     include(cmake/MesothermHeaderCheck.cmake)
-    # Every public header compiles on its own, seeing only what a consumer sees (Eigen).
+    # Every public header compiles on its own, seeing only what a consumer sees (Eigen, MPI's C API).
     mesotherm_add_header_check(mesotherm_headers_standalone
-      INCLUDE_DIR ${PROJECT_SOURCE_DIR}/include LINK Eigen3::Eigen)
+      INCLUDE_DIR ${PROJECT_SOURCE_DIR}/include LINK Eigen3::Eigen MPI::MPI_C)
     add_test(NAME headers_standalone
       COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target mesotherm_headers_standalone)
     add_test(NAME sundials_outside_supported_range_is_refused

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include "mesotherm/error.hpp"
+#include "mesotherm/parallel/communicator.hpp"
+#include "parallel/collectives.hpp"
 
 namespace mesotherm {
 namespace {
@@ -14,7 +16,8 @@ const char* axis_name(int axis) { return axis == 0 ? "x" : axis == 1 ? "y" : "z"
 }  // namespace
 
 BlowUpDetector::BlowUpDetector(const Simulation& simulation, std::int64_t first_step)
-    : simulation_(simulation), layout_(simulation.layout()), box_(simulation.model().system().box()) {
+    : simulation_(simulation), layout_(simulation.layout()), box_(simulation.system().box()),
+      ids_(simulation.particle_ids()) {
     good_.time = simulation.time();
     good_.step = first_step;
     good_.y = Eigen::Map<const Vector>(simulation.state(), layout_.size());
@@ -31,7 +34,7 @@ std::string BlowUpDetector::find_blow_up(const double* y) const {
         const std::int64_t within = i - layout_.offset(block);
         const std::int64_t particle = block == Block::Temperature ? within : within / layout_.dim;
         const char* what = block == Block::Position ? "position" : block == Block::Velocity ? "velocity" : "temperature";
-        return fmt::format("the {} of particle {} is not finite ({})", what, particle, y[i]);
+        return fmt::format("the {} of particle {} is not finite ({})", what, ids_[particle], y[i]);
     }
     for (int axis = 0; axis < layout_.dim; ++axis) {
         if (box_.periodic(axis)) continue;
@@ -42,7 +45,7 @@ std::string BlowUpDetector::find_blow_up(const double* y) const {
             if (x >= lo && x <= hi) continue;
             return fmt::format("particle {} flew out of the box: {} = {:.6g} lies more than {} box lengths ({:.6g}) "
                                "beyond the box [{:.6g}, {:.6g}] on the free axis {}",
-                               p, axis_name(axis), x, runaway_box_lengths, margin, box_.lo[axis], box_.hi[axis],
+                               ids_[p], axis_name(axis), x, runaway_box_lengths, margin, box_.lo[axis], box_.hi[axis],
                                axis_name(axis));
         }
     }
@@ -52,14 +55,20 @@ std::string BlowUpDetector::find_blow_up(const double* y) const {
 void BlowUpDetector::check(double t, const double* y) {
     const std::string cause = find_blow_up(y);
     const std::int64_t step = good_.step + 1;
-    if (!cause.empty())
-        throw Error(fmt::format("blow-up at t = {} (step {}): {}; the last good state is at t = {} (step {})", t, step,
-                                cause, good_.time, good_.step));
+    const auto fail_on_blow_up = [&] {
+        if (!cause.empty())
+            throw Error(fmt::format("blow-up at t = {} (step {}): {}; the last good state is at t = {} (step {})", t,
+                                    step, cause, good_.time, good_.step));
+    };
+    // Distributed: every process keeps the same last good step, so all fail together.
+    if (simulation_.distributed()) agree_on_failure(simulation_.communicator()->handle(), fail_on_blow_up);
+    else fail_on_blow_up();
+    const EnergyFlows flows = simulation_.flows();
     const std::lock_guard<std::mutex> lock(mutex_);
     good_.time = t;
     good_.step = step;
     good_.y = Eigen::Map<const Vector>(y, layout_.size());
-    good_.flows = simulation_.flows();
+    good_.flows = flows;
 }
 
 }  // namespace mesotherm

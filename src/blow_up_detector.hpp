@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "mesotherm/simulation.hpp"
 
@@ -46,6 +47,7 @@ private:
     const Simulation& simulation_;
     StateLayout layout_;
     Box box_;
+    std::vector<int> ids_;  // particle id of each particle in the state (this process's, when distributed)
     GoodState good_;
     mutable std::mutex mutex_;  // good_ is read by the stop watchdog's thread
 };

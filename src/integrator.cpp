@@ -124,7 +124,16 @@ std::string to_string(const IntegratorStats& s) {
         s.total_seconds);
 }
 
-LinearSolver resolve_linear_solver(LinearSolver requested, std::int64_t size) {
+LinearSolver resolve_linear_solver(LinearSolver requested, const OdeProblem& problem) {
+    if (problem.global_size() != problem.size()) {
+        // Distributed: no process holds the whole Jacobian for a direct factorisation.
+        require(requested == LinearSolver::Automatic || requested == LinearSolver::Gmres,
+                fmt::format("integrator.linear_solver = \"{}\" needs the whole Jacobian on one process; a run on "
+                            "several MPI processes solves with gmres (the default there)",
+                            to_string(requested)));
+        return LinearSolver::Gmres;
+    }
+    const std::int64_t size = problem.size();
     if (requested != LinearSolver::Automatic) return requested;
     // Dense LU is cheapest for tiny systems; then sparse LU, until its fill-in costs more than
     // GMRES with the block preconditioner (equal at 1600 unknowns: docs/performance.md).

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -17,6 +18,8 @@
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_writer.hpp"
 #include "output_lock.hpp"
+#include "mesotherm/parallel/communicator.hpp"
+#include "parallel/collectives.hpp"
 #include "stop_watchdog.hpp"
 
 namespace mesotherm {
@@ -57,18 +60,30 @@ SolverStatistics statistics_of(const IntegratorStats& s, const std::string& back
             {"total_seconds", s.total_seconds}};
 }
 
-/// The checkpoint of state @p y at time @p time of @p sim's system.
+/// Runs @p body on the process that writes files (the only one, or rank 0); in a distributed
+/// run every process then fails with the root's error, if any, so that all end the same way.
+void on_root(const Simulation& sim, const std::function<void()>& body) {
+    if (!sim.distributed()) return body();
+    agree_on_failure(sim.communicator()->handle(), [&] {
+        if (sim.is_root()) body();
+    });
+}
+
+/// The checkpoint of state @p y (layout of sim.state()) at time @p time of @p sim's system:
+/// the whole state on the root, empty elsewhere. Collective.
 CheckpointData checkpoint_of(const Simulation& sim, double time, const double* y, const EnergyFlows& f,
                              const std::string& case_text, std::int64_t step) {
     CheckpointData data;
-    const StateLayout layout = sim.layout();
+    const Vector whole = sim.gathered_state(y);
+    const StateLayout layout{sim.system().dim(), sim.system().size()};
     data.time = time;
     data.step = step;
-    data.box = sim.model().system().box();
-    data.masses = sim.model().system().masses();
-    data.x = layout.positions(y);
-    data.v = layout.velocities(y);
-    data.T = layout.temperatures(y);
+    data.box = sim.system().box();
+    data.masses = sim.system().masses();
+    if (!sim.is_root()) return data;
+    data.x = layout.positions(whole.data());
+    data.v = layout.velocities(whole.data());
+    data.T = layout.temperatures(whole.data());
     data.case_text = case_text;
     data.extra = {{"dissipated", f.dissipated},          {"reservoir_heat", f.reservoir_heat},
                   {"prescribed_work", f.prescribed_work}, {"external_work", f.external_work},
@@ -83,17 +98,21 @@ struct FileIdentity {
 };
 
 /// Installs the run's stop flag and blow-up check on the integrator, and removes them again.
+/// A distributed run watches no flag inside a step: its processes agree on a stop between
+/// advances (a stop seen by one process mid-step would leave the others waiting for it).
 class IntegratorWatch {
 public:
     IntegratorWatch(Simulation& sim, const std::atomic<bool>* stop, BlowUpDetector& detector)
-        : integrator_(sim.integrator()), model_(sim.model()) {
-        integrator_.set_stop_flag(stop);
-        model_.set_stop_flag(stop);  // a stop abandons a long evaluation instead of waiting for it
+        : integrator_(sim.integrator()), model_(sim.distributed() ? nullptr : &sim.model()) {
+        if (model_ != nullptr) {
+            integrator_.set_stop_flag(stop);
+            model_->set_stop_flag(stop);  // a stop abandons a long evaluation instead of waiting for it
+        }
         integrator_.set_step_check([&detector](double t, const double* y) { detector.check(t, y); });
     }
     ~IntegratorWatch() {
         integrator_.set_stop_flag(nullptr);
-        model_.set_stop_flag(nullptr);
+        if (model_ != nullptr) model_->set_stop_flag(nullptr);
         integrator_.set_step_check({});
     }
     IntegratorWatch(const IntegratorWatch&) = delete;
@@ -101,42 +120,52 @@ public:
 
 private:
     Integrator& integrator_;
-    Model& model_;
+    Model* model_;
 };
 
 /// Writes frames and checkpoints for one run.
 class RunRecorder {
 public:
     RunRecorder(Simulation& sim, const RunOptions& options, const std::string& case_text, std::int64_t first_step)
-        : sim_(sim), options_(options), case_text_(case_text), first_step_(first_step),
-          writer_(options.output, sim.model().system().box(), sim.model().system().masses(),
-                  writer_options(case_text, options.author)),
-          output_identity_(identity_of_output()) {}
+        : sim_(sim), options_(options), case_text_(case_text), first_step_(first_step) {
+        on_root(sim_, [&] {
+            writer_.emplace(options.output, sim.system().box(), sim.system().masses(),
+                            writer_options(case_text, options.author));
+            output_identity_ = identity_of_output();
+        });
+    }
 
     std::int64_t step_number() const { return first_step_ + sim_.stats().steps; }
 
     EnergyParts write_frame() {
         const std::lock_guard<std::mutex> io(io_mutex_);
-        const Matrix x = sim_.positions(), v = sim_.velocities();
-        const Vector T = sim_.temperatures();
+        // Collective: every process contributes its particles; the root writes.
+        const Vector whole = sim_.gathered_state();
         Matrix forces;
-        if (options_.write_forces) forces = sim_.model().total_forces(sim_.state(), sim_.time());
+        if (options_.write_forces) forces = sim_.gathered_forces();
         const std::vector<ParticleScalarField> fields = particle_scalars();
-        writer_.append_frame(step_number(), sim_.time(), x, v, T, options_.write_forces ? &forces : nullptr,
-                             &fields);
         const EnergyParts energy = sim_.energy();
-        writer_.append_observables(step_number(), sim_.time(), observables(energy, sim_.flows()));
-        writer_.flush();
-        require_output_in_place();
+        const EnergyFlows flows = sim_.flows();
+        on_root(sim_, [&] {
+            const StateLayout layout{sim_.system().dim(), sim_.system().size()};
+            const Matrix x = layout.positions(whole.data()), v = layout.velocities(whole.data());
+            const Vector T = layout.temperatures(whole.data());
+            writer_->append_frame(step_number(), sim_.time(), x, v, T, options_.write_forces ? &forces : nullptr,
+                                  &fields);
+            writer_->append_observables(step_number(), sim_.time(), observables(energy, flows));
+            writer_->flush();
+            require_output_in_place();
+        });
+        ++frames_;
         stats_at_last_frame_ = statistics_of(sim_.stats(), sim_.integrator().description());
         return energy;
     }
 
-    /// The `[run] fields` of the current state, in the order given.
+    /// The `[run] fields` of the current state, in the order given (every particle on the root). Collective.
     std::vector<ParticleScalarField> particle_scalars() {
         std::vector<ParticleScalarField> scalars;
         if (options_.fields.empty()) return scalars;
-        const ParticleFields fields = sim_.model().particle_fields(sim_.state(), sim_.time());
+        const ParticleFields fields = sim_.gathered_fields();
         for (const std::string& name : options_.fields) {
             const ParticleFieldInfo& info = *find_particle_field(name);  // validated by RunOptions
             scalars.push_back({info.name, info.unit, fields.*info.member});
@@ -169,12 +198,14 @@ public:
         CheckpointData data = make_checkpoint(sim_, case_text_, step_number());
         data.author = options_.author;
         data.observables = observables(sim_.energy(), sim_.flows());
-        try {
-            write_checkpoint(options_.checkpoint_path(), data);
-        } catch (const Error&) {
-            require_output_in_place();  // a removed directory is the cause to name, not its symptom
-            throw;
-        }
+        on_root(sim_, [&] {
+            try {
+                write_checkpoint(options_.checkpoint_path(), data);
+            } catch (const Error&) {
+                require_output_in_place();  // a removed directory is the cause to name, not its symptom
+                throw;
+            }
+        });
     }
 
     void finish() {
@@ -202,20 +233,22 @@ public:
         return error;
     }
 
-    /// Frames written (from the watchdog's thread too, once it has taken over).
-    std::int64_t frames() const { return writer_.frame_count(); }
+    /// Frames written (from the watchdog's thread too, once it has taken over); the same on every process.
+    std::int64_t frames() const { return frames_; }
 
 private:
     /// Checkpoints @p good (the caller holds io_mutex_).
     void checkpoint_good_state(const GoodState& good) {
-        write_checkpoint(options_.checkpoint_path(),
-                         checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step));
+        const CheckpointData data = checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step);
+        on_root(sim_, [&] { write_checkpoint(options_.checkpoint_path(), data); });
     }
 
     /// Writes the case and @p statistics under /parameters and closes the file (the caller holds io_mutex_).
     void close_output(const SolverStatistics& statistics) {
-        writer_.write_parameters(case_text_, statistics);
-        writer_.close();
+        on_root(sim_, [&] {
+            writer_->write_parameters(case_text_, statistics);
+            writer_->close();
+        });
     }
 
     FileIdentity identity_of_output() const {
@@ -250,8 +283,9 @@ private:
     std::mutex io_mutex_;  // the stop watchdog's thread may take the output over
     SolverStatistics stats_at_last_frame_;
     std::int64_t first_step_;
-    H5mdWriter writer_;
+    std::optional<H5mdWriter> writer_;  // on the root only
     FileIdentity output_identity_;
+    std::int64_t frames_ = 0;
 };
 
 }  // namespace
@@ -305,18 +339,19 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
     require(options.t_end > start, "run.t_end (" + std::to_string(options.t_end) +
                                        ") must lie after the start time " + std::to_string(start));
     const auto wall_start = std::chrono::steady_clock::now();
-    OutputLock lock(options.output);  // before the writer truncates anything
+    std::optional<OutputLock> lock;
+    on_root(sim, [&] { lock.emplace(options.output); });  // before the writer truncates anything
     RunRecorder recorder(sim, options, case_text, continuation.first_step);
     BlowUpDetector detector(sim, recorder.step_number());
     const IntegratorWatch watch(sim, hooks.stop_requested, detector);
     StopArbiter arbiter;
     // Declared after what it uses, so it stops before they go.
     std::unique_ptr<StopWatchdog> watchdog;
-    if (hooks.stop_requested && hooks.on_unanswered_stop) {
+    if (hooks.stop_requested && hooks.on_unanswered_stop && !sim.distributed()) {
         watchdog = std::make_unique<StopWatchdog>(*hooks.stop_requested, hooks.stop_grace_seconds, arbiter, [&] {
             const GoodState good = detector.last_good_copy();
             const std::string error = recorder.take_over(good);
-            lock.release();
+            lock->release();
             RunResult ended;
             ended.interrupted = true;
             ended.time = good.time;
@@ -357,7 +392,11 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
 
     const auto frame_count = static_cast<std::int64_t>(std::ceil((options.t_end - start) / options.output_interval - 1e-9));
     double next_checkpoint = options.checkpoint_interval > 0.0 ? start + options.checkpoint_interval : INFINITY;
-    auto stop_requested = [&] { return hooks.stop_requested && hooks.stop_requested->load(); };
+    auto stop_requested = [&] {
+        const bool here = hooks.stop_requested && hooks.stop_requested->load();
+        if (!sim.distributed()) return here;
+        return !all_ranks(sim.communicator()->handle(), !here);  // a stop on any process stops all
+    };
 
     for (std::int64_t k = 1; k <= frame_count && !result.interrupted; ++k) {
         const double frame_time = std::min(options.t_end, start + double(k) * options.output_interval);

@@ -136,6 +136,17 @@ public:
     /// Kinetic, potential and thermal energy and the dissipation rate at (t, y); reuses the
     /// last evaluation when that was at the same point.
     EnergyParts energy_parts(const double* y, double t = 0.0);
+    /// Declares particles [@p owned, N) ghost copies of particles another process owns (a
+    /// DistributedModel's local model): they are evaluated, since the owned particles'
+    /// neighbours need them, but left out of the energies, flows and dissipation rate, which
+    /// then sum over [0, owned) only. Default: all N are owned. Call before evaluating.
+    void set_owned_particles(int owned);
+    /// Particles that count in the sums (see set_owned_particles).
+    int owned_particles() const;
+    /// The largest distance at which two particles interact (the neighbour list's cutoff).
+    double interaction_range() const;
+    /// The neighbour list's skin (options().skin times r0).
+    double neighbor_skin() const;
     /// Boundary flows accumulated over the accepted steps so far.
     const EnergyFlows& flows() const;
     /// Restarts the flow accumulators (e.g. after resetting an integrator), starting at (t, y).

@@ -12,6 +12,8 @@
 
 namespace mesotherm {
 
+class Communicator;
+
 /// Which part of f a Jacobian or product refers to.
 enum class RhsPart {
     Full,      ///< f = f_explicit + f_implicit
@@ -31,6 +33,11 @@ public:
     virtual StateLayout layout() const = 0;
     /// Number of unknowns, layout().size().
     std::int64_t size() const { return layout().size(); }
+    /// The communicator over which the state is distributed (this process holds layout() of
+    /// it), or null for a problem on one process (the default).
+    virtual const Communicator* communicator() const { return nullptr; }
+    /// Unknowns over all processes (size() on one process).
+    virtual std::int64_t global_size() const { return size(); }
 
     /// ydot = f_part(t, y).
     virtual void rhs(double t, const double* y, double* ydot, RhsPart part) = 0;

@@ -55,6 +55,10 @@ struct TermState {
     ConstVectorMap T;               ///< N temperatures
     const NeighborList& list;       ///< the neighbour list the geometry was built from
     const PairGeometry& pairs;      ///< shared pair geometry at x
+    /// Particles [0, owned) are this process's own; the rest are ghost copies of another
+    /// process's particles (Model::set_owned_particles). Scalar outputs (potential energy,
+    /// dissipation rate) sum over the owned ones only; per-particle outputs cover all N.
+    int owned;
 };
 
 /// Outputs a term adds to (zeroed by the model before the first term). The same struct carries

@@ -1,5 +1,6 @@
 // The `mesotherm` program: one CLI11 subcommand per file in this folder.
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,7 @@
 #include "command.hpp"
 #include "compare_command.hpp"
 #include "export_command.hpp"
+#include "parallel_session.hpp"
 
 #ifndef MESOTHERM_VERSION
 #define MESOTHERM_VERSION "0.1.0"  // the project() version in CMakeLists.txt
@@ -19,6 +21,7 @@ using namespace mesotherm::cli;
 
 // Messages go on one line so scripts can grep them.
 int report(const std::string& message, int status) {
+    if (!this_process_prints()) return status;
     std::string line = message;
     for (char& c : line)
         if (c == '\n') c = ' ';
@@ -51,19 +54,37 @@ int run_program(int argc, char** argv) {
         return report(std::string(error.what()) + " (see mesotherm --help)", exit_bad_input);
     }
 
-    for (const Command& command : commands)
-        if (command.parser->parsed()) return command.run();
+    for (const Command& command : commands) {
+        if (!command.parser->parsed()) continue;
+        const std::string name = command.parser->get_name();
+        if (parallel_session().world() != nullptr && name != "run" && name != "restart")
+            return report("'mesotherm " + name + "' runs on one process; only run and restart take mpirun -np P",
+                          exit_bad_input);
+        return command.run();
+    }
     return report("no command given (see mesotherm --help)", exit_bad_input);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::unique_ptr<ParallelSession> session;
     try {
-        return run_program(argc, argv);
-    } catch (const InputError& error) {
-        return report(error.what(), exit_bad_input);
+        session = std::make_unique<ParallelSession>();
     } catch (const std::exception& error) {
         return report(error.what(), exit_failure);
     }
+    set_parallel_session(session.get());
+    // Under mpirun every process fails alike (the library agrees on failures): rank 0 reports.
+    int status = exit_failure;
+    try {
+        status = run_program(argc, argv);
+    } catch (const InputError& error) {
+        status = report(error.what(), exit_bad_input);
+    } catch (const std::exception& error) {
+        status = report(error.what(), exit_failure);
+    }
+    set_parallel_session(nullptr);
+    session.reset();  // MPI_Finalize, after every simulation is gone
+    return status;
 }

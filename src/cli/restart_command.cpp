@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "command.hpp"
+#include "parallel_session.hpp"
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/run.hpp"
 
@@ -62,13 +63,24 @@ int restart_run(const RestartOptions& options) {
     std::unique_ptr<Simulation> simulation;
     try {
         // Groups, masses and the box come from the case's initial state, as in the original run.
-        simulation = std::make_unique<Simulation>(build_system(run_case), run_case.model, run_case.integrator);
-        const StateLayout layout = simulation->layout();
-        if (data.x.cols() != layout.particles || data.x.rows() != layout.dim)
+        System system = build_system(run_case);
+        if (data.x.cols() != system.size() || data.x.rows() != system.dim())
             throw Error(fmt::format("the checkpoint holds {} particles in {}D but its case builds {} in {}D",
-                                    data.x.cols(), data.x.rows(), layout.particles, layout.dim));
-        const Vector y = state_of(data, layout);
-        simulation->restart(data.time, y.data(), flows_from_checkpoint(data));
+                                    data.x.cols(), data.x.rows(), system.size(), system.dim()));
+        const Communicator* world = parallel_session().world();
+        if (world == nullptr) {
+            simulation = std::make_unique<Simulation>(system, run_case.model, run_case.integrator);
+            const Vector y = state_of(data, simulation->layout());
+            simulation->restart(data.time, y.data(), flows_from_checkpoint(data));
+        } else {
+            // Distributed: the domains are cut at the checkpoint's positions (any process count).
+            system.positions() = data.x;
+            system.velocities() = data.v;
+            system.temperatures() = data.T;
+            simulation = std::make_unique<Simulation>(system, run_case.model, run_case.integrator, data.time, world);
+            const Vector y = Eigen::Map<const Vector>(simulation->state(), simulation->layout().size());
+            simulation->restart(data.time, y.data(), flows_from_checkpoint(data));
+        }
     } catch (const Error& error) {
         throw InputError(options.checkpoint_path + ": " + error.what());
     }

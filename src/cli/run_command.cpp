@@ -17,6 +17,8 @@
 
 #include "command.hpp"
 #include "mesotherm/run.hpp"
+#include "mesotherm/parallel/communicator.hpp"
+#include "parallel_session.hpp"
 
 namespace mesotherm::cli {
 namespace {
@@ -163,7 +165,8 @@ int run_case(const RunCommandOptions& options) {
     const Case run_case = load_case_input(options.case_path, overrides);
     std::unique_ptr<Simulation> simulation;
     try {
-        simulation = std::make_unique<Simulation>(build_system(run_case), run_case.model, run_case.integrator);
+        simulation = std::make_unique<Simulation>(build_system(run_case), run_case.model, run_case.integrator, 0.0,
+                                                  parallel_session().world());
     } catch (const Error& error) {
         throw InputError(run_case.name + ": " + error.what());
     }
@@ -194,6 +197,13 @@ namespace {
 
 }  // namespace
 
+std::string description_of(Simulation& simulation) {
+    std::string text = simulation.integrator().description();
+    if (simulation.distributed())
+        text += fmt::format(", {} MPI processes", simulation.communicator()->size());
+    return text;
+}
+
 std::string toml_string(const std::string& value) {
     std::string text = "\"";
     for (char c : value) {
@@ -213,6 +223,8 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
 
     StopRequest stop;
     StopOnSignal stop_on_signal(stop);
+    const bool prints = simulation.is_root();  // one report for all processes of a distributed run
+    quiet = quiet || !prints;
     const bool terminal = ::isatty(2) == 1;
     RunHooks hooks;
     hooks.stop_requested = &stop.requested;
@@ -229,6 +241,7 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
     try {
         result = run_simulation(simulation, options, run_case.run_text, hooks, continuation);
     } catch (const Error& error) {
+        if (!prints) return exit_failure;
         if (!quiet && terminal) std::cerr << '\n';
         std::string line = error.what();
         for (char& c : line)
@@ -239,8 +252,9 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
         return exit_failure;
     }
     if (!quiet && terminal) std::cerr << '\n';
-    std::cout << summary(result, start, simulation.integrator().description());
+    if (prints) std::cout << summary(result, start, description_of(simulation));
     if (result.interrupted) {
+        if (!prints) return exit_status_after_signal(stop.signal.load());
         const int signal = stop.signal.load();
         std::cerr << "mesotherm: stopped by " << (signal == SIGTERM ? "SIGTERM" : "SIGINT") << " at t = " << result.time
                   << "; continue with: mesotherm restart " << result.checkpoint << "\n";

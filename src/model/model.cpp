@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <fmt/format.h>
+
 #include "mesotherm/error.hpp"
 #include "mesotherm/physics/mixing.hpp"
 #include "mesotherm/physics/velocity_gradient.hpp"
@@ -62,6 +64,7 @@ Model::Impl::Impl(const System& sys, const ModelOptions& opts)
       neighbors(builtin_range(opts), opts.skin * opts.potential.r0) {
     system.validate(0.5 * options.potential.r0);
     const int n = system.size(), dim = system.dim();
+    owned = n;
     held_velocity.assign(n, 0);
     held_temperature.assign(n, 0);
     held_velocity_value = Matrix::Zero(dim, n);
@@ -162,7 +165,8 @@ TermState Model::Impl::state_at(double t, const double* y) const {
                      layout.velocities(y),
                      layout.temperatures(y),
                      neighbors,
-                     geometry.view()};
+                     geometry.view(),
+                     owned};
 }
 
 TermOutputs Model::Impl::outputs_for(const Term& term, RhsPart part, OutputBuffers& target) {
@@ -256,6 +260,12 @@ void Model::Impl::update_capacities() {
     const bool consistent = options.heat.closure == HeatClosure::Consistent;
     for (int i = 0; i < layout.particles; ++i) {
         const double c = consistent ? capacity[i] + outputs.gradient[i] : capacity[i];
+        if (i >= owned && !(std::isfinite(c) && c > 0.0)) {
+            // A ghost at the rim of a process's halo misses neighbours: its own rows are not
+            // used, and need only stay finite.
+            effective_capacity[i] = capacity[i];
+            continue;
+        }
         if (!(std::isfinite(c) && c > 0.0)) {
             throw Error("heat closure: effective heat capacity of particle " + std::to_string(i) + " is " +
                         std::to_string(c) + " (must be positive; c + dE/dT under the consistent closure)");
@@ -347,9 +357,11 @@ EnergyParts Model::Impl::energy_parts(double t, const double* y) {
     }
     EnergyParts parts;
     const ConstMatrixMap v = layout.velocities(y);
-    parts.kinetic = 0.5 * (v.colwise().squaredNorm().transpose().cwiseProduct(system.masses())).sum();
+    parts.kinetic = 0.5 * (v.leftCols(owned).colwise().squaredNorm().transpose().cwiseProduct(
+                               system.masses().head(owned)))
+                              .sum();
     parts.potential = energy.potential_energy;
-    parts.thermal = capacity.dot(layout.temperatures(y));
+    parts.thermal = capacity.head(owned).dot(layout.temperatures(y).head(owned));
     parts.dissipation_rate = energy.dissipation_rate;
     return parts;
 }
@@ -414,7 +426,7 @@ FlowRates Model::Impl::flow_rates(double t, const double* y) {
     FlowRates rates;
     rates.dissipated = 2.0 * outputs.dissipation_rate;
     const bool paper = options.heat.closure == HeatClosure::Paper;
-    for (int i = 0; i < layout.particles; ++i) {
+    for (int i = 0; i < owned; ++i) {
         if (held_velocity[i]) rates.prescribed -= outputs.force.col(i).dot(v.col(i));
         else if (loads) rates.external += loads->forces().col(i).dot(v.col(i));
         if (held_temperature[i]) rates.reservoir -= outputs.heat[i];
@@ -454,6 +466,24 @@ void Model::step_accepted(double t, const double* y) {
 }
 
 const EnergyFlows& Model::flows() const { return impl_->flows; }
+
+void Model::set_owned_particles(int owned) {
+    Impl& m = *impl_;
+    require(owned >= 0 && owned <= m.layout.particles,
+            fmt::format("Model::set_owned_particles: {} is not between 0 and the {} particles", owned,
+                        m.layout.particles));
+    m.owned = owned;
+    // Cached scalars summed over the old set.
+    m.evaluated_part = -1;
+    m.last_full.valid = false;
+    m.accepted.valid = false;
+}
+
+int Model::owned_particles() const { return impl_->owned; }
+
+double Model::interaction_range() const { return impl_->range; }
+
+double Model::neighbor_skin() const { return impl_->neighbors.skin(); }
 
 void Model::restore_flows(const EnergyFlows& flows) { impl_->flows = flows; }
 

@@ -60,6 +60,7 @@ struct Model::Impl {
     System system;
     ModelOptions options;
     StateLayout layout;
+    int owned = 0;                        // particles [0, owned) count in sums (Model::set_owned_particles)
 
     // Terms, in evaluation order, and which of them each part evaluates.
     std::vector<std::unique_ptr<Term>> terms;

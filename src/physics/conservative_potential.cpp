@@ -98,9 +98,11 @@ void ConservativeWorkspace::resize(int particles) {
     particle_energy.resize(particles);
 }
 
-double ConservativeWorkspace::energy() const {
+double ConservativeWorkspace::energy() const { return energy(static_cast<int>(particle_energy.size())); }
+
+double ConservativeWorkspace::energy(int first) const {
     double total = 0.0;
-    for (double e : particle_energy) total += e;
+    for (int i = 0; i < first; ++i) total += particle_energy[i];
     return total;
 }
 

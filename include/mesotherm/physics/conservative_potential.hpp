@@ -46,6 +46,8 @@ struct ConservativeWorkspace {
     void resize(int particles);
     /// E = sum_i e_i, summed in particle order.
     double energy() const;
+    /// Sum of particle_energy over particles [0, @p first) (the owned ones of a distributed model).
+    double energy(int first) const;
 };
 
 /// Scratch of the derivative passes, kept between calls.

@@ -41,7 +41,7 @@ public:
                   "ARKStepSetTableNum");
         }
 
-        const LinearSolver kind = resolve_linear_solver(options.linear_solver, problem.size());
+        const LinearSolver kind = resolve_linear_solver(options.linear_solver, problem);
         build_linear_solver(kind, imex_ ? RhsPart::Implicit : RhsPart::Full);
         check(ARKStepSetLinearSolver(solver_memory_, linear_solver_, matrix_), "ARKStepSetLinearSolver");
         if (matrix_ != nullptr) {

@@ -61,7 +61,7 @@ int rhs_part(RhsPart part, const char* where, realtype t, N_Vector y, N_Vector y
     ScopedPhaseTimer timer(context.seconds.rhs);
     return guarded(context, where, t, [&] {
         context.problem->rhs(t, data_of(y), data_of(ydot), part);
-        require_finite(data_of(ydot), N_VGetLength(ydot), context.problem->layout(), "the right-hand side");
+        require_finite(data_of(ydot), context.problem->size(), context.problem->layout(), "the right-hand side");
     });
 }
 
@@ -101,7 +101,7 @@ int jacobian_times_trampoline(N_Vector v, N_Vector jv, realtype t, N_Vector y, N
     CallbackContext& context = context_of(user_data);
     return guarded(context, "jacobian-vector product", t, [&] {
         context.problem->jacobian_times_vector(t, data_of(y), data_of(v), data_of(jv), context.jacobian_part);
-        require_finite(data_of(jv), N_VGetLength(jv), context.problem->layout(), "the Jacobian-vector product");
+        require_finite(data_of(jv), context.problem->size(), context.problem->layout(), "the Jacobian-vector product");
     });
 }
 
@@ -127,7 +127,7 @@ int preconditioner_solve_trampoline(realtype t, N_Vector /*y*/, N_Vector /*fy*/,
     CallbackContext& context = context_of(user_data);
     return guarded(context, "preconditioner solve", t, [&] {
         context.problem->preconditioner_solve(data_of(r), data_of(z));
-        require_finite(data_of(z), N_VGetLength(z), context.problem->layout(), "the preconditioner solve");
+        require_finite(data_of(z), context.problem->size(), context.problem->layout(), "the preconditioner solve");
     });
 }
 

@@ -40,7 +40,7 @@ public:
             description_ += " + fixed-point";
             return;
         }
-        const LinearSolver kind = resolve_linear_solver(options.linear_solver, problem.size());
+        const LinearSolver kind = resolve_linear_solver(options.linear_solver, problem);
         build_linear_solver(kind, RhsPart::Full);
         check(CVodeSetLinearSolver(solver_memory_, linear_solver_, matrix_), "CVodeSetLinearSolver");
         if (matrix_ != nullptr) {

@@ -19,8 +19,9 @@ std::unique_ptr<Integrator> make_erkstep_integrator(OdeProblem& problem, const I
 std::unique_ptr<Integrator> make_arkstep_integrator(OdeProblem& problem, const IntegratorOptions& options,
                                                     double t0, const double* y0);
 
-/// What LinearSolver::Automatic means for an implicit method on @p size unknowns
-/// (Dense up to 100 unknowns, Klu up to 1600, Gmres above); explicit choices are returned unchanged.
-LinearSolver resolve_linear_solver(LinearSolver requested, std::int64_t size);
+/// What LinearSolver::Automatic means for an implicit method on @p problem (Dense up to 100
+/// unknowns, Klu up to 1600, Gmres above; always Gmres for a problem distributed over several
+/// processes, which refuses Dense and Klu); explicit choices are returned unchanged.
+LinearSolver resolve_linear_solver(LinearSolver requested, const OdeProblem& problem);
 
 }  // namespace mesotherm

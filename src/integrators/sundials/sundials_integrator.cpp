@@ -7,6 +7,7 @@
 #include <limits>
 
 #include <fmt/format.h>
+#include <nvector/nvector_parallel.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
@@ -17,6 +18,7 @@
 #include "integrators/sundials/sundials_factory.hpp"
 #include "integrators/sundials/timed_linear_solver.hpp"
 #include "mesotherm/error.hpp"
+#include "mesotherm/parallel/communicator.hpp"
 
 namespace mesotherm {
 
@@ -41,9 +43,15 @@ SundialsIntegrator::SundialsIntegrator(OdeProblem& problem, const IntegratorOpti
         throw Error("SUNContext_Create failed");
     const StateLayout layout = problem.layout();
     const sunindextype n = layout.size();
-    y_ = N_VNew_Serial(n, context_);
-    output_ = N_VNew_Serial(n, context_);
-    atol_ = N_VNew_Serial(n, context_);
+    // A distributed problem: this process's part of a vector spread over the communicator.
+    const Communicator* communicator = problem.communicator();
+    auto make_vector = [&]() -> N_Vector {
+        if (communicator == nullptr) return N_VNew_Serial(n, context_);
+        return N_VNew_Parallel(communicator->handle(), n, problem.global_size(), context_);
+    };
+    y_ = make_vector();
+    output_ = make_vector();
+    atol_ = make_vector();
     if (y_ == nullptr || output_ == nullptr || atol_ == nullptr) {
         // The destructor does not run for a throwing constructor: free here.
         if (y_) N_VDestroy(y_);

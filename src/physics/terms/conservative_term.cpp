@@ -13,7 +13,7 @@ TermParts ConservativeTerm::parts() const {
 
 void ConservativeTerm::evaluate(const TermState& state, TermOutputs& out) {
     potential_.evaluate(state.pairs, state.T.data(), work_, out.force.data(), out.temperature_gradient.data());
-    out.potential_energy += work_.energy();
+    out.potential_energy += work_.energy(state.owned);
 }
 
 void ConservativeTerm::add_jacobian(const TermState& state, JacobianSink& sink) {

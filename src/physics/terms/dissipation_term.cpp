@@ -36,7 +36,7 @@ void DissipationTerm::evaluate(const TermState& state, TermOutputs& out) {
     energy_jacobian_current_ = false;
     out.force += evaluation_.forces;
     out.heat += evaluation_.heating;
-    out.dissipation_rate += evaluation_.total;
+    out.dissipation_rate += state.owned == n ? evaluation_.total : evaluation_.per_particle.head(state.owned).sum();
 }
 
 void DissipationTerm::add_jacobian(const TermState& state, JacobianSink& sink) {

@@ -1,0 +1,106 @@
+#pragma once
+/// @file parallel/distributed_model.hpp
+/// @brief The model split over the processes of an MPI communicator: each process owns the
+///        particles of one spatial domain and advances their [x, v, T] as its part of a
+///        distributed ODE state; ghost copies of its neighbours' particles are refreshed
+///        before every evaluation.
+
+#include <memory>
+#include <vector>
+
+#include "mesotherm/model.hpp"
+#include "mesotherm/parallel/communicator.hpp"
+
+namespace mesotherm {
+
+/// An OdeProblem whose state is distributed: this process's part is [x, v, T] of the
+/// particles it owns (owned_ids(), ascending), in the layout of StateLayout{D, owned()}.
+///
+/// - Ownership comes from a recursive coordinate bisection of the positions at construction
+///   (balanced by particle count) and stays fixed for the life of the object: SUNDIALS keeps
+///   the length of its vectors for the life of an integrator, so particles do not migrate
+///   during a run; a restart decomposes afresh (docs/scaling.md).
+/// - Each process evaluates a local Model over its own particles followed by ghosts: every
+///   particle of another process within two interaction ranges plus the skin of its own
+///   particles' bounding box (two hops: a force needs its neighbours' densities and strain
+///   rates). The ghost set is recomputed, like a neighbour list, when the largest
+///   displacement since could carry a particle past half the skin.
+/// - Owner computes: a particle's rows come from its owner's loop, exactly as serially.
+/// - Every call the integrator makes is collective, and so is its failure: when the
+///   evaluation throws on one process, it throws the same error on all (same SUNDIALS return
+///   code everywhere).
+/// - The preconditioner is restricted additive Schwarz: each process solves the block
+///   preconditioner of its local model (owned particles and ghosts, the same BoomerAMG or
+///   sparse LU code as one process) and keeps its owned rows. The Jacobian matrix is not
+///   assembled across processes: direct linear solvers (dense, klu) are refused.
+class DistributedModel final : public OdeProblem {
+public:
+    /// Every process passes the same whole @p system and @p options (collective). Throws
+    /// mesotherm::Error on invalid input or when a process would own no particle.
+    DistributedModel(const System& system, const ModelOptions& options, const Communicator& communicator);
+    ~DistributedModel() override;
+    DistributedModel(const DistributedModel&) = delete;
+    DistributedModel& operator=(const DistributedModel&) = delete;
+
+    /// This process's part of the state: layout StateLayout{D, owned()}.
+    StateLayout layout() const override;
+    std::int64_t global_size() const override;
+    const Communicator* communicator() const override;
+    void rhs(double t, const double* y, double* ydot, RhsPart part) override;
+    /// Refused (mesotherm::Error): the Jacobian is not assembled across processes.
+    void jacobian(double t, const double* y, RhsPart part, CsrMatrix& jac) override;
+    void jacobian_times_vector(double t, const double* y, const double* v, double* jv, RhsPart part) override;
+    std::int64_t pattern_version() const override;
+    void preconditioner_setup(double t, const double* y, double gamma, RhsPart part) override;
+    bool preconditioner_rescale(double gamma, RhsPart part) override;
+    void preconditioner_solve(const double* r, double* z) override;
+    void step_accepted(double t, const double* y) override;
+    double energy(double t, const double* y) override;
+    std::int64_t neighbor_rebuilds() const override;
+    std::int64_t model_evaluations() const override;
+    bool conservative_dynamics() const override;
+
+    /// The whole system this model was built from (the same on every process).
+    const System& system() const;
+    /// Global ids (columns of system()) of the particles this process owns, ascending.
+    const std::vector<int>& owned_ids() const;
+    /// Number of particles this process owns.
+    int owned() const;
+    /// Ghost particles this process holds now.
+    int ghosts() const;
+    /// Ghost-set recomputations so far (particles that moved; collective events).
+    std::int64_t halo_rebuilds() const;
+
+    /// This process's part of the starting state (held velocities and temperatures applied).
+    Vector initial_state() const;
+    /// This process's part of the whole state @p global (N (2 D + 1) values, particle-id order).
+    Vector local_part(const double* global) const;
+    /// The whole state, in particle-id order, on rank 0 (empty elsewhere), from every
+    /// process's part @p y. Collective.
+    Vector gather(const double* y) const;
+    /// Columns of @p local (one per owned particle) as one matrix in particle-id order on
+    /// rank 0 (empty elsewhere). Collective.
+    Matrix gather_columns(const Matrix& local) const;
+
+    /// Makes @p y (this process's part) the state the ghosts and neighbour lists serve,
+    /// recomputing the ghost set. Collective.
+    void prepare_state(const double* y);
+    /// Energies summed over every process at (t, y). Collective.
+    EnergyParts energy_parts(const double* y, double t = 0.0);
+    /// Boundary flows summed over every process. Collective.
+    EnergyFlows flows() const;
+    /// Restarts the flow accounting at (t, y). Collective.
+    void reset_flows(double t, const double* y);
+    /// Continues the accounting of an earlier run (the same totals on every process). Collective.
+    void restore_flows(const EnergyFlows& flows);
+    /// Per-particle fields of every particle in id order on rank 0 (empty elsewhere). Collective.
+    ParticleFields particle_fields(const double* y, double t = 0.0);
+    /// Total forces on every particle (D x N, id order) on rank 0 (empty elsewhere). Collective.
+    Matrix total_forces(const double* y, double t = 0.0);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mesotherm

@@ -1,0 +1,414 @@
+#include "mesotherm/parallel/distributed_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "mesotherm/error.hpp"
+#include "parallel/collectives.hpp"
+#include "parallel/decomposition.hpp"
+#include "parallel/halo.hpp"
+
+namespace mesotherm {
+namespace {
+
+/// The owned particles' entries of a local state (owned first, then ghosts) into @p owned_state.
+void copy_owned(const StateLayout& local, const double* local_state, const StateLayout& owned, double* owned_state) {
+    const std::int64_t n = owned.particles, dim = owned.dim;
+    std::copy_n(local_state + local.offset(Block::Position), n * dim, owned_state + owned.offset(Block::Position));
+    std::copy_n(local_state + local.offset(Block::Velocity), n * dim, owned_state + owned.offset(Block::Velocity));
+    std::copy_n(local_state + local.offset(Block::Temperature), n, owned_state + owned.offset(Block::Temperature));
+}
+
+/// Throws a (recoverable) Error naming the first non-finite entry of an owned rhs or product.
+void require_finite(const StateLayout& layout, const double* values, const std::vector<int>& ids, const char* what) {
+    for (std::int64_t i = 0; i < layout.size(); ++i) {
+        if (std::isfinite(values[i])) continue;
+        const Block block = i < layout.offset(Block::Velocity)      ? Block::Position
+                            : i < layout.offset(Block::Temperature) ? Block::Velocity
+                                                                    : Block::Temperature;
+        const std::int64_t within = i - layout.offset(block);
+        const std::int64_t p = block == Block::Temperature ? within : within / layout.dim;
+        throw Error(fmt::format("{} is not finite ({}) for particle {} ({} block)", what, values[i], ids[p],
+                                block == Block::Position ? "position" : block == Block::Velocity ? "velocity"
+                                                                                                 : "temperature"));
+    }
+}
+
+}  // namespace
+
+struct DistributedModel::Impl {
+    Impl(const System& system, const ModelOptions& options, const Communicator& communicator);
+    ~Impl();
+
+    MPI_Comm comm = MPI_COMM_NULL;  // our duplicate
+    std::unique_ptr<Communicator> handle;  // on comm, for the integrator's vectors
+    int rank = 0, size = 1;
+    System system;                  // the whole system, as given
+    ModelOptions options;
+    std::vector<int> owned_ids;
+    StateLayout owned_layout;
+    std::vector<std::vector<int>> group_members_of;  // per global particle: the groups it belongs to
+
+    // The ghost set and the local model over owned particles followed by ghosts.
+    std::unique_ptr<Halo> halo;
+    std::unique_ptr<Model> local;
+    StateLayout local_layout;
+    double range = 0.0, skin = 0.0;
+    Matrix x_at_halo;                       // owned positions when the ghost set was made
+    double displacement_at_last_step = 0.0; // largest owned displacement since, over all ranks
+    std::int64_t halo_rebuilds = 0;
+    std::int64_t earlier_rebuilds = 0, earlier_evaluations = 0;  // counters of replaced local models
+    std::int64_t pattern_version = 0;
+
+    // Work vectors in the local layout.
+    Vector y, ydot, v, jv, r, z;
+    // The state of the last preconditioner setup, for a rescale that must set up afresh.
+    Vector initial;       // owned part of the starting state, held values applied
+    Vector setup_state;
+    double setup_time = 0.0, setup_gamma = 0.0;
+    int setup_part = -1;  // -1: none yet
+
+    void fill(const double* owned_state, Vector& target) {
+        halo->fill(owned_layout, owned_state, local_layout, target.data());
+    }
+    /// Largest displacement of any owned particle since the ghost set was made, over all ranks.
+    double global_displacement(const double* owned_state) const;
+    /// Makes the ghost set and the local model for the owned state @p y (collective).
+    void rebuild(double t, const double* y_owned, bool keep_flows);
+    /// Refuses a trial state that moved a particle beyond half the skin since the ghost set was made.
+    void require_within_skin(const double* y_owned) const;
+    /// The local System: owned particles at @p y_owned, then the ghosts @p ghost_state (local layout).
+    System local_system(const double* local_state) const;
+};
+
+DistributedModel::Impl::Impl(const System& sys, const ModelOptions& opts, const Communicator& communicator)
+    : system(sys), options(opts) {
+    MPI_Comm_dup(communicator.handle(), &comm);
+    handle = std::make_unique<Communicator>(comm);
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    options.validate();
+    system.validate(0.5 * options.potential.r0);
+    const std::vector<int> owner = bisect_by_count(system.box(), system.positions(), size);
+    for (int i = 0; i < system.size(); ++i)
+        if (owner[i] == rank) owned_ids.push_back(i);
+    owned_layout = StateLayout{system.dim(), static_cast<int>(owned_ids.size())};
+    group_members_of.resize(system.size());
+    for (std::size_t g = 0; g < system.groups().size(); ++g)
+        for (int i : system.groups()[g].members) group_members_of[i].push_back(static_cast<int>(g));
+}
+
+DistributedModel::Impl::~Impl() {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (!finalized && comm != MPI_COMM_NULL) MPI_Comm_free(&comm);
+}
+
+System DistributedModel::Impl::local_system(const double* local_state) const {
+    const int n = local_layout.particles;
+    System local(system.box(), Matrix(local_layout.positions(local_state)));
+    local.velocities() = local_layout.velocities(local_state);
+    local.temperatures() = local_layout.temperatures(local_state);
+    std::vector<std::vector<int>> members(system.groups().size());
+    for (int k = 0; k < n; ++k) {
+        const int id = k < owned_layout.particles ? owned_ids[k] : halo->ghost_ids()[k - owned_layout.particles];
+        local.masses()[k] = system.masses()[id];
+        for (int g : group_members_of[id]) members[g].push_back(k);
+    }
+    for (std::size_t g = 0; g < members.size(); ++g) local.add_group(system.groups()[g].name, std::move(members[g]));
+    return local;
+}
+
+void DistributedModel::Impl::rebuild(double t, const double* y_owned, bool keep_flows) {
+    const Matrix x = owned_layout.positions(y_owned);
+    halo = std::make_unique<Halo>(comm, system.box(), x, owned_ids, 2.0 * range + skin);
+    local_layout = StateLayout{system.dim(), owned_layout.particles + halo->ghosts()};
+    for (Vector* w : {&y, &ydot, &v, &jv, &r, &z}) w->setZero(local_layout.size());
+    fill(y_owned, y);
+    EnergyFlows flows;
+    if (local) {
+        flows = local->flows();
+        earlier_rebuilds += local->neighbor_rebuilds();
+        earlier_evaluations += local->model_evaluations();
+    }
+    agree_on_failure(comm, [&] {
+        auto fresh = std::make_unique<Model>(local_system(y.data()), options);
+        fresh->set_owned_particles(owned_layout.particles);
+        fresh->reset_flows(t, y.data());
+        if (keep_flows) fresh->restore_flows(flows);
+        // The integrator may go on with the preconditioner it set up (its jok): the new local
+        // model needs one too, for the same gamma, at the state it starts from.
+        if (setup_part >= 0) {
+            fresh->preconditioner_setup(t, y.data(), setup_gamma, static_cast<RhsPart>(setup_part));
+            setup_state = y;
+            setup_time = t;
+        }
+        local = std::move(fresh);
+    });
+    x_at_halo = x;
+    displacement_at_last_step = 0.0;
+    ++halo_rebuilds;
+    ++pattern_version;
+}
+
+double DistributedModel::Impl::global_displacement(const double* y_owned) const {
+    const ConstMatrixMap x = owned_layout.positions(y_owned);
+    double largest = 0.0;
+    for (int p = 0; p < owned_layout.particles; ++p) largest = std::max(largest, (x.col(p) - x_at_halo.col(p)).norm());
+    return max_over_ranks(comm, largest);
+}
+
+void DistributedModel::Impl::require_within_skin(const double* y_owned) const {
+    const ConstMatrixMap x = owned_layout.positions(y_owned);
+    const double limit = 0.5 * skin;
+    for (int p = 0; p < owned_layout.particles; ++p) {
+        const double squared = (x.col(p) - x_at_halo.col(p)).squaredNorm();
+        if (!(squared <= limit * limit))
+            throw StepTooLarge(fmt::format("distributed model: the trial state moves particle {} by {:.6g}, beyond "
+                                           "half the skin ({:.6g}) since the ghosts were chosen",
+                                           owned_ids[p], std::sqrt(squared), limit));
+    }
+}
+
+DistributedModel::DistributedModel(const System& system, const ModelOptions& options, const Communicator& communicator)
+    : impl_(std::make_unique<Impl>(system, options, communicator)) {
+    Impl& m = *impl_;
+    // Range and skin as the serial model sees them, from a model of one particle.
+    System probe(system.box(), Matrix(system.positions().col(0)));
+    for (const Group& g : system.groups()) probe.add_group(g.name, std::vector<int>{});
+    const Model sample(probe, m.options);
+    m.range = sample.interaction_range();
+    m.skin = sample.neighbor_skin();
+    // The initial state of the owned particles, held values applied, from the whole system.
+    Vector y0(m.owned_layout.size());
+    for (int k = 0; k < m.owned_layout.particles; ++k) {
+        const int id = m.owned_ids[k];
+        for (int a = 0; a < m.owned_layout.dim; ++a) {
+            y0[m.owned_layout.index(Block::Position, k, a)] = system.positions()(a, id);
+            y0[m.owned_layout.index(Block::Velocity, k, a)] = system.velocities()(a, id);
+        }
+        y0[m.owned_layout.index(Block::Temperature, k)] = system.temperatures()[id];
+    }
+    m.rebuild(0.0, y0.data(), false);
+    m.initial.resize(m.owned_layout.size());
+    const Vector held = m.local->initial_state();
+    copy_owned(m.local_layout, held.data(), m.owned_layout, m.initial.data());
+}
+
+DistributedModel::~DistributedModel() = default;
+
+StateLayout DistributedModel::layout() const { return impl_->owned_layout; }
+std::int64_t DistributedModel::global_size() const {
+    return (2 * std::int64_t(impl_->system.dim()) + 1) * impl_->system.size();
+}
+const Communicator* DistributedModel::communicator() const { return impl_->handle.get(); }
+
+void DistributedModel::rhs(double t, const double* y, double* ydot, RhsPart part) {
+    Impl& m = *impl_;
+    m.fill(y, m.y);
+    agree_on_failure(m.comm, [&] {
+        m.require_within_skin(y);
+        m.local->rhs(t, m.y.data(), m.ydot.data(), part);
+        copy_owned(m.local_layout, m.ydot.data(), m.owned_layout, ydot);
+        require_finite(m.owned_layout, ydot, m.owned_ids, "the right-hand side");
+    });
+}
+
+void DistributedModel::jacobian(double, const double*, RhsPart, CsrMatrix&) {
+    throw Error("the Jacobian matrix is not assembled across MPI processes: run with linear_solver = \"gmres\" "
+                "(the default for a distributed run), not dense or klu");
+}
+
+void DistributedModel::jacobian_times_vector(double t, const double* y, const double* v, double* jv, RhsPart part) {
+    Impl& m = *impl_;
+    m.fill(y, m.y);
+    m.fill(v, m.v);
+    agree_on_failure(m.comm, [&] {
+        m.local->jacobian_times_vector(t, m.y.data(), m.v.data(), m.jv.data(), part);
+        copy_owned(m.local_layout, m.jv.data(), m.owned_layout, jv);
+        require_finite(m.owned_layout, jv, m.owned_ids, "the Jacobian-vector product");
+    });
+}
+
+std::int64_t DistributedModel::pattern_version() const {
+    return impl_->pattern_version * 1000003 + impl_->local->pattern_version();
+}
+
+void DistributedModel::preconditioner_setup(double t, const double* y, double gamma, RhsPart part) {
+    Impl& m = *impl_;
+    m.fill(y, m.y);
+    agree_on_failure(m.comm, [&] {
+        m.setup_part = -1;
+        m.local->preconditioner_setup(t, m.y.data(), gamma, part);
+        m.setup_state = m.y;
+        m.setup_time = t;
+        m.setup_gamma = gamma;
+        m.setup_part = static_cast<int>(part);
+    });
+}
+
+bool DistributedModel::preconditioner_rescale(double gamma, RhsPart part) {
+    Impl& m = *impl_;
+    // setup_part is the same on every rank: setups and ghost rebuilds are collective.
+    if (m.setup_part != static_cast<int>(part)) return false;
+    agree_on_failure(m.comm, [&] {
+        // A local neighbour rebuild since the setup: set up afresh from the same data (jok allows it).
+        if (!m.local->preconditioner_rescale(gamma, part))
+            m.local->preconditioner_setup(m.setup_time, m.setup_state.data(), gamma, part);
+        m.setup_gamma = gamma;
+    });
+    return true;
+}
+
+void DistributedModel::preconditioner_solve(const double* r, double* z) {
+    Impl& m = *impl_;
+    m.fill(r, m.r);
+    agree_on_failure(m.comm, [&] {
+        require_invariant(m.setup_part >= 0, "distributed model: preconditioner_solve before any setup");
+        m.local->preconditioner_solve(m.r.data(), m.z.data());
+        copy_owned(m.local_layout, m.z.data(), m.owned_layout, z);
+        require_finite(m.owned_layout, z, m.owned_ids, "the preconditioner solve");
+    });
+}
+
+void DistributedModel::step_accepted(double t, const double* y) {
+    Impl& m = *impl_;
+    m.fill(y, m.y);
+    agree_on_failure(m.comm, [&] { m.local->step_accepted(t, m.y.data()); });  // flows through t
+    // The ghost set follows the rule of the neighbour list: renew it when the next step, moving
+    // as far as the last one did (twice, for margin), could carry a particle past half the skin.
+    const double moved = m.global_displacement(y);
+    const double last_step = std::max(0.0, moved - m.displacement_at_last_step);
+    if (moved + 2.0 * last_step > 0.5 * m.skin) {
+        m.rebuild(t, y, true);
+    } else {
+        m.displacement_at_last_step = moved;
+    }
+}
+
+double DistributedModel::energy(double t, const double* y) { return energy_parts(y, t).total(); }
+
+std::int64_t DistributedModel::neighbor_rebuilds() const {
+    return impl_->earlier_rebuilds + impl_->local->neighbor_rebuilds() + impl_->halo_rebuilds;
+}
+
+std::int64_t DistributedModel::model_evaluations() const {
+    return impl_->earlier_evaluations + impl_->local->model_evaluations();
+}
+
+bool DistributedModel::conservative_dynamics() const { return impl_->local->conservative_dynamics(); }
+
+const System& DistributedModel::system() const { return impl_->system; }
+const std::vector<int>& DistributedModel::owned_ids() const { return impl_->owned_ids; }
+int DistributedModel::owned() const { return impl_->owned_layout.particles; }
+int DistributedModel::ghosts() const { return impl_->halo->ghosts(); }
+std::int64_t DistributedModel::halo_rebuilds() const { return impl_->halo_rebuilds; }
+
+Vector DistributedModel::initial_state() const { return impl_->initial; }
+
+Vector DistributedModel::local_part(const double* global) const {
+    const Impl& m = *impl_;
+    const StateLayout whole{m.system.dim(), m.system.size()};
+    Vector part(m.owned_layout.size());
+    for (int k = 0; k < m.owned_layout.particles; ++k) {
+        const int id = m.owned_ids[k];
+        for (int a = 0; a < whole.dim; ++a) {
+            part[m.owned_layout.index(Block::Position, k, a)] = global[whole.index(Block::Position, id, a)];
+            part[m.owned_layout.index(Block::Velocity, k, a)] = global[whole.index(Block::Velocity, id, a)];
+        }
+        part[m.owned_layout.index(Block::Temperature, k)] = global[whole.index(Block::Temperature, id)];
+    }
+    return part;
+}
+
+Matrix DistributedModel::gather_columns(const Matrix& local) const {
+    const Impl& m = *impl_;
+    require_invariant(local.cols() == m.owned_layout.particles, "gather_columns: one column per owned particle");
+    const int rows = static_cast<int>(local.rows());
+    const std::vector<double> values = gather_to_root(m.comm, std::vector<double>(local.data(), local.data() + local.size()));
+    const std::vector<int> ids = gather_to_root(m.comm, m.owned_ids);
+    if (m.rank != 0) return {};
+    Matrix whole(rows, m.system.size());
+    for (std::size_t k = 0; k < ids.size(); ++k)
+        for (int c = 0; c < rows; ++c) whole(c, ids[k]) = values[k * rows + c];
+    return whole;
+}
+
+Vector DistributedModel::gather(const double* y) const {
+    const Impl& m = *impl_;
+    const int dim = m.owned_layout.dim;
+    Matrix columns(2 * dim + 1, m.owned_layout.particles);
+    columns.topRows(dim) = m.owned_layout.positions(y);
+    columns.middleRows(dim, dim) = m.owned_layout.velocities(y);
+    columns.bottomRows(1) = m.owned_layout.temperatures(y).transpose();
+    const Matrix whole = gather_columns(columns);
+    if (m.rank != 0) return {};
+    const StateLayout layout{dim, m.system.size()};
+    Vector state(layout.size());
+    layout.positions(state.data()) = whole.topRows(dim);
+    layout.velocities(state.data()) = whole.middleRows(dim, dim);
+    layout.temperatures(state.data()) = whole.bottomRows(1).transpose();
+    return state;
+}
+
+void DistributedModel::prepare_state(const double* y) { impl_->rebuild(0.0, y, true); }
+
+EnergyParts DistributedModel::energy_parts(const double* y, double t) {
+    Impl& m = *impl_;
+    m.fill(y, m.y);
+    EnergyParts parts;
+    agree_on_failure(m.comm, [&] { parts = m.local->energy_parts(m.y.data(), t); });
+    double sums[4] = {parts.kinetic, parts.potential, parts.thermal, parts.dissipation_rate};
+    sum_over_ranks(m.comm, sums, 4);
+    return {sums[0], sums[1], sums[2], sums[3]};
+}
+
+EnergyFlows DistributedModel::flows() const {
+    const EnergyFlows& f = impl_->local->flows();
+    double sums[5] = {f.dissipated, f.reservoir_heat, f.prescribed_work, f.external_work, f.closure_defect};
+    sum_over_ranks(impl_->comm, sums, 5);
+    EnergyFlows total;
+    total.dissipated = sums[0];
+    total.reservoir_heat = sums[1];
+    total.prescribed_work = sums[2];
+    total.external_work = sums[3];
+    total.closure_defect = sums[4];
+    return total;
+}
+
+void DistributedModel::reset_flows(double t, const double* y) {
+    Impl& m = *impl_;
+    m.rebuild(t, y, false);  // a (re)start may jump anywhere: ghosts and lists for y itself
+}
+
+void DistributedModel::restore_flows(const EnergyFlows& flows) {
+    // The totals live on rank 0; the others add only what they accumulate from now on.
+    impl_->local->restore_flows(impl_->rank == 0 ? flows : EnergyFlows{});
+}
+
+ParticleFields DistributedModel::particle_fields(const double* y, double t) {
+    Impl& m = *impl_;
+    m.fill(y, m.y);
+    ParticleFields local;
+    agree_on_failure(m.comm, [&] { local = m.local->particle_fields(m.y.data(), t); });
+    const int n = m.owned_layout.particles;
+    ParticleFields whole;
+    for (const ParticleFieldInfo& info : particle_field_catalog()) {
+        const Matrix column = (local.*info.member).head(n).transpose();
+        const Matrix gathered = gather_columns(column);
+        if (m.rank == 0) whole.*info.member = gathered.row(0).transpose();
+    }
+    return whole;
+}
+
+Matrix DistributedModel::total_forces(const double* y, double t) {
+    Impl& m = *impl_;
+    m.fill(y, m.y);
+    Matrix local;
+    agree_on_failure(m.comm, [&] { local = m.local->total_forces(m.y.data(), t); });
+    return gather_columns(local.leftCols(m.owned_layout.particles));
+}
+
+}  // namespace mesotherm
