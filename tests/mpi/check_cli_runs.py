@@ -1,0 +1,87 @@
+#!/usr/bin/python3
+"""`mesotherm run` under mpirun gives the serial answer (ctest mpi.cli_*).
+
+    check_cli_runs.py MESOTHERM MPIEXEC WORKDIR np2|np3|restart
+
+np2, np3: the hot-floor case (tests/mpi/hot-floor.toml: viscous, conducting, held hot floor)
+on 1 process and on 2 or 3; the final positions and temperatures agree to an RMS below 1e-6
+of their spread, and the energy budget (H(t) - H(0) minus the energy supplied through the
+boundaries) closes the same. restart: the run stops at t = 1 on 2 processes and its
+checkpoint is continued on 3 to t = 2; the result is the serial run's to t = 2.
+"""
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CASE = os.path.join(HERE, "hot-floor.toml")
+
+
+def run(command, **kwargs):
+    result = subprocess.run(command, capture_output=True, text=True, timeout=600, **kwargs)
+    if result.returncode != 0:
+        sys.exit(f"failed ({result.returncode}): {' '.join(command)}\n{result.stdout}\n{result.stderr}")
+    return result.stdout
+
+
+def mpirun(mpiexec, processes, *arguments):
+    return run([mpiexec, "--allow-run-as-root", "--oversubscribe", "-np", str(processes), *arguments])
+
+
+def final_state(path):
+    with h5py.File(path, "r") as f:
+        particles = f["particles/all"]
+        x = particles["position/value"][-1]
+        T = particles["temperature/value"][-1]
+        observables = f["observables"]
+        value = lambda name: observables[name]["value"][()]
+        H = value("total_energy")
+        supplied = value("reservoir_heat") + value("prescribed_work") + value("external_work")
+        return x, T, (H[-1] - H[0]) - (supplied[-1] - supplied[0]), H[-1] - H[0]
+
+
+def relative_rms(a, b):
+    spread = np.max(np.ptp(a, axis=0)) if a.ndim == 2 else np.ptp(a)
+    return np.sqrt(np.mean((a - b) ** 2)) / spread
+
+
+def main():
+    mesotherm, mpiexec, work, mode = sys.argv[1:5]
+    os.makedirs(work, exist_ok=True)
+    serial = os.path.join(work, "serial.h5")
+    run([mesotherm, "run", CASE, "-o", serial, "--quiet"])
+    if mode in ("np2", "np3"):
+        processes = int(mode[2:])
+        distributed = os.path.join(work, f"{mode}.h5")
+        summary = mpirun(mpiexec, processes, mesotherm, "run", CASE, "-o", distributed, "--quiet")
+        assert f"{processes} MPI processes" in summary, summary
+    elif mode == "restart":
+        first = os.path.join(work, "first-half.h5")
+        mpirun(mpiexec, 2, mesotherm, "run", CASE, "-o", first, "--set", "run.t_end=1.0", "--quiet")
+        distributed = os.path.join(work, "continued.h5")
+        summary = mpirun(mpiexec, 3, mesotherm, "restart", first.replace(".h5", ".checkpoint.h5"), "--t-end", "2.0",
+                         "-o", distributed, "--quiet")
+        assert "3 MPI processes" in summary, summary
+    else:
+        sys.exit(f"unknown mode {mode}")
+
+    xs, Ts, budget_s, change_s = final_state(serial)
+    xd, Td, budget_d, change_d = final_state(distributed)
+    if mode == "restart":  # its observables start at the restart: compare the state only
+        budget_d = budget_s
+    errors = {"positions": relative_rms(xs, xd), "temperatures": relative_rms(Ts, Td)}
+    print(f"{mode}: RMS difference / spread: positions {errors['positions']:.3g}, "
+          f"temperatures {errors['temperatures']:.3g}; budget residual serial {budget_s:.6g}, distributed {budget_d:.6g}")
+    failures = [f"{name} differ by {value:.3g} of their spread (limit 1e-6)" for name, value in errors.items()
+                if not value < 1e-6]
+    if not abs(budget_d - budget_s) < 1e-6 * abs(change_s):
+        failures.append(f"the energy budget closes differently: residual {budget_d} against {budget_s}")
+    if failures:
+        sys.exit("; ".join(failures))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,242 @@
+// The distributed model against the serial one, run under mpirun -np 2 and -np 3 (ctest
+// mpi.library_np2, mpi.library_np3). Every process builds the serial model of the whole system
+// as the reference; the distributed model's rows for its own particles must be the serial
+// rows of those particles.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "linear/open_mpi_leak_hooks.hpp"  // this program is an MPI program
+#include "mesotherm/io/case_file.hpp"
+#include "mesotherm/parallel/communicator.hpp"
+#include "mesotherm/parallel/distributed_model.hpp"
+#include "mesotherm/simulation.hpp"
+
+namespace mesotherm {
+namespace {
+
+const std::string case_path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/mpi/hot-floor.toml";
+
+Communicator world() { return Communicator(MPI_COMM_WORLD); }
+
+/// The hot-floor case with its particles stirred: random velocities and temperatures, so that
+/// every term (dissipation, heating, conduction, mixing) is active at the evaluated state.
+struct StirredCase {
+    Case c = load_case(case_path);
+    System system = build_system(c);
+    Vector y;  // whole state, particle-id order (held values applied)
+
+    StirredCase() {
+        // Temperatures on both sides of the melting point: the paper closure keeps the
+        // capacity c_i positive where the mixing's dE/dT is steep.
+        c.model.heat.closure = HeatClosure::Paper;
+        std::mt19937 random(7);  // the same on every process
+        std::normal_distribution<double> velocity(0.0, 0.3);
+        std::uniform_real_distribution<double> temperature(0.2, 0.8);
+        for (int i = 0; i < system.size(); ++i) {
+            for (int a = 0; a < system.dim(); ++a) system.velocities()(a, i) = velocity(random);
+            system.temperatures()[i] = temperature(random);
+        }
+        y = Model(system, c.model).initial_state();
+    }
+};
+
+/// Compares rows of the distributed problem's output (owned particles) with the serial rows.
+double largest_row_difference(const DistributedModel& dm, const double* owned_rows, const Vector& whole_rows) {
+    const StateLayout local = dm.layout();
+    const StateLayout whole{local.dim, dm.system().size()};
+    double largest = 0.0;
+    for (int k = 0; k < local.particles; ++k) {
+        const int id = dm.owned_ids()[k];
+        for (Block b : {Block::Position, Block::Velocity, Block::Temperature}) {
+            const int components = b == Block::Temperature ? 1 : local.dim;
+            for (int a = 0; a < components; ++a)
+                largest = std::max(largest, std::abs(owned_rows[local.index(b, k, a)] - whole_rows[whole.index(b, id, a)]));
+        }
+    }
+    double everywhere = largest;
+    MPI_Allreduce(MPI_IN_PLACE, &everywhere, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    return everywhere;
+}
+
+TEST(DistributedModel, EveryParticleIsOwnedOnceAndCountsAreBalanced) {
+    StirredCase s;
+    DistributedModel dm(s.system, s.c.model, world());
+    int owned = dm.owned(), size = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    int fewest = owned, most = owned, total = owned;
+    MPI_Allreduce(MPI_IN_PLACE, &fewest, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, &most, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Allreduce(MPI_IN_PLACE, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+    EXPECT_EQ(total, s.system.size());
+    EXPECT_LE(most - fewest, 2);
+    EXPECT_TRUE(std::is_sorted(dm.owned_ids().begin(), dm.owned_ids().end()));
+    EXPECT_GT(dm.ghosts(), 0);
+    EXPECT_LT(dm.ghosts() + dm.owned(), s.system.size() + 1);
+    // The gathered state is the whole state, in id order.
+    const Vector local = dm.local_part(s.y.data());
+    const Vector gathered = dm.gather(local.data());
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    if (rank == 0) {
+        ASSERT_EQ(gathered.size(), s.y.size());
+        EXPECT_EQ((gathered - s.y).cwiseAbs().maxCoeff(), 0.0);
+    } else {
+        EXPECT_EQ(gathered.size(), 0);
+    }
+}
+
+TEST(DistributedModel, RightHandSideRowsAreTheSerialRowsOfEveryPart) {
+    StirredCase s;
+    Model serial(s.system, s.c.model);
+    DistributedModel dm(s.system, s.c.model, world());
+    const Vector local = dm.local_part(s.y.data());
+    for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
+        Vector whole(s.y.size()), mine(local.size());
+        serial.rhs(0.0, s.y.data(), whole.data(), part);
+        dm.rhs(0.0, local.data(), mine.data(), part);
+        EXPECT_LT(largest_row_difference(dm, mine.data(), whole), 1e-12 * whole.cwiseAbs().maxCoeff())
+            << "part " << static_cast<int>(part);
+    }
+}
+
+TEST(DistributedModel, JacobianVectorProductRowsAreTheSerialRows) {
+    StirredCase s;
+    Model serial(s.system, s.c.model);
+    DistributedModel dm(s.system, s.c.model, world());
+    std::mt19937 random(11);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    Vector direction(s.y.size());
+    for (double& d : direction) d = normal(random);
+    const Vector local = dm.local_part(s.y.data()), local_direction = dm.local_part(direction.data());
+    for (RhsPart part : {RhsPart::Full, RhsPart::Implicit}) {
+        Vector whole(s.y.size()), mine(local.size());
+        serial.jacobian_times_vector(0.0, s.y.data(), direction.data(), whole.data(), part);
+        dm.jacobian_times_vector(0.0, local.data(), local_direction.data(), mine.data(), part);
+        EXPECT_LT(largest_row_difference(dm, mine.data(), whole), 1e-11 * whole.cwiseAbs().maxCoeff());
+    }
+}
+
+TEST(DistributedModel, EnergiesAndFieldsAreTheSerialOnes) {
+    StirredCase s;
+    Model serial(s.system, s.c.model);
+    DistributedModel dm(s.system, s.c.model, world());
+    const Vector local = dm.local_part(s.y.data());
+    const EnergyParts a = serial.energy_parts(s.y.data()), b = dm.energy_parts(local.data());
+    EXPECT_NEAR(b.kinetic, a.kinetic, 1e-12 * std::abs(a.kinetic));
+    EXPECT_NEAR(b.potential, a.potential, 1e-12 * std::abs(a.potential));
+    EXPECT_NEAR(b.thermal, a.thermal, 1e-12 * std::abs(a.thermal));
+    EXPECT_NEAR(b.dissipation_rate, a.dissipation_rate, 1e-12 * std::abs(a.dissipation_rate));
+    EXPECT_GT(a.dissipation_rate, 0.0);
+    const ParticleFields fa = serial.particle_fields(s.y.data()), fb = dm.particle_fields(local.data());
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    if (rank == 0) {
+        for (const ParticleFieldInfo& info : particle_field_catalog()) {
+            const Vector& x = fa.*info.member;
+            const Vector& y = fb.*info.member;
+            ASSERT_EQ(x.size(), y.size()) << info.name;
+            EXPECT_LT((x - y).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, x.cwiseAbs().maxCoeff())) << info.name;
+        }
+    }
+}
+
+TEST(DistributedModel, AFailureOnOneProcessIsTheSameFailureOnAll) {
+    StirredCase s;
+    DistributedModel dm(s.system, s.c.model, world());
+    Vector local = dm.local_part(s.y.data());
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    // Rank 0 alone moves a particle beyond half the skin: every process must refuse the state.
+    if (rank == 0) local[0] += 10.0;
+    Vector out(local.size());
+    try {
+        dm.rhs(0.0, local.data(), out.data(), RhsPart::Full);
+        ADD_FAILURE() << "the state was not refused";
+    } catch (const StepTooLarge& error) {
+        EXPECT_NE(std::string(error.what()).find("half the skin"), std::string::npos) << error.what();
+    }
+}
+
+TEST(DistributedSimulation, DirectLinearSolversAreRefusedByName) {
+    StirredCase s;
+    IntegratorOptions options = s.c.integrator;
+    options.linear_solver = LinearSolver::Klu;
+    const Communicator comm = world();
+    try {
+        Simulation sim(s.system, s.c.model, options, 0.0, &comm);
+        ADD_FAILURE() << "klu was accepted";
+    } catch (const Error& error) {
+        EXPECT_NE(std::string(error.what()).find("gmres"), std::string::npos) << error.what();
+    }
+}
+
+TEST(DistributedSimulation, AgreesWithTheSerialRunToTheSolverTolerance) {
+    StirredCase s;
+    const Communicator comm = world();
+    Simulation serial(s.system, s.c.model, s.c.integrator);
+    Simulation parallel(s.system, s.c.model, s.c.integrator, 0.0, &comm);
+    EXPECT_TRUE(parallel.distributed());
+    serial.advance_to(0.3);
+    parallel.advance_to(0.3);
+    const Vector whole = parallel.gathered_state();
+    const EnergyFlows a = serial.flows(), b = parallel.flows();
+    EXPECT_NEAR(b.dissipated, a.dissipated, 1e-6 * std::abs(a.dissipated));
+    EXPECT_NEAR(b.reservoir_heat, a.reservoir_heat, 1e-6 * std::abs(a.reservoir_heat));
+    EXPECT_NEAR(b.external_work, a.external_work, 1e-6 * std::abs(a.external_work) + 1e-12);
+    if (!parallel.is_root()) return;
+    const StateLayout layout = serial.layout();
+    const Vector reference = Eigen::Map<const Vector>(serial.state(), layout.size());
+    const Matrix dx = layout.positions(whole.data()) - layout.positions(reference.data());
+    const Vector dT = layout.temperatures(whole.data()) - layout.temperatures(reference.data());
+    const Matrix x = layout.positions(reference.data());
+    const double x_spread = (x.rowwise().maxCoeff() - x.rowwise().minCoeff()).maxCoeff();
+    const Vector T = layout.temperatures(reference.data());
+    const double T_spread = T.maxCoeff() - T.minCoeff();
+    EXPECT_LT(std::sqrt(dx.squaredNorm() / dx.cols()) / x_spread, 1e-6);
+    EXPECT_LT(std::sqrt(dT.squaredNorm() / dT.size()) / T_spread, 1e-6);
+}
+
+}  // namespace
+}  // namespace mesotherm
+
+namespace {
+
+/// On the processes other than rank 0: failures only, each marked with its process.
+class FailurePrinter : public ::testing::EmptyTestEventListener {
+public:
+    explicit FailurePrinter(int rank) : rank_(rank) {}
+    void OnTestPartResult(const ::testing::TestPartResult& result) override {
+        if (!result.failed()) return;
+        std::fprintf(stderr, "[process %d] %s:%d: failure\n%s\n", rank_, result.file_name() ? result.file_name() : "?",
+                     result.line_number(), result.summary());
+    }
+
+private:
+    int rank_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int provided = 0;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_SERIALIZED, &provided);
+    ::testing::InitGoogleTest(&argc, argv);
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    // One report from rank 0; the others print their failures only.
+    if (rank != 0) {
+        ::testing::TestEventListeners& listeners = ::testing::UnitTest::GetInstance()->listeners();
+        delete listeners.Release(listeners.default_result_printer());
+        listeners.Append(new FailurePrinter(rank));
+    }
+    int failed = RUN_ALL_TESTS();
+    MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Finalize();
+    return failed;
+}
