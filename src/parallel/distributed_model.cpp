@@ -70,8 +70,11 @@ struct DistributedModel::Impl {
     double setup_time = 0.0, setup_gamma = 0.0;
     int setup_part = -1;  // -1: none yet
 
+    std::int64_t exchanges = 0;
+
     void fill(const double* owned_state, Vector& target) {
         halo->fill(owned_layout, owned_state, local_layout, target.data());
+        ++exchanges;
     }
     /// Largest displacement of any owned particle since the ghost set was made, over all ranks.
     double global_displacement(const double* owned_state) const;
@@ -305,6 +308,8 @@ const std::vector<int>& DistributedModel::owned_ids() const { return impl_->owne
 int DistributedModel::owned() const { return impl_->owned_layout.particles; }
 int DistributedModel::ghosts() const { return impl_->halo->ghosts(); }
 std::int64_t DistributedModel::halo_rebuilds() const { return impl_->halo_rebuilds; }
+std::int64_t DistributedModel::halo_exchanges() const { return impl_->exchanges; }
+std::int64_t DistributedModel::halo_values_sent() const { return impl_->halo->values_sent_per_exchange(impl_->system.dim()); }
 
 Vector DistributedModel::initial_state() const { return impl_->initial; }
 

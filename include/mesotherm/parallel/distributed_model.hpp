@@ -70,6 +70,10 @@ public:
     int ghosts() const;
     /// Ghost-set recomputations so far (particles that moved; collective events).
     std::int64_t halo_rebuilds() const;
+    /// Ghost refreshes so far: one per rhs, preconditioner setup and solve, two per product.
+    std::int64_t halo_exchanges() const;
+    /// Values (doubles) this process sends per refresh: 2 D + 1 per particle sent.
+    std::int64_t halo_values_sent() const;
 
     /// This process's part of the starting state (held velocities and temperatures applied).
     Vector initial_state() const;
