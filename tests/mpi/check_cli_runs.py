@@ -6,7 +6,7 @@
 np2, np3: the hot-floor case (tests/mpi/hot-floor.toml: viscous, conducting, held hot floor)
 on 1 process and on 2 or 3; the final positions and temperatures agree to an RMS below 1e-6
 of their spread, and the energy budget (H(t) - H(0) minus the energy supplied through the
-boundaries) closes the same. restart: the run stops at t = 1 on 2 processes and its
+boundaries) closes the same. np2 also runs twice: the same process count gives the same bits. restart: the run stops at t = 1 on 2 processes and its
 checkpoint is continued on 3 to t = 2; the result is the serial run's to t = 2.
 """
 import os
@@ -58,6 +58,12 @@ def main():
         distributed = os.path.join(work, f"{mode}.h5")
         summary = mpirun(mpiexec, processes, mesotherm, "run", CASE, "-o", distributed, "--quiet")
         assert f"{processes} MPI processes" in summary, summary
+        if processes == 2:
+            again = os.path.join(work, "np2-again.h5")
+            mpirun(mpiexec, processes, mesotherm, "run", CASE, "-o", again, "--quiet")
+            first, second = final_state(distributed), final_state(again)
+            if not (np.array_equal(first[0], second[0]) and np.array_equal(first[1], second[1])):
+                sys.exit("two runs on 2 processes differ: the distributed run is not reproducible")
     elif mode == "restart":
         first = os.path.join(work, "first-half.h5")
         mpirun(mpiexec, 2, mesotherm, "run", CASE, "-o", first, "--set", "run.t_end=1.0", "--quiet")
