@@ -53,7 +53,7 @@ foreach(processes 2 3)
     ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
 endforeach()
 if(TARGET mesotherm_cli)
-  foreach(mode np2 np3 restart)
+  foreach(mode np2 np3 restart stop)
     add_test(NAME mpi.cli_${mode}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/check_cli_runs.py
         $<TARGET_FILE:mesotherm_cli> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi-cli-${mode} ${mode})

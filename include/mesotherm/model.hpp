@@ -140,7 +140,8 @@ public:
     /// DistributedModel's local model): they are evaluated, since the owned particles'
     /// neighbours need them, but left out of the energies, flows and dissipation rate, which
     /// then sum over [0, owned) only. Default: all N are owned. Call before evaluating.
-    void set_owned_particles(int owned);
+    /// @p ids, when given (one per particle), are the particle ids error messages name.
+    void set_owned_particles(int owned, std::vector<int> ids = {});
     /// Particles that count in the sums (see set_owned_particles).
     int owned_particles() const;
     /// The largest distance at which two particles interact (the neighbour list's cutoff).

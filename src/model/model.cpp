@@ -267,7 +267,8 @@ void Model::Impl::update_capacities() {
             continue;
         }
         if (!(std::isfinite(c) && c > 0.0)) {
-            throw Error("heat closure: effective heat capacity of particle " + std::to_string(i) + " is " +
+            const int id = particle_ids.empty() ? i : particle_ids[i];
+            throw Error("heat closure: effective heat capacity of particle " + std::to_string(id) + " is " +
                         std::to_string(c) + " (must be positive; c + dE/dT under the consistent closure)");
         }
         effective_capacity[i] = c;
@@ -467,12 +468,15 @@ void Model::step_accepted(double t, const double* y) {
 
 const EnergyFlows& Model::flows() const { return impl_->flows; }
 
-void Model::set_owned_particles(int owned) {
+void Model::set_owned_particles(int owned, std::vector<int> ids) {
     Impl& m = *impl_;
     require(owned >= 0 && owned <= m.layout.particles,
             fmt::format("Model::set_owned_particles: {} is not between 0 and the {} particles", owned,
                         m.layout.particles));
+    require(ids.empty() || static_cast<int>(ids.size()) == m.layout.particles,
+            "Model::set_owned_particles: one id per particle, or none");
     m.owned = owned;
+    m.particle_ids = std::move(ids);
     // Cached scalars summed over the old set.
     m.evaluated_part = -1;
     m.last_full.valid = false;

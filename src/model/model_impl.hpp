@@ -61,6 +61,7 @@ struct Model::Impl {
     ModelOptions options;
     StateLayout layout;
     int owned = 0;                        // particles [0, owned) count in sums (Model::set_owned_particles)
+    std::vector<int> particle_ids;        // the ids messages name (empty: the indices)
 
     // Terms, in evaluation order, and which of them each part evaluates.
     std::vector<std::unique_ptr<Term>> terms;

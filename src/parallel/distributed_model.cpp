@@ -138,7 +138,9 @@ void DistributedModel::Impl::rebuild(double t, const double* y_owned, bool keep_
     }
     agree_on_failure(comm, [&] {
         auto fresh = std::make_unique<Model>(local_system(y.data()), options);
-        fresh->set_owned_particles(owned_layout.particles);
+        std::vector<int> ids = owned_ids;
+        ids.insert(ids.end(), halo->ghost_ids().begin(), halo->ghost_ids().end());
+        fresh->set_owned_particles(owned_layout.particles, std::move(ids));
         fresh->reset_flows(t, y.data());
         if (keep_flows) fresh->restore_flows(flows);
         // The integrator may go on with the preconditioner it set up (its jok): the new local

@@ -8,10 +8,14 @@ on 1 process and on 2 or 3; the final positions and temperatures agree to an RMS
 of their spread, and the energy budget (H(t) - H(0) minus the energy supplied through the
 boundaries) closes the same. np2 also runs twice: the same process count gives the same bits. restart: the run stops at t = 1 on 2 processes and its
 checkpoint is continued on 3 to t = 2; the result is the serial run's to t = 2.
+stop: SIGTERM to mpirun during a long run on 2 processes reaches both; they stop together at
+the next progress point, write the checkpoint of that state and finish the file.
 """
 import os
+import signal
 import subprocess
 import sys
+import time
 
 import h5py
 import numpy as np
@@ -48,9 +52,46 @@ def relative_rms(a, b):
     return np.sqrt(np.mean((a - b) ** 2)) / spread
 
 
+def frames_in(path):
+    try:
+        with h5py.File(path, "r", locking=False) as f:
+            return len(f["particles/all/position/time"])
+    except (OSError, KeyError):
+        return 0
+
+
+def check_stop(mesotherm, mpiexec, work):
+    output = os.path.join(work, "stopped.h5")
+    command = [mpiexec, "--allow-run-as-root", "--oversubscribe", "-np", "2", mesotherm, "run", CASE, "-o", output,
+               "--set", "run.t_end=1000", "--set", 'heat.closure="paper"', "--quiet"]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 300
+    while frames_in(output) < 3:
+        if process.poll() is not None or time.time() > deadline:
+            process.kill()
+            sys.exit(f"the run ended or stalled before its third frame: {process.communicate()}")
+        time.sleep(0.2)
+    process.send_signal(signal.SIGTERM)
+    out, err = process.communicate(timeout=120)
+    if "stopped by SIGTERM" not in err or "mesotherm restart" not in err:
+        sys.exit(f"no stop report (exit {process.returncode}):\n{err}")
+    with h5py.File(output, "r") as f:
+        last = f["particles/all/position/time"][-1]
+        if "solver" not in f["parameters"]:
+            sys.exit("the stopped run's file was not finished (no /parameters/solver)")
+    with h5py.File(output.replace(".h5", ".checkpoint.h5"), "r") as f:
+        saved = f["particles/all/position/time"][-1]
+        x = f["particles/all/position/value"][-1]
+    if not (saved >= last and np.isfinite(x).all() and x.shape[0] == 192):
+        sys.exit(f"bad checkpoint: t = {saved} (last frame {last}), {x.shape[0]} particles")
+    print(f"stop: both processes stopped at t = {saved}, checkpoint written, file finished")
+
+
 def main():
     mesotherm, mpiexec, work, mode = sys.argv[1:5]
     os.makedirs(work, exist_ok=True)
+    if mode == "stop":
+        return check_stop(mesotherm, mpiexec, work)
     serial = os.path.join(work, "serial.h5")
     run([mesotherm, "run", CASE, "-o", serial, "--quiet"])
     if mode in ("np2", "np3"):
