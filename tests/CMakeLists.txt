@@ -41,7 +41,8 @@ if(TARGET mesotherm_cli)
 endif()
 
 # MPI (tests/mpi/): the distributed model against the serial one in one program, and the CLI
-# under mpirun against the serial CLI, each on 2 and 3 processes (oversubscribed on 2 cores).
+# under mpirun against the serial CLI, each on 2 and 3 processes (oversubscribed on 2 cores:
+# waiting processes yield their core instead of polling).
 add_executable(test_distributed_model mpi/test_distributed_model.cpp)
 target_link_libraries(test_distributed_model PRIVATE mesotherm_test_support GTest::gtest)
 target_compile_definitions(test_distributed_model PRIVATE MESOTHERM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -50,7 +51,7 @@ foreach(processes 2 3)
   add_test(NAME mpi.library_np${processes}
     COMMAND ${MESOTHERM_MPIRUN} -np ${processes} $<TARGET_FILE:test_distributed_model>)
   set_tests_properties(mpi.library_np${processes} PROPERTIES TIMEOUT 600 PROCESSORS 2
-    ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
+    ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT};OMPI_MCA_mpi_yield_when_idle=1")
 endforeach()
 if(TARGET mesotherm_cli)
   foreach(mode np2 np3 restart stop)
@@ -58,6 +59,6 @@ if(TARGET mesotherm_cli)
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/check_cli_runs.py
         $<TARGET_FILE:mesotherm_cli> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi-cli-${mode} ${mode})
     set_tests_properties(mpi.cli_${mode} PROPERTIES TIMEOUT 600 PROCESSORS 2
-      ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
+      ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT};OMPI_MCA_mpi_yield_when_idle=1")
   endforeach()
 endif()

@@ -142,6 +142,17 @@ public:
     /// then sum over [0, owned) only. Default: all N are owned. Call before evaluating.
     /// @p ids, when given (one per particle), are the particle ids error messages name.
     void set_owned_particles(int owned, std::vector<int> ids = {});
+    /// The stiff blocks of the preconditioner, as preconditioner_setup() builds them.
+    struct PreconditionerBlocks {
+        const CsrMatrix& velocity;     ///< I - gamma J_vv: D N rows, particle-major (row i D + a)
+        const CsrMatrix& temperature;  ///< I - gamma J_TT: N rows
+        double position_coupling;      ///< z_x = r_x + position_coupling z_v (gamma, or 0 when x' = v is not in the part)
+    };
+    /// Assembles the blocks of the preconditioner for (t, y, gamma, part) without factorising
+    /// them, for a host (a distributed model) that solves them itself; valid until the next
+    /// preconditioner call. P z = r is then: z_v = velocity^-1 r_v, z_T = temperature^-1 r_T,
+    /// z_x = r_x + position_coupling z_v.
+    PreconditionerBlocks assemble_preconditioner_blocks(double t, const double* y, double gamma, RhsPart part);
     /// Particles that count in the sums (see set_owned_particles).
     int owned_particles() const;
     /// The largest distance at which two particles interact (the neighbour list's cutoff).

@@ -1,4 +1,6 @@
-// Approximate block solves by BoomerAMG V-cycles (hypre, on one process).
+// Approximate block solves by BoomerAMG V-cycles (hypre): on one process (MPI_COMM_SELF, rows
+// 0 .. n-1), or on the processes of a communicator, each giving its own rows (a distributed
+// model's owned particles) with global column numbers.
 //
 // The pattern goes through hypre's IJ interface once, when it changes. Later factor() calls
 // write the values straight into the ParCSR matrix through a slot map made then (IJ SetValues
@@ -33,18 +35,19 @@ void check(HYPRE_Int code, const char* call) {
 /// hypre's row, column and vector handles for one pattern.
 class HypreSystem {
 public:
-    explicit HypreSystem(HYPRE_BigInt size) : size_(size) {
-        const HYPRE_BigInt last = size - 1;
-        check(HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, last, 0, last, &matrix_), "HYPRE_IJMatrixCreate");
+    /// This process's rows first_row .. first_row + size - 1 of a matrix over @p comm.
+    HypreSystem(MPI_Comm comm, HYPRE_BigInt first_row, HYPRE_BigInt size) : first_(first_row), size_(size) {
+        const HYPRE_BigInt last = first_row + size - 1;
+        check(HYPRE_IJMatrixCreate(comm, first_row, last, first_row, last, &matrix_), "HYPRE_IJMatrixCreate");
         check(HYPRE_IJMatrixSetObjectType(matrix_, HYPRE_PARCSR), "HYPRE_IJMatrixSetObjectType");
         for (HYPRE_IJVector* v : {&rhs_, &solution_}) {
-            check(HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, last, v), "HYPRE_IJVectorCreate");
+            check(HYPRE_IJVectorCreate(comm, first_row, last, v), "HYPRE_IJVectorCreate");
             check(HYPRE_IJVectorSetObjectType(*v, HYPRE_PARCSR), "HYPRE_IJVectorSetObjectType");
             check(HYPRE_IJVectorInitialize(*v), "HYPRE_IJVectorInitialize");
             check(HYPRE_IJVectorAssemble(*v), "HYPRE_IJVectorAssemble");
         }
         indices_.resize(std::size_t(size));
-        std::iota(indices_.begin(), indices_.end(), HYPRE_BigInt(0));
+        std::iota(indices_.begin(), indices_.end(), first_row);
         zeros_.assign(std::size_t(size), 0.0);
     }
     HypreSystem(const HypreSystem&) = delete;
@@ -75,17 +78,14 @@ public:
     /// Writes the values of @p block into the matrix in place; false (nothing usable written)
     /// when its pattern is not the matrix's.
     bool refresh_values(const CsrMatrix& block) {
-        const hypre_CSRMatrix* diag = local_block();
-        const HYPRE_Int* start = hypre_CSRMatrixI(diag);
-        const HYPRE_Int* column = hypre_CSRMatrixJ(diag);
-        double* data = hypre_CSRMatrixData(diag);
+        const Parts parts = local_parts();
         if (block.rows != size_ || std::size_t(block.nonzeros()) != slots_.size()) return false;
         for (std::int64_t row = 0; row < size_; ++row) {
-            if (block.row_start[row + 1] - block.row_start[row] != start[row + 1] - start[row]) return false;
+            if (block.row_start[row + 1] - block.row_start[row] != parts.row_length(row)) return false;
             for (std::int64_t k = block.row_start[row]; k < block.row_start[row + 1]; ++k) {
-                const HYPRE_Int slot = slots_[std::size_t(k)];
-                if (column[slot] != block.col_index[k]) return false;
-                data[slot] = block.values[k];
+                const Slot slot = slots_[std::size_t(k)];
+                if (parts.column(slot) != block.col_index[k]) return false;
+                parts.value(slot) = block.values[k];
             }
         }
         return true;
@@ -118,38 +118,69 @@ private:
     }
     static HYPRE_ParVector vector(HYPRE_IJVector v) { return object<HYPRE_ParVector>(v); }
 
-    /// The rows of this process (all of them: one process, so no off-process columns).
-    hypre_CSRMatrix* local_block() const {
+    /// Where an entry sits: in the diagonal part (columns of this process's rows) or the
+    /// off-diagonal part (other processes' columns; empty on one process), at position index.
+    struct Slot {
+        bool off_diagonal = false;
+        HYPRE_Int index = -1;
+    };
+
+    /// The two CSR parts of this process's rows of the ParCSR matrix.
+    struct Parts {
+        hypre_CSRMatrix* diag;
+        hypre_CSRMatrix* offd;
+        const HYPRE_BigInt* offd_columns;  // global column of each off-diagonal local column
+        HYPRE_BigInt first_column;
+
+        std::int64_t row_length(std::int64_t row) const {
+            return std::int64_t(hypre_CSRMatrixI(diag)[row + 1] - hypre_CSRMatrixI(diag)[row]) +
+                   std::int64_t(hypre_CSRMatrixI(offd)[row + 1] - hypre_CSRMatrixI(offd)[row]);
+        }
+        HYPRE_BigInt column(Slot s) const {
+            return s.off_diagonal ? offd_columns[hypre_CSRMatrixJ(offd)[s.index]]
+                                  : first_column + hypre_CSRMatrixJ(diag)[s.index];
+        }
+        double& value(Slot s) const { return hypre_CSRMatrixData(s.off_diagonal ? offd : diag)[s.index]; }
+    };
+
+    Parts local_parts() const {
         hypre_ParCSRMatrix* par = static_cast<hypre_ParCSRMatrix*>(static_cast<void*>(matrix()));
-        require_invariant(hypre_CSRMatrixNumCols(hypre_ParCSRMatrixOffd(par)) == 0,
-                          "AMG preconditioner: off-process columns on one process");
-        return hypre_ParCSRMatrixDiag(par);
+        return {hypre_ParCSRMatrixDiag(par), hypre_ParCSRMatrixOffd(par), hypre_ParCSRMatrixColMapOffd(par),
+                hypre_ParCSRMatrixFirstColDiag(par)};
     }
 
     /// slots_[k]: where entry k of @p block sits in the assembled matrix (hypre stores the
-    /// diagonal first in each row, so the orders differ).
+    /// diagonal first in each row and splits off other processes' columns, so the orders differ).
     void map_slots(const CsrMatrix& block) {
-        const hypre_CSRMatrix* diag = local_block();
-        const HYPRE_Int* start = hypre_CSRMatrixI(diag);
-        const HYPRE_Int* column = hypre_CSRMatrixJ(diag);
-        slots_.assign(std::size_t(block.nonzeros()), -1);
-        std::vector<HYPRE_Int> slot_of_column(std::size_t(size_), -1);
+        const Parts parts = local_parts();
+        slots_.assign(std::size_t(block.nonzeros()), Slot{});
+        std::vector<std::pair<HYPRE_BigInt, Slot>> row_slots;
         for (std::int64_t row = 0; row < size_; ++row) {
-            for (HYPRE_Int p = start[row]; p < start[row + 1]; ++p) slot_of_column[std::size_t(column[p])] = p;
-            for (std::int64_t k = block.row_start[row]; k < block.row_start[row + 1]; ++k)
-                slots_[std::size_t(k)] = slot_of_column[std::size_t(block.col_index[k])];
-            for (HYPRE_Int p = start[row]; p < start[row + 1]; ++p) slot_of_column[std::size_t(column[p])] = -1;
+            row_slots.clear();
+            for (const bool off : {false, true}) {
+                const hypre_CSRMatrix* part = off ? parts.offd : parts.diag;
+                for (HYPRE_Int p = hypre_CSRMatrixI(part)[row]; p < hypre_CSRMatrixI(part)[row + 1]; ++p)
+                    row_slots.emplace_back(parts.column(Slot{off, p}), Slot{off, p});
+            }
+            std::sort(row_slots.begin(), row_slots.end(),
+                      [](const auto& a, const auto& b) { return a.first < b.first; });
+            for (std::int64_t k = block.row_start[row]; k < block.row_start[row + 1]; ++k) {
+                const auto at = std::lower_bound(row_slots.begin(), row_slots.end(), HYPRE_BigInt(block.col_index[k]),
+                                                 [](const auto& a, HYPRE_BigInt c) { return a.first < c; });
+                require_invariant(at != row_slots.end() && at->first == block.col_index[k],
+                                  "AMG preconditioner: hypre dropped an entry of the pattern");
+                slots_[std::size_t(k)] = at->second;
+            }
         }
-        require_invariant(std::find(slots_.begin(), slots_.end(), -1) == slots_.end(),
-                          "AMG preconditioner: hypre dropped an entry of the pattern");
     }
 
+    HYPRE_BigInt first_;
     HYPRE_BigInt size_;
     HYPRE_IJMatrix matrix_ = nullptr;
     HYPRE_IJVector rhs_ = nullptr, solution_ = nullptr;
     std::vector<HYPRE_BigInt> indices_;
     std::vector<double> zeros_;
-    std::vector<HYPRE_Int> slots_;   // entry k of the block -> its place in the ParCSR arrays
+    std::vector<Slot> slots_;   // entry k of the block -> its place in the ParCSR arrays
 };
 
 // A fixed number of V-cycles keeps the preconditioner one linear operator, as GMRES needs.
@@ -195,7 +226,9 @@ private:
 
 class AmgBlockSolver final : public BlockSolverBackend {
 public:
-    AmgBlockSolver() { require_mpi_and_hypre(); }
+    AmgBlockSolver(MPI_Comm comm, std::int64_t first_row) : comm_(comm), first_row_(first_row) {
+        require_mpi_and_hypre();
+    }
     AmgBlockSolver(const AmgBlockSolver&) = delete;
     AmgBlockSolver& operator=(const AmgBlockSolver&) = delete;
     ~AmgBlockSolver() override {
@@ -210,9 +243,16 @@ public:
                     block.nonzeros() <= std::numeric_limits<HYPRE_Int>::max(),
                 "AMG preconditioner: the block is too large for hypre's 32-bit indices");
         hierarchy_.reset();
-        if (!system_ || !system_->refresh_values(block)) {
+        bool refreshed = system_ && system_->refresh_values(block);
+        if (comm_ != MPI_COMM_SELF) {
+            // One matrix over all processes: a new pattern on one is a new matrix on all.
+            int all = refreshed ? 1 : 0;
+            MPI_Allreduce(MPI_IN_PLACE, &all, 1, MPI_INT, MPI_MIN, comm_);
+            refreshed = all != 0;
+        }
+        if (!refreshed) {
             system_.reset();
-            system_ = std::make_unique<HypreSystem>(HYPRE_BigInt(block.rows));
+            system_ = std::make_unique<HypreSystem>(comm_, HYPRE_BigInt(first_row_), HYPRE_BigInt(block.rows));
             system_->set_pattern_and_values(block);
         }
         hierarchy_ = std::make_unique<AmgHierarchy>(unknowns_per_node, *system_);
@@ -225,12 +265,20 @@ public:
     }
 
 private:
+    MPI_Comm comm_;
+    std::int64_t first_row_;
     std::unique_ptr<HypreSystem> system_;
     std::unique_ptr<AmgHierarchy> hierarchy_;
 };
 
 }  // namespace
 
-std::unique_ptr<BlockSolverBackend> make_amg_block_solver() { return std::make_unique<AmgBlockSolver>(); }
+std::unique_ptr<BlockSolverBackend> make_amg_block_solver() {
+    return std::make_unique<AmgBlockSolver>(MPI_COMM_SELF, 0);
+}
+
+std::unique_ptr<BlockSolverBackend> make_distributed_amg_block_solver(MPI_Comm comm, std::int64_t first_row) {
+    return std::make_unique<AmgBlockSolver>(comm, first_row);
+}
 
 }  // namespace mesotherm

@@ -179,6 +179,10 @@ struct Model::Impl {
     const CsrMatrix& current_pattern();
     /// Row scales of d y'/d y for the evaluated state: 1/m_i, 1/c_i, -P_i/c_i^2 (0 for held rows).
     void update_row_scales();
+    /// Fills velocity_block and temperature_block with I - gamma J_vv and I - gamma J_TT of @p part at (t, y).
+    void assemble_blocks(double t, const double* y, double gamma, RhsPart part);
+    /// The coupling of the x block to z_v: gamma when x' = v belongs to @p part, else 0.
+    double position_coupling(double gamma, RhsPart part) const;
     /// Factorises the preconditioner's blocks, which now hold I - gamma J for @p part.
     void factor_blocks(double gamma, RhsPart part);
     /// Has every term f_part needs add its Jacobian blocks at (t, y) (after evaluate) to @p sink,

@@ -113,6 +113,31 @@ void factor(BlockSolverBackend& solver, const CsrMatrix& block, int unknowns_per
 
 void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPart part) {
     Impl& m = *impl_;
+    m.assemble_blocks(t, y, gamma, part);
+    m.throw_if_stop_requested();  // each factorisation is one uninterruptible library call
+    if (!m.velocity_solver) {
+        const BlockSolver kind = resolve_block_solver(m.options.block_solver, m.layout.particles);
+        m.velocity_solver = make_block_solver(kind);
+        m.temperature_solver = make_block_solver(kind);
+    }
+    m.factor_blocks(gamma, part);
+}
+
+Model::PreconditionerBlocks Model::assemble_preconditioner_blocks(double t, const double* y, double gamma,
+                                                                  RhsPart part) {
+    Impl& m = *impl_;
+    m.assemble_blocks(t, y, gamma, part);
+    return {m.velocity_block, m.temperature_block, m.position_coupling(gamma, part)};
+}
+
+double Model::Impl::position_coupling(double gamma, RhsPart part) const {
+    // Without x' = v in the part the x block of P is the identity.
+    const bool kinematics = part == RhsPart::Full || (part == RhsPart::Implicit) == options.implicit_kinematics;
+    return kinematics ? gamma : 0.0;
+}
+
+void Model::Impl::assemble_blocks(double t, const double* y, double gamma, RhsPart part) {
+    Impl& m = *this;
     m.blocks_gamma = 0.0;  // until the new blocks are factorised
     m.evaluate(t, y, part, true);
     m.update_row_scales();
@@ -130,13 +155,6 @@ void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPar
     m.add_term_jacobians(t, y, part, sink.on, sink);
     add_to_diagonal(hoods, dim, 1.0, m.velocity_block);
     add_to_diagonal(hoods, 1, 1.0, m.temperature_block);
-    m.throw_if_stop_requested();  // each factorisation is one uninterruptible library call
-    if (!m.velocity_solver) {
-        const BlockSolver kind = resolve_block_solver(m.options.block_solver, n);
-        m.velocity_solver = make_block_solver(kind);
-        m.temperature_solver = make_block_solver(kind);
-    }
-    m.factor_blocks(gamma, part);
 }
 
 bool Model::preconditioner_rescale(double gamma, RhsPart part) {
@@ -158,10 +176,7 @@ void Model::Impl::factor_blocks(double gamma, RhsPart part) {
     factor(*velocity_solver, velocity_block, layout.dim, "velocity");
     throw_if_stop_requested();
     factor(*temperature_solver, temperature_block, 1, "temperature");
-    // Without x' = v in the part the x block of P is the identity.
-    const bool kinematics = part == RhsPart::Full ||
-                            (part == RhsPart::Implicit) == options.implicit_kinematics;
-    preconditioner_gamma = kinematics ? gamma : 0.0;
+    preconditioner_gamma = position_coupling(gamma, part);
     blocks_gamma = gamma;
     blocks_part = static_cast<int>(part);
 }

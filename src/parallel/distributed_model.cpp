@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "linear/block_solver.hpp"
 #include "mesotherm/error.hpp"
 #include "parallel/collectives.hpp"
 #include "parallel/decomposition.hpp"
@@ -19,6 +20,33 @@ void copy_owned(const StateLayout& local, const double* local_state, const State
     std::copy_n(local_state + local.offset(Block::Position), n * dim, owned_state + owned.offset(Block::Position));
     std::copy_n(local_state + local.offset(Block::Velocity), n * dim, owned_state + owned.offset(Block::Velocity));
     std::copy_n(local_state + local.offset(Block::Temperature), n, owned_state + owned.offset(Block::Temperature));
+}
+
+/// The owned rows of a local preconditioner block (@p width unknowns per particle) with its
+/// columns renumbered from local particles to the global solver numbering @p solver_index;
+/// @p diagonal receives the slot of each row's diagonal entry.
+void global_rows(const CsrMatrix& local, int width, int owned, const std::vector<std::int64_t>& solver_index,
+                 std::int64_t global_rows, CsrMatrix& rows, std::vector<std::int64_t>& diagonal) {
+    const std::int64_t n = std::int64_t(owned) * width;
+    rows.rows = n;
+    rows.cols = global_rows;
+    rows.row_start.assign(1, 0);
+    rows.col_index.resize(std::size_t(local.row_start[n]));
+    rows.values.resize(std::size_t(local.row_start[n]));
+    diagonal.assign(std::size_t(n), -1);
+    for (std::int64_t row = 0; row < n; ++row) {
+        const std::int64_t own = solver_index[std::size_t(row / width)] * width + row % width;
+        for (std::int64_t k = local.row_start[row]; k < local.row_start[row + 1]; ++k) {
+            const std::int64_t column = local.col_index[k];
+            const std::int64_t global = solver_index[std::size_t(column / width)] * width + column % width;
+            rows.col_index[std::size_t(k)] = global;
+            rows.values[std::size_t(k)] = local.values[k];
+            if (global == own) diagonal[std::size_t(row)] = k;
+        }
+        rows.row_start.push_back(local.row_start[row + 1]);
+    }
+    require_invariant(std::find(diagonal.begin(), diagonal.end(), -1) == diagonal.end(),
+                      "distributed preconditioner: a block row without its diagonal");
 }
 
 /// Throws a (recoverable) Error naming the first non-finite entry of an owned rhs or product.
@@ -50,6 +78,18 @@ struct DistributedModel::Impl {
     std::vector<int> owned_ids;
     StateLayout owned_layout;
     std::vector<std::vector<int>> group_members_of;  // per global particle: the groups it belongs to
+    std::vector<int> owner_of, index_at_owner;       // per global particle (fixed for the run)
+    std::vector<std::int64_t> first_particle;        // per rank: its first particle in the solver numbering
+
+    // The preconditioner. Automatic and AMG: one BoomerAMG over all processes for each block
+    // (each process gives its owned rows, global columns). Sparse LU: restricted additive
+    // Schwarz, each process factorising its local model's blocks (owned and ghosts).
+    bool global_amg = true;
+    std::vector<std::int64_t> solver_index;          // per local particle: its solver number
+    CsrMatrix velocity_rows, temperature_rows;       // owned rows, global columns
+    std::vector<std::int64_t> velocity_diagonal, temperature_diagonal;
+    std::unique_ptr<BlockSolverBackend> velocity_amg, temperature_amg;
+    double position_coupling = 0.0;
 
     // The ghost set and the local model over owned particles followed by ghosts.
     std::unique_ptr<Halo> halo;
@@ -82,6 +122,8 @@ struct DistributedModel::Impl {
     void rebuild(double t, const double* y_owned, bool keep_flows);
     /// Refuses a trial state that moved a particle beyond half the skin since the ghost set was made.
     void require_within_skin(const double* y_owned) const;
+    /// Factorises the global blocks (collective: BoomerAMG set-ups over every process).
+    void factor_global();
     /// The local System: owned particles at @p y_owned, then the ghosts @p ghost_state (local layout).
     System local_system(const double* local_state) const;
 };
@@ -98,6 +140,15 @@ DistributedModel::Impl::Impl(const System& sys, const ModelOptions& opts, const 
     for (int i = 0; i < system.size(); ++i)
         if (owner[i] == rank) owned_ids.push_back(i);
     owned_layout = StateLayout{system.dim(), static_cast<int>(owned_ids.size())};
+    owner_of = owner;
+    index_at_owner.resize(system.size());
+    first_particle.assign(std::size_t(size) + 1, 0);
+    {
+        std::vector<int> next(size, 0);
+        for (int i = 0; i < system.size(); ++i) index_at_owner[i] = next[owner[i]]++;
+        for (int r = 0; r < size; ++r) first_particle[r + 1] = first_particle[r] + next[r];
+    }
+    global_amg = options.block_solver != BlockSolver::SparseLu;
     group_members_of.resize(system.size());
     for (std::size_t g = 0; g < system.groups().size(); ++g)
         for (int i : system.groups()[g].members) group_members_of[i].push_back(static_cast<int>(g));
@@ -145,13 +196,18 @@ void DistributedModel::Impl::rebuild(double t, const double* y_owned, bool keep_
         if (keep_flows) fresh->restore_flows(flows);
         // The integrator may go on with the preconditioner it set up (its jok): the new local
         // model needs one too, for the same gamma, at the state it starts from.
-        if (setup_part >= 0) {
+        if (setup_part >= 0 && !global_amg) {
             fresh->preconditioner_setup(t, y.data(), setup_gamma, static_cast<RhsPart>(setup_part));
             setup_state = y;
             setup_time = t;
         }
         local = std::move(fresh);
     });
+    solver_index.resize(std::size_t(local_layout.particles));
+    for (int k = 0; k < local_layout.particles; ++k) {
+        const int id = k < owned_layout.particles ? owned_ids[k] : halo->ghost_ids()[k - owned_layout.particles];
+        solver_index[std::size_t(k)] = first_particle[std::size_t(owner_of[id])] + index_at_owner[id];
+    }
     x_at_halo = x;
     displacement_at_last_step = 0.0;
     ++halo_rebuilds;
@@ -241,9 +297,35 @@ std::int64_t DistributedModel::pattern_version() const {
     return impl_->pattern_version * 1000003 + impl_->local->pattern_version();
 }
 
+void DistributedModel::Impl::factor_global() {
+    const int dim = owned_layout.dim;
+    if (!velocity_amg) {
+        velocity_amg = make_distributed_amg_block_solver(comm, first_particle[std::size_t(rank)] * dim);
+        temperature_amg = make_distributed_amg_block_solver(comm, first_particle[std::size_t(rank)]);
+    }
+    velocity_amg->factor(velocity_rows, dim);
+    temperature_amg->factor(temperature_rows, 1);
+}
+
 void DistributedModel::preconditioner_setup(double t, const double* y, double gamma, RhsPart part) {
     Impl& m = *impl_;
     m.fill(y, m.y);
+    if (m.global_amg) {
+        agree_on_failure(m.comm, [&] {
+            m.setup_part = -1;
+            const Model::PreconditionerBlocks blocks = m.local->assemble_preconditioner_blocks(t, m.y.data(), gamma, part);
+            const std::int64_t n = m.system.size();
+            global_rows(blocks.velocity, m.owned_layout.dim, m.owned_layout.particles, m.solver_index,
+                        n * m.owned_layout.dim, m.velocity_rows, m.velocity_diagonal);
+            global_rows(blocks.temperature, 1, m.owned_layout.particles, m.solver_index, n, m.temperature_rows,
+                        m.temperature_diagonal);
+            m.position_coupling = blocks.position_coupling;
+        });
+        agree_on_failure(m.comm, [&] { m.factor_global(); });
+        m.setup_gamma = gamma;
+        m.setup_part = static_cast<int>(part);
+        return;
+    }
     agree_on_failure(m.comm, [&] {
         m.setup_part = -1;
         m.local->preconditioner_setup(t, m.y.data(), gamma, part);
@@ -258,6 +340,21 @@ bool DistributedModel::preconditioner_rescale(double gamma, RhsPart part) {
     Impl& m = *impl_;
     // setup_part is the same on every rank: setups and ghost rebuilds are collective.
     if (m.setup_part != static_cast<int>(part)) return false;
+    if (m.global_amg) {
+        // I - gamma J becomes I - gamma' J: every entry times r = gamma'/gamma, plus 1 - r on the diagonal.
+        const double ratio = gamma / m.setup_gamma;
+        for (auto [rows, diagonal] : {std::pair{&m.velocity_rows, &m.velocity_diagonal},
+                                      std::pair{&m.temperature_rows, &m.temperature_diagonal}}) {
+            for (double& value : rows->values) value *= ratio;
+            for (std::int64_t slot : *diagonal) rows->values[std::size_t(slot)] += 1.0 - ratio;
+        }
+        m.setup_part = -1;
+        agree_on_failure(m.comm, [&] { m.factor_global(); });
+        m.position_coupling = m.position_coupling != 0.0 ? gamma : 0.0;
+        m.setup_gamma = gamma;
+        m.setup_part = static_cast<int>(part);
+        return true;
+    }
     agree_on_failure(m.comm, [&] {
         // A local neighbour rebuild since the setup: set up afresh from the same data (jok allows it).
         if (!m.local->preconditioner_rescale(gamma, part))
@@ -269,6 +366,20 @@ bool DistributedModel::preconditioner_rescale(double gamma, RhsPart part) {
 
 void DistributedModel::preconditioner_solve(const double* r, double* z) {
     Impl& m = *impl_;
+    if (m.global_amg) {
+        // Owned rows only: the blocks span the processes, so no ghosts are needed.
+        const StateLayout& L = m.owned_layout;
+        require_invariant(m.setup_part >= 0, "distributed model: preconditioner_solve before any setup");
+        agree_on_failure(m.comm, [&] {
+            m.velocity_amg->solve(r + L.offset(Block::Velocity), z + L.offset(Block::Velocity));
+            m.temperature_amg->solve(r + L.offset(Block::Temperature), z + L.offset(Block::Temperature));
+            const std::int64_t nv = L.block_size(Block::Velocity);
+            for (std::int64_t k = 0; k < nv; ++k)
+                z[L.offset(Block::Position) + k] = r[L.offset(Block::Position) + k] + m.position_coupling * z[L.offset(Block::Velocity) + k];
+            require_finite(L, z, m.owned_ids, "the preconditioner solve");
+        });
+        return;
+    }
     m.fill(r, m.r);
     agree_on_failure(m.comm, [&] {
         require_invariant(m.setup_part >= 0, "distributed model: preconditioner_solve before any setup");

@@ -176,11 +176,19 @@ TEST(DistributedSimulation, DirectLinearSolversAreRefusedByName) {
     }
 }
 
-TEST(DistributedSimulation, AgreesWithTheSerialRunToTheSolverTolerance) {
+/// The distributed preconditioner: BoomerAMG across the processes (auto, amg) or restricted
+/// additive Schwarz with each process's sparse LU (lu).
+class DistributedPreconditioner : public ::testing::TestWithParam<BlockSolver> {};
+
+TEST_P(DistributedPreconditioner, RunAgreesWithTheSerialRunToTheSolverTolerance) {
     StirredCase s;
     const Communicator comm = world();
     Simulation serial(s.system, s.c.model, s.c.integrator);
-    Simulation parallel(s.system, s.c.model, s.c.integrator, 0.0, &comm);
+    ModelOptions options = s.c.model;
+    options.block_solver = GetParam();
+    IntegratorOptions gmres = s.c.integrator;
+    gmres.linear_solver = LinearSolver::Gmres;
+    Simulation parallel(s.system, options, gmres, 0.0, &comm);
     EXPECT_TRUE(parallel.distributed());
     serial.advance_to(0.3);
     parallel.advance_to(0.3);
@@ -200,7 +208,16 @@ TEST(DistributedSimulation, AgreesWithTheSerialRunToTheSolverTolerance) {
     const double T_spread = T.maxCoeff() - T.minCoeff();
     EXPECT_LT(std::sqrt(dx.squaredNorm() / dx.cols()) / x_spread, 1e-6);
     EXPECT_LT(std::sqrt(dT.squaredNorm() / dT.size()) / T_spread, 1e-6);
+    // The preconditioner did the work: few Krylov iterations per Newton iteration, and most
+    // set-ups only rescaled (SUNDIALS' jok).
+    const IntegratorStats stats = parallel.stats();
+    EXPECT_LT(double(stats.linear_iterations) / double(stats.newton_iterations), 3.0);
+    EXPECT_GT(stats.preconditioner_rescales, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(BlockSolvers, DistributedPreconditioner,
+                         ::testing::Values(BlockSolver::Automatic, BlockSolver::SparseLu),
+                         [](const auto& info) { return info.param == BlockSolver::SparseLu ? "Schwarz" : "GlobalAmg"; });
 
 }  // namespace
 }  // namespace mesotherm

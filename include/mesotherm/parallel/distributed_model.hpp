@@ -29,10 +29,13 @@ namespace mesotherm {
 /// - Every call the integrator makes is collective, and so is its failure: when the
 ///   evaluation throws on one process, it throws the same error on all (same SUNDIALS return
 ///   code everywhere).
-/// - The preconditioner is restricted additive Schwarz: each process solves the block
-///   preconditioner of its local model (owned particles and ghosts, the same BoomerAMG or
-///   sparse LU code as one process) and keeps its owned rows. The Jacobian matrix is not
-///   assembled across processes: direct linear solvers (dense, klu) are refused.
+/// - The preconditioner is the serial block preconditioner over all processes: each process
+///   assembles its local model's velocity and temperature blocks, keeps its owned rows with
+///   global column numbers, and one BoomerAMG per block spans the processes (hypre ParCSR).
+///   With ModelOptions::block_solver = SparseLu it is restricted additive Schwarz instead
+///   (each process factorises its local blocks, ghosts included, and keeps its owned rows).
+///   The Jacobian matrix is not assembled across processes: direct linear solvers (dense,
+///   klu) are refused.
 class DistributedModel final : public OdeProblem {
 public:
     /// Every process passes the same whole @p system and @p options (collective). Throws
