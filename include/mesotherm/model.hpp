@@ -153,6 +153,9 @@ public:
     /// preconditioner call. P z = r is then: z_v = velocity^-1 r_v, z_T = temperature^-1 r_T,
     /// z_x = r_x + position_coupling z_v.
     PreconditionerBlocks assemble_preconditioner_blocks(double t, const double* y, double gamma, RhsPart part);
+    /// Frees the blocks assemble_preconditioner_blocks() filled, once the host has copied what
+    /// it needs (they are the largest arrays of a model); the next set-up rebuilds them.
+    void release_preconditioner_blocks();
     /// Particles that count in the sums (see set_owned_particles).
     int owned_particles() const;
     /// The largest distance at which two particles interact (the neighbour list's cutoff).

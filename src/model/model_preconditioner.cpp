@@ -130,6 +130,14 @@ Model::PreconditionerBlocks Model::assemble_preconditioner_blocks(double t, cons
     return {m.velocity_block, m.temperature_block, m.position_coupling(gamma, part)};
 }
 
+void Model::release_preconditioner_blocks() {
+    Impl& m = *impl_;
+    m.velocity_block = CsrMatrix{};
+    m.temperature_block = CsrMatrix{};
+    m.blocks_built_at = -1;  // the next set-up builds the patterns again
+    m.blocks_gamma = 0.0;
+}
+
 double Model::Impl::position_coupling(double gamma, RhsPart part) const {
     // Without x' = v in the part the x block of P is the identity.
     const bool kinematics = part == RhsPart::Full || (part == RhsPart::Implicit) == options.implicit_kinematics;

@@ -320,6 +320,7 @@ void DistributedModel::preconditioner_setup(double t, const double* y, double ga
             global_rows(blocks.temperature, 1, m.owned_layout.particles, m.solver_index, n, m.temperature_rows,
                         m.temperature_diagonal);
             m.position_coupling = blocks.position_coupling;
+            m.local->release_preconditioner_blocks();  // the owned rows are copied: one copy, not two
         });
         agree_on_failure(m.comm, [&] { m.factor_global(); });
         m.setup_gamma = gamma;

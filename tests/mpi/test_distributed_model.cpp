@@ -20,18 +20,19 @@
 namespace mesotherm {
 namespace {
 
-const std::string case_path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/mpi/hot-floor.toml";
+const std::string case_2d = std::string(MESOTHERM_SOURCE_DIR) + "/tests/mpi/hot-floor.toml";
+const std::string case_3d = std::string(MESOTHERM_SOURCE_DIR) + "/tests/mpi/hot-floor-3d.toml";
 
 Communicator world() { return Communicator(MPI_COMM_WORLD); }
 
 /// The hot-floor case with its particles stirred: random velocities and temperatures, so that
 /// every term (dissipation, heating, conduction, mixing) is active at the evaluated state.
 struct StirredCase {
-    Case c = load_case(case_path);
-    System system = build_system(c);
+    Case c;
+    System system;
     Vector y;  // whole state, particle-id order (held values applied)
 
-    StirredCase() {
+    explicit StirredCase(const std::string& path = case_2d) : c(load_case(path)), system(build_system(c)) {
         // Temperatures on both sides of the melting point: the paper closure keeps the
         // capacity c_i positive where the mixing's dE/dT is steep.
         c.model.heat.closure = HeatClosure::Paper;
@@ -103,6 +104,21 @@ TEST(DistributedModel, RightHandSideRowsAreTheSerialRowsOfEveryPart) {
         EXPECT_LT(largest_row_difference(dm, mine.data(), whole), 1e-12 * whole.cwiseAbs().maxCoeff())
             << "part " << static_cast<int>(part);
     }
+}
+
+TEST(DistributedModel, In3DTheRowsAreTheSerialRowsToo) {
+    StirredCase s(case_3d);
+    Model serial(s.system, s.c.model);
+    DistributedModel dm(s.system, s.c.model, world());
+    EXPECT_EQ(dm.layout().dim, 3);
+    const Vector local = dm.local_part(s.y.data());
+    Vector whole(s.y.size()), mine(local.size());
+    serial.rhs(0.0, s.y.data(), whole.data(), RhsPart::Full);
+    dm.rhs(0.0, local.data(), mine.data(), RhsPart::Full);
+    EXPECT_LT(largest_row_difference(dm, mine.data(), whole), 1e-12 * whole.cwiseAbs().maxCoeff());
+    const EnergyParts a = serial.energy_parts(s.y.data()), b = dm.energy_parts(local.data());
+    EXPECT_NEAR(b.potential, a.potential, 1e-12 * std::abs(a.potential));
+    EXPECT_NEAR(b.dissipation_rate, a.dissipation_rate, 1e-12 * std::abs(a.dissipation_rate));
 }
 
 TEST(DistributedModel, JacobianVectorProductRowsAreTheSerialRows) {
@@ -214,6 +230,39 @@ TEST_P(DistributedPreconditioner, RunAgreesWithTheSerialRunToTheSolverTolerance)
     EXPECT_LT(double(stats.linear_iterations) / double(stats.newton_iterations), 3.0);
     EXPECT_GT(stats.preconditioner_rescales, 0);
 }
+
+/// Every back end runs on the distributed state as on the serial one.
+class DistributedMethod : public ::testing::TestWithParam<Method> {};
+
+TEST_P(DistributedMethod, ShortRunAgreesWithTheSerialRun) {
+    StirredCase s;
+    IntegratorOptions options = s.c.integrator;
+    options.method = GetParam();
+    options.linear_solver = LinearSolver::Automatic;
+    double t_end = 0.05;
+    if (GetParam() == Method::Verlet) options.dt = 1e-4, options.rtol = 1e-6;  // fixed steps: the same steps
+    if (GetParam() == Method::ArkodeErk) t_end = 0.01;                          // explicit: many small steps
+    const Communicator comm = world();
+    Simulation serial(s.system, s.c.model, options);
+    Simulation parallel(s.system, s.c.model, options, 0.0, &comm);
+    serial.advance_to(t_end);
+    parallel.advance_to(t_end);
+    const Vector whole = parallel.gathered_state();
+    if (!parallel.is_root()) return;
+    const Vector reference = Eigen::Map<const Vector>(serial.state(), serial.layout().size());
+    const double tolerance = GetParam() == Method::Verlet ? 1e-12 : 1e-6;
+    EXPECT_LT((whole - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff(), tolerance)
+        << to_string(GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, DistributedMethod,
+                         ::testing::Values(Method::CvodeAdams, Method::ArkodeErk, Method::ArkodeDirk,
+                                           Method::ArkodeImex, Method::Verlet),
+                         [](const auto& info) {
+                             std::string name = to_string(info.param);
+                             name.erase(std::remove(name.begin(), name.end(), '-'), name.end());
+                             return name;
+                         });
 
 INSTANTIATE_TEST_SUITE_P(BlockSolvers, DistributedPreconditioner,
                          ::testing::Values(BlockSolver::Automatic, BlockSolver::SparseLu),
