@@ -28,13 +28,8 @@ std::string BlowUpDetector::find_blow_up(const double* y) const {
     const std::int64_t n = layout_.size();
     for (std::int64_t i = 0; i < n; ++i) {
         if (std::isfinite(y[i])) continue;
-        const Block block = i < layout_.offset(Block::Velocity)      ? Block::Position
-                            : i < layout_.offset(Block::Temperature) ? Block::Velocity
-                                                                     : Block::Temperature;
-        const std::int64_t within = i - layout_.offset(block);
-        const std::int64_t particle = block == Block::Temperature ? within : within / layout_.dim;
-        const char* what = block == Block::Position ? "position" : block == Block::Velocity ? "velocity" : "temperature";
-        return fmt::format("the {} of particle {} is not finite ({})", what, ids_[particle], y[i]);
+        return fmt::format("the {} of particle {} is not finite ({})", block_long_name(layout_.block_of(i)),
+                           ids_[std::size_t(layout_.particle_of(i))], y[i]);
     }
     for (int axis = 0; axis < layout_.dim; ++axis) {
         if (box_.periodic(axis)) continue;

@@ -11,6 +11,11 @@ namespace mesotherm {
 /// The three blocks of the state vector.
 enum class Block { Position = 0, Velocity = 1, Temperature = 2 };
 
+/// "position", "velocity" or "temperature".
+inline const char* block_long_name(Block b) {
+    return b == Block::Position ? "position" : b == Block::Velocity ? "velocity" : "temperature";
+}
+
 /// Offsets and sizes of the x, v and T blocks for N particles in D dimensions.
 struct StateLayout {
     int dim = 2;        ///< D, 2 or 3
@@ -34,6 +39,19 @@ struct StateLayout {
     /// Index in y of component @p c of particle @p i in block @p b (c = 0 for temperature).
     std::int64_t index(Block b, int i, int c = 0) const {
         return offset(b) + (b == Block::Temperature ? i : std::int64_t(i) * dim + c);
+    }
+
+    /// The block entry @p i of y belongs to.
+    Block block_of(std::int64_t i) const {
+        return i < offset(Block::Velocity) ? Block::Position
+               : i < offset(Block::Temperature) ? Block::Velocity
+                                                : Block::Temperature;
+    }
+    /// The particle entry @p i of y belongs to.
+    int particle_of(std::int64_t i) const {
+        const Block b = block_of(i);
+        const std::int64_t within = i - offset(b);
+        return static_cast<int>(b == Block::Temperature ? within : within / dim);
     }
 
     /// Writable D x N view of the positions in @p y.

@@ -53,14 +53,8 @@ void global_rows(const CsrMatrix& local, int width, int owned, const std::vector
 void require_finite(const StateLayout& layout, const double* values, const std::vector<int>& ids, const char* what) {
     for (std::int64_t i = 0; i < layout.size(); ++i) {
         if (std::isfinite(values[i])) continue;
-        const Block block = i < layout.offset(Block::Velocity)      ? Block::Position
-                            : i < layout.offset(Block::Temperature) ? Block::Velocity
-                                                                    : Block::Temperature;
-        const std::int64_t within = i - layout.offset(block);
-        const std::int64_t p = block == Block::Temperature ? within : within / layout.dim;
-        throw Error(fmt::format("{} is not finite ({}) for particle {} ({} block)", what, values[i], ids[p],
-                                block == Block::Position ? "position" : block == Block::Velocity ? "velocity"
-                                                                                                 : "temperature"));
+        throw Error(fmt::format("{} is not finite ({}) for particle {} ({} block)", what, values[i],
+                                ids[std::size_t(layout.particle_of(i))], block_long_name(layout.block_of(i))));
     }
 }
 

@@ -62,6 +62,9 @@ def frames_in(path):
 
 def check_stop(mesotherm, mpiexec, work):
     output = os.path.join(work, "stopped.h5")
+    for stale in (output, output.replace(".h5", ".checkpoint.h5")):  # an earlier run's frames
+        if os.path.exists(stale):
+            os.remove(stale)
     command = [mpiexec, "--allow-run-as-root", "--oversubscribe", "-np", "2", mesotherm, "run", CASE, "-o", output,
                "--set", "run.t_end=1000", "--set", 'heat.closure="paper"', "--quiet"]
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

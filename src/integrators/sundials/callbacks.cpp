@@ -49,10 +49,8 @@ int guarded(CallbackContext& context, const char* where, double t, Body&& body) 
 void require_finite(const double* values, std::int64_t n, const StateLayout& layout, const char* what) {
     for (std::int64_t i = 0; i < n; ++i) {
         if (std::isfinite(values[i])) continue;
-        const char* block = i < layout.offset(Block::Velocity)      ? "position"
-                            : i < layout.offset(Block::Temperature) ? "velocity"
-                                                                    : "temperature";
-        throw Error(fmt::format("{} is not finite ({}) at entry {} ({} block)", what, values[i], i, block));
+        throw Error(fmt::format("{} is not finite ({}) at entry {} ({} block)", what, values[i], i,
+                                block_long_name(layout.block_of(i))));
     }
 }
 
