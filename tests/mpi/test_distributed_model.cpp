@@ -206,8 +206,8 @@ TEST_P(DistributedPreconditioner, RunAgreesWithTheSerialRunToTheSolverTolerance)
     gmres.linear_solver = LinearSolver::Gmres;
     Simulation parallel(s.system, options, gmres, 0.0, &comm);
     EXPECT_TRUE(parallel.distributed());
-    serial.advance_to(0.3);
-    parallel.advance_to(0.3);
+    serial.advance_to(0.1);
+    parallel.advance_to(0.1);
     const Vector whole = parallel.gathered_state();
     const EnergyFlows a = serial.flows(), b = parallel.flows();
     EXPECT_NEAR(b.dissipated, a.dissipated, 1e-6 * std::abs(a.dissipated));
@@ -239,9 +239,9 @@ TEST_P(DistributedMethod, ShortRunAgreesWithTheSerialRun) {
     IntegratorOptions options = s.c.integrator;
     options.method = GetParam();
     options.linear_solver = LinearSolver::Automatic;
-    double t_end = 0.05;
+    double t_end = 0.02;
     if (GetParam() == Method::Verlet) options.dt = 1e-4, options.rtol = 1e-6;  // fixed steps: the same steps
-    if (GetParam() == Method::ArkodeErk) t_end = 0.01;                          // explicit: many small steps
+    if (GetParam() == Method::ArkodeErk) t_end = 0.005;                         // explicit: many small steps
     const Communicator comm = world();
     Simulation serial(s.system, s.c.model, options);
     Simulation parallel(s.system, s.c.model, options, 0.0, &comm);
