@@ -79,6 +79,7 @@ struct DistributedModel::Impl {
     // (each process gives its owned rows, global columns). Sparse LU: restricted additive
     // Schwarz, each process factorising its local model's blocks (owned and ghosts).
     bool global_amg = true;
+    std::vector<int> local_ids;                      // per local particle (owned, then ghosts): its id
     std::vector<std::int64_t> solver_index;          // per local particle: its solver number
     CsrMatrix velocity_rows, temperature_rows;       // owned rows, global columns
     std::vector<std::int64_t> velocity_diagonal, temperature_diagonal;
@@ -161,7 +162,7 @@ System DistributedModel::Impl::local_system(const double* local_state) const {
     local.temperatures() = local_layout.temperatures(local_state);
     std::vector<std::vector<int>> members(system.groups().size());
     for (int k = 0; k < n; ++k) {
-        const int id = k < owned_layout.particles ? owned_ids[k] : halo->ghost_ids()[k - owned_layout.particles];
+        const int id = local_ids[std::size_t(k)];
         local.masses()[k] = system.masses()[id];
         for (int g : group_members_of[id]) members[g].push_back(k);
     }
@@ -174,6 +175,8 @@ void DistributedModel::Impl::rebuild(double t, const double* y_owned, bool keep_
     halo = std::make_unique<Halo>(comm, system.box(), x, owned_ids, 2.0 * range + skin);
     local_layout = StateLayout{system.dim(), owned_layout.particles + halo->ghosts()};
     for (Vector* w : {&y, &ydot, &v, &jv, &r, &z}) w->setZero(local_layout.size());
+    local_ids = owned_ids;
+    local_ids.insert(local_ids.end(), halo->ghost_ids().begin(), halo->ghost_ids().end());
     fill(y_owned, y);
     EnergyFlows flows;
     if (local) {
@@ -183,9 +186,7 @@ void DistributedModel::Impl::rebuild(double t, const double* y_owned, bool keep_
     }
     agree_on_failure(comm, [&] {
         auto fresh = std::make_unique<Model>(local_system(y.data()), options);
-        std::vector<int> ids = owned_ids;
-        ids.insert(ids.end(), halo->ghost_ids().begin(), halo->ghost_ids().end());
-        fresh->set_owned_particles(owned_layout.particles, std::move(ids));
+        fresh->set_owned_particles(owned_layout.particles, local_ids);
         fresh->reset_flows(t, y.data());
         if (keep_flows) fresh->restore_flows(flows);
         // The integrator may go on with the preconditioner it set up (its jok): the new local
@@ -199,7 +200,7 @@ void DistributedModel::Impl::rebuild(double t, const double* y_owned, bool keep_
     });
     solver_index.resize(std::size_t(local_layout.particles));
     for (int k = 0; k < local_layout.particles; ++k) {
-        const int id = k < owned_layout.particles ? owned_ids[k] : halo->ghost_ids()[k - owned_layout.particles];
+        const int id = local_ids[std::size_t(k)];
         solver_index[std::size_t(k)] = first_particle[std::size_t(owner_of[id])] + index_at_owner[id];
     }
     x_at_halo = x;
@@ -236,16 +237,13 @@ DistributedModel::DistributedModel(const System& system, const ModelOptions& opt
     const Model sample(probe, m.options);
     m.range = sample.interaction_range();
     m.skin = sample.neighbor_skin();
-    // The initial state of the owned particles, held values applied, from the whole system.
-    Vector y0(m.owned_layout.size());
-    for (int k = 0; k < m.owned_layout.particles; ++k) {
-        const int id = m.owned_ids[k];
-        for (int a = 0; a < m.owned_layout.dim; ++a) {
-            y0[m.owned_layout.index(Block::Position, k, a)] = system.positions()(a, id);
-            y0[m.owned_layout.index(Block::Velocity, k, a)] = system.velocities()(a, id);
-        }
-        y0[m.owned_layout.index(Block::Temperature, k)] = system.temperatures()[id];
-    }
+    // The owned part of the whole system's state; the local model then applies the held values.
+    const StateLayout whole{system.dim(), system.size()};
+    Vector given(whole.size());
+    whole.positions(given.data()) = system.positions();
+    whole.velocities(given.data()) = system.velocities();
+    whole.temperatures(given.data()) = system.temperatures();
+    const Vector y0 = local_part(given.data());
     m.rebuild(0.0, y0.data(), false);
     m.initial.resize(m.owned_layout.size());
     const Vector held = m.local->initial_state();
