@@ -88,6 +88,9 @@ void hash_model(KeyHash& h, const ModelOptions& m) {
     }
     h.real(m.skin);
     h.integer(m.implicit_kinematics);
+    h.integer(m.amg_cycles);
+    h.integer(static_cast<std::int64_t>(m.velocity_block));
+    h.real(m.compact_block_radius);
 }
 
 void hash_integrator(KeyHash& h, const IntegratorOptions& o) {
@@ -99,6 +102,8 @@ void hash_integrator(KeyHash& h, const IntegratorOptions& o) {
     h.integer(o.implicit_is_linear);
     h.integer(o.use_preconditioner);
     h.integer(o.krylov_dimension);
+    h.integer(static_cast<std::int64_t>(o.preconditioner_side));
+    h.real(o.linear_tolerance);
     h.integer(o.stop_at_output);
 }
 

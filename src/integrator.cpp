@@ -28,6 +28,12 @@ const std::vector<std::pair<LinearSolver, std::string>>& linear_solver_names() {
     return names;
 }
 
+const std::vector<std::pair<PreconditionerSide, std::string>>& side_names() {
+    static const std::vector<std::pair<PreconditionerSide, std::string>> names{
+        {PreconditionerSide::Right, "right"}, {PreconditionerSide::Left, "left"}};
+    return names;
+}
+
 template <class Enum>
 std::string name_of(const std::vector<std::pair<Enum, std::string>>& names, Enum value) {
     for (const auto& [v, name] : names)
@@ -67,6 +73,10 @@ Method parse_method(const std::string& name) { return parse_name(method_names(),
 LinearSolver parse_linear_solver(const std::string& name) {
     return parse_name(linear_solver_names(), name, "linear solver");
 }
+std::string to_string(PreconditionerSide side) { return name_of(side_names(), side); }
+PreconditionerSide parse_preconditioner_side(const std::string& name) {
+    return parse_name(side_names(), name, "preconditioner side");
+}
 
 void IntegratorOptions::validate() const {
     require_positive_finite(rtol, "rtol");
@@ -80,6 +90,8 @@ void IntegratorOptions::validate() const {
     require(max_steps > 0, fmt::format("integrator option max_steps must be > 0, got {}", max_steps));
     require(krylov_dimension >= 0,
             fmt::format("integrator option krylov_dimension must be >= 0, got {}", krylov_dimension));
+    require(std::isfinite(linear_tolerance) && linear_tolerance > 0.0 && linear_tolerance < 1.0,
+            fmt::format("integrator option linear_tolerance must be in (0, 1), got {}", linear_tolerance));
     require(!(max_step > 0.0 && initial_step > max_step),
             fmt::format("integrator option initial_step ({}) exceeds max_step ({})", initial_step, max_step));
     if (method == Method::Verlet)

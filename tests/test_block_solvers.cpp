@@ -94,14 +94,14 @@ Vector amg_solution(BlockSolverBackend& solver, const CsrMatrix& a) {
 TEST(BlockSolvers, AmgRefactoredWithNewValuesOrANewPatternSolvesAsAFreshOne) {
     const CsrMatrix first = shifted_laplacian(300, 1.0, false), scaled = shifted_laplacian(300, 7.0, false),
                     wide = shifted_laplacian(300, 2.0, true);
-    auto reused = make_amg_block_solver();
+    auto reused = make_amg_block_solver(3);
     const Vector z_first = amg_solution(*reused, first);
     // The same pattern: values written in place into hypre's matrix.
     const Vector z_scaled = amg_solution(*reused, scaled);
-    EXPECT_EQ(z_scaled, amg_solution(*make_amg_block_solver(), scaled));
+    EXPECT_EQ(z_scaled, amg_solution(*make_amg_block_solver(3), scaled));
     EXPECT_NEAR((z_scaled * 7.0 - z_first).norm() / z_first.norm(), 0.0, 1e-12);  // A/7 solved: 7 z
     // Another pattern: converted again.
-    EXPECT_EQ(amg_solution(*reused, wide), amg_solution(*make_amg_block_solver(), wide));
+    EXPECT_EQ(amg_solution(*reused, wide), amg_solution(*make_amg_block_solver(3), wide));
     EXPECT_EQ(amg_solution(*reused, first), z_first);
 }
 

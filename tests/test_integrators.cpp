@@ -505,7 +505,7 @@ TEST(Integrator, AutomaticLinearSolverFollowsTheSize) {
     o.method = Method::CvodeAdams;
     EXPECT_EQ(Integrator::create(large, o, 0.0, y0.data())->description(), "cvode-adams + fixed-point");
     o.linear_solver = LinearSolver::Gmres;
-    EXPECT_EQ(Integrator::create(large, o, 0.0, y0.data())->description(), "cvode-adams + gmres (preconditioned)");
+    EXPECT_EQ(Integrator::create(large, o, 0.0, y0.data())->description(), "cvode-adams + gmres (right-preconditioned)");
 }
 
 }  // namespace

@@ -275,11 +275,11 @@ TEST(Model, StrainRateFieldOfASimpleShearIsItsRate) {
     EXPECT_GT(inside, 5);
 }
 
-TEST_P(ModelJacobian, PreconditionerSolvesItsOwnBlockSystem) {
-    // The preconditioner assembles its vv and TT blocks on its own (the terms skip position
-    // couplings for it): they must be those of the full Jacobian, in every configuration.
-    const ModelCase c = GetParam();
-    Model model(system_for(c), options_for(c));
+/// Solves P z = r with the preconditioner of @p options set up at gamma and checks z against a known
+/// z whose r was made with the exact vv and TT blocks of the Jacobian; returns max |z - solved| over
+/// the velocity entries and over the temperature entries.
+std::pair<double, double> preconditioner_block_errors(const System& system, const ModelOptions& options) {
+    Model model(system, options);
     const Vector y = model.initial_state();
     const double gamma = 0.05;
     model.preconditioner_setup(0.0, y.data(), gamma, RhsPart::Full);
@@ -303,7 +303,47 @@ TEST_P(ModelJacobian, PreconditionerSolvesItsOwnBlockSystem) {
     r.head(nv) -= gamma * z.segment(nv, nv);
     Vector solved(y.size());
     model.preconditioner_solve(r.data(), solved.data());
-    EXPECT_LT((solved - z).cwiseAbs().maxCoeff(), 1e-10);
+    const Vector error = (solved - z).cwiseAbs();
+    return {error.head(2 * nv).maxCoeff(), error.tail(L.block_size(Block::Temperature)).maxCoeff()};
+}
+
+/// Local heating couples temperatures within one list hop, so the compact temperature block is exact;
+/// paper heating (q_k = v_k . dD/dv_k) also reaches, through the weights of k's stencils, particles
+/// two hops away, which the one-hop block leaves out (measured: 8e-6 of the solution here).
+double compact_temperature_tolerance(const ModelCase& c) { return c.heating == HeatingMode::Local ? 1e-10 : 1e-4; }
+
+TEST_P(ModelJacobian, PreconditionerSolvesItsOwnBlockSystem) {
+    // The preconditioner assembles its vv and TT blocks on its own (the terms skip position
+    // couplings for it): the exact blocks must be those of the full Jacobian, in every configuration.
+    const ModelCase c = GetParam();
+    ModelOptions options = options_for(c);
+    options.velocity_block = VelocityBlock::Exact;
+    const auto [velocity, temperature] = preconditioner_block_errors(system_for(c), options);
+    EXPECT_LT(velocity, 1e-10);
+    EXPECT_LT(temperature, 1e-10);
+}
+
+TEST_P(ModelJacobian, CompactPreconditionerCoveringTheStencilIsTheExactOne) {
+    // A compact block whose radius takes in the whole dissipation stencil is the exact block on its
+    // own pattern (stencil sharing instead of two list hops): its assembly, members and pattern are
+    // checked against the Jacobian. The temperature block holds one list hop (see the next test).
+    const ModelCase c = GetParam();
+    ModelOptions options = options_for(c);
+    options.velocity_block = VelocityBlock::Compact;
+    options.compact_block_radius = options.dissipation.radius;
+    const auto [velocity, temperature] = preconditioner_block_errors(system_for(c), options);
+    EXPECT_LT(velocity, 1e-10);
+    EXPECT_LT(temperature, compact_temperature_tolerance(c));
+}
+
+TEST_P(ModelJacobian, CompactPreconditionerKeepsTheTemperatureBlockExact) {
+    // The default compact velocity block approximates; its temperature block holds one list hop.
+    const ModelCase c = GetParam();
+    ModelOptions options = options_for(c);
+    options.velocity_block = VelocityBlock::Compact;
+    const auto [velocity, temperature] = preconditioner_block_errors(system_for(c), options);
+    EXPECT_LT(temperature, compact_temperature_tolerance(c));
+    if (options.dissipation_enabled) EXPECT_GT(velocity, 1e-6) << "the compact block should differ from the exact one";
 }
 
 }  // namespace

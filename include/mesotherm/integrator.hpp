@@ -43,6 +43,16 @@ enum class LinearSolver {
     Gmres       ///< matrix-free GMRES with the problem's Jacobian-vector product
 };
 
+/// Which side GMRES applies the block preconditioner P on.
+enum class PreconditionerSide {
+    /// A P^-1 (right): GMRES minimises the true residual, so the Newton iteration sees corrections as
+    /// exact as the linear tolerance asks even when P is approximate (one AMG V-cycle).
+    Right,
+    /// P^-1 A (left): GMRES tests the preconditioned residual, which an approximate P leaves inexact
+    /// (CVODE then cuts its steps; docs/performance.md, "Right preconditioning").
+    Left
+};
+
 /// "cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk", "arkode-imex" or "verlet".
 std::string to_string(Method method);
 /// "auto", "dense", "klu" or "gmres".
@@ -51,6 +61,10 @@ std::string to_string(LinearSolver solver);
 Method parse_method(const std::string& name);
 /// Inverse of to_string(LinearSolver); throws mesotherm::Error listing the valid names.
 LinearSolver parse_linear_solver(const std::string& name);
+/// "right" or "left".
+std::string to_string(PreconditionerSide side);
+/// Inverse of to_string(PreconditionerSide); throws mesotherm::Error listing the valid names.
+PreconditionerSide parse_preconditioner_side(const std::string& name);
 
 /// Everything that configures an integrator; a plain struct a case file or a host fills.
 struct IntegratorOptions {
@@ -71,10 +85,15 @@ struct IntegratorOptions {
     /// arkode-dirk) is linear in y, so one Newton iteration per stage suffices. The
     /// dissipative heating is quadratic in v: set this only when the model says so.
     bool implicit_is_linear = false;
-    /// Gmres only: use the problem's block preconditioner (left preconditioning).
+    /// Gmres only: use the problem's block preconditioner (on preconditioner_side).
     bool use_preconditioner = true;
-    /// Gmres only: Krylov subspace dimension (0: SUNDIALS default, 5).
-    int krylov_dimension = 0;
+    /// Gmres only: which side the preconditioner is applied on (measured, docs/performance.md).
+    PreconditionerSide preconditioner_side = PreconditionerSide::Right;
+    /// Gmres only: Krylov subspace dimension (0: SUNDIALS default, 5; measured, docs/performance.md).
+    int krylov_dimension = 20;
+    /// Gmres only: the linear solve stops when its residual is below this fraction of the Newton
+    /// iteration's tolerance (SUNDIALS' eplifac, default 0.05).
+    double linear_tolerance = 0.05;
     /// true: advance_to(t) makes the solver stop exactly at t (SUNDIALS stop time), so the
     /// state is a genuine step end. false: the solver steps past t and the output is its
     /// interpolant (CVodeGetDky / ARKStepGetDky); cheaper for dense output.

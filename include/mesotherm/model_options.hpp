@@ -34,6 +34,23 @@ enum class BlockSolver {
     Amg         ///< three BoomerAMG V-cycles (hypre): approximate, cost linear in N; needs MPI (see docs/library.md)
 };
 
+/// What the preconditioner's velocity block I - gamma J_vv holds (J_vv = -M^-1 C, C = B^T H B: B the
+/// least-squares strain-rate operator of each particle's stencil, H its viscosity).
+enum class VelocityBlock {
+    /// The same operator built from each particle's nearest stencil members only (closer than
+    /// compact_block_radius): the nearest-neighbour pattern instead of two stencil hops, a
+    /// fraction of the memory and of each V-cycle, spectrally close to the exact block
+    /// (docs/theory.md, "Preconditioner (GMRES)").
+    Compact,
+    /// The exact block on the two-hop pattern.
+    Exact
+};
+
+/// "compact" or "exact".
+std::string to_string(VelocityBlock block);
+/// Inverse of to_string(VelocityBlock); throws mesotherm::Error listing the valid names.
+VelocityBlock parse_velocity_block(const std::string& name);
+
 /// Particles up to which BlockSolver::Automatic picks SparseLu (measured, docs/performance.md).
 inline constexpr int largest_sparse_lu_preconditioner = 500;
 
@@ -56,6 +73,12 @@ struct ModelOptions {
     bool implicit_kinematics = true;
     /// How the GMRES block preconditioner solves its blocks (costs, not results).
     BlockSolver block_solver = BlockSolver::Automatic;
+    /// BoomerAMG V-cycles per block solve (BlockSolver::Amg; measured, docs/performance.md).
+    int amg_cycles = 1;
+    /// What the preconditioner's velocity block holds (costs, not results).
+    VelocityBlock velocity_block = VelocityBlock::Compact;
+    /// VelocityBlock::Compact: stencil members closer than this (units of r0) enter the block.
+    double compact_block_radius = 1.5;
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.
     void validate() const;

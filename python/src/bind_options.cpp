@@ -173,7 +173,13 @@ dissipation_enabled=False is given too. The nested options are live references:
                     "IMEX split: x' = v in the implicit part (default True); see docs/theory.md.");
     MESOTHERM_NAMED(c, ModelOptions, block_solver, parse_block_solver,
                     "How the GMRES block preconditioner solves its blocks: 'lu', 'amg' (hypre BoomerAMG) or "
-                    "'auto' (default: LU up to 700 particles).");
+                    "'auto' (default: LU up to 500 particles).");
+    MESOTHERM_VALUE(c, ModelOptions, amg_cycles, "BoomerAMG V-cycles per block solve (default 1).");
+    MESOTHERM_NAMED(c, ModelOptions, velocity_block, parse_velocity_block,
+                    "The preconditioner's velocity block: 'compact' (default: the viscous operator of each "
+                    "particle's nearest stencil members) or 'exact' (the two-hop block).");
+    MESOTHERM_NUMBER(c, ModelOptions, compact_block_radius,
+                     "velocity_block 'compact': stencil members closer than this enter, units of r0 (default 1.5).");
 }
 
 py::dict atol_dict(const IntegratorOptions& o) {
@@ -223,7 +229,11 @@ void bind_integrator_options(py::module_& m) {
     MESOTHERM_NUMBER(c, IntegratorOptions, dt, "Fixed step: required for verlet, fixed-step arkode-*, 0 for cvode-*.");
     MESOTHERM_VALUE(c, IntegratorOptions, implicit_is_linear, "ARKODE: the implicit part is linear (default False).");
     MESOTHERM_VALUE(c, IntegratorOptions, use_preconditioner, "GMRES: use the block preconditioner (default True).");
-    MESOTHERM_VALUE(c, IntegratorOptions, krylov_dimension, "GMRES: Krylov dimension (0: SUNDIALS default).");
+    MESOTHERM_NAMED(c, IntegratorOptions, preconditioner_side, parse_preconditioner_side,
+                    "GMRES: 'right' (default: the Newton test sees the true residual) or 'left'.");
+    MESOTHERM_VALUE(c, IntegratorOptions, krylov_dimension, "GMRES: Krylov dimension (default 20; 0: SUNDIALS' 5).");
+    MESOTHERM_NUMBER(c, IntegratorOptions, linear_tolerance,
+                     "GMRES: stop below this fraction of the Newton tolerance (in (0, 1); default 0.05).");
     MESOTHERM_VALUE(c, IntegratorOptions, stop_at_output,
                     "True (default): advance_to(t) stops exactly at t; False: interpolates.");
 }

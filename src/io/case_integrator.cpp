@@ -82,7 +82,15 @@ std::vector<OptionSpec> integrator_options() {
                        "says so)")
             .with_context({"integrator.method=\"arkode-dirk\""}),
         boolean_option(i, "use_preconditioner", MESOTHERM_CASE_FIELD(integrator.use_preconditioner),
-                       "`gmres` only: left-precondition with the problem's block preconditioner"),
+                       "`gmres` only: precondition with the problem's block preconditioner"),
+        choice_option(i, "preconditioner_side", MESOTHERM_CASE_FIELD(integrator.preconditioner_side),
+                      std::vector<std::pair<std::string, PreconditionerSide>>{{"right", PreconditionerSide::Right},
+                                                                              {"left", PreconditionerSide::Left}},
+                      parse_preconditioner_side,
+                      "`gmres` only: `right` tests the Newton corrections on the true residual (an approximate "
+                      "preconditioner costs Krylov iterations, not steps), `left` on the preconditioned one "
+                      "(docs/performance.md)",
+                      "\"left\""),
         choice_option(i, "preconditioner", MESOTHERM_CASE_FIELD(model.block_solver),
                       std::vector<std::pair<std::string, BlockSolver>>{{"auto", BlockSolver::Automatic},
                                                                        {"lu", BlockSolver::SparseLu},
@@ -92,8 +100,25 @@ std::vector<OptionSpec> integrator_options() {
                       "`lu` exactly (sparse LU), `amg` by three BoomerAMG V-cycles (hypre; cost linear in N), `auto` LU up "
                       "to 500 particles, AMG above (docs/performance.md)",
                       "\"amg\""),
+        integer_option(i, "amg_cycles", MESOTHERM_CASE_FIELD(model.amg_cycles), Range::at_least(1),
+                       "`gmres` with `amg` blocks: BoomerAMG V-cycles per block solve", "3"),
+        choice_option(i, "velocity_block", MESOTHERM_CASE_FIELD(model.velocity_block),
+                      std::vector<std::pair<std::string, VelocityBlock>>{{"compact", VelocityBlock::Compact},
+                                                                         {"exact", VelocityBlock::Exact}},
+                      parse_velocity_block,
+                      "`gmres` only: the preconditioner's velocity block: `compact` builds the viscous operator from "
+                      "each particle's nearest stencil members (`compact_block_radius`; one neighbour hop, a "
+                      "fraction of the memory), `exact` is the exact two-hop block (docs/theory.md)",
+                      "\"exact\""),
+        real_option(i, "compact_block_radius", MESOTHERM_CASE_FIELD(model.compact_block_radius), Range::at_least(1.0),
+                    "`velocity_block = \"compact\"`: stencil members closer than this enter the block", "1.8")
+            .with_range(">= 1 (units of r0)"),
         integer_option(i, "krylov_dimension", MESOTHERM_CASE_FIELD(integrator.krylov_dimension), Range::non_negative(),
                        "`gmres` only: Krylov subspace dimension (0: the SUNDIALS default, 5)", "10"),
+        real_option(i, "linear_tolerance", MESOTHERM_CASE_FIELD(integrator.linear_tolerance), {0.0, 1.0, true, true},
+                    "`gmres` only: the Krylov solve stops below this fraction of the Newton tolerance "
+                    "(SUNDIALS' eplifac)",
+                    "0.1"),
         real_option(i, "skin", MESOTHERM_CASE_FIELD(model.skin), Range::positive(),
                     "Verlet skin of the neighbour list: neighbours are kept up to range + skin and the list is "
                     "rebuilt once a particle moved half of it (costs, not results)",

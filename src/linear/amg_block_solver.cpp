@@ -183,21 +183,16 @@ private:
     std::vector<Slot> slots_;   // entry k of the block -> its place in the ParCSR arrays
 };
 
-// A fixed number of V-cycles keeps the preconditioner one linear operator, as GMRES needs.
-// Fewer cycles make the Newton solves inexact enough that CVODE takes far more steps
-// (bench/cases/viscous-squeeze-2000.toml: 1 cycle 455 steps, 2: 206, 3: 179, 5: 175;
-// sparse LU 161).
-constexpr int v_cycles_per_solve = 3;
-
-/// BoomerAMG as a preconditioner: v_cycles_per_solve V-cycles, no convergence test; HMIS
+/// BoomerAMG as a preconditioner: a fixed number of V-cycles (one linear operator, as GMRES
+/// needs), no convergence test; HMIS
 /// coarsening with extended+i interpolation (hypre's advice for 2D/3D elliptic blocks), the
 /// particle's velocity components as one node (systems AMG).
 class AmgHierarchy {
 public:
-    AmgHierarchy(int unknowns_per_node, HypreSystem& system) {
+    AmgHierarchy(int unknowns_per_node, int cycles, HypreSystem& system) {
         check(HYPRE_BoomerAMGCreate(&solver_), "HYPRE_BoomerAMGCreate");
         HYPRE_BoomerAMGSetPrintLevel(solver_, 0);
-        HYPRE_BoomerAMGSetMaxIter(solver_, v_cycles_per_solve);
+        HYPRE_BoomerAMGSetMaxIter(solver_, cycles);
         HYPRE_BoomerAMGSetTol(solver_, 0.0);
         HYPRE_BoomerAMGSetCoarsenType(solver_, 10);
         HYPRE_BoomerAMGSetInterpType(solver_, 6);
@@ -226,7 +221,9 @@ private:
 
 class AmgBlockSolver final : public BlockSolverBackend {
 public:
-    AmgBlockSolver(MPI_Comm comm, std::int64_t first_row) : comm_(comm), first_row_(first_row) {
+    AmgBlockSolver(MPI_Comm comm, std::int64_t first_row, int cycles)
+        : comm_(comm), first_row_(first_row), cycles_(cycles) {
+        require(cycles >= 1, "AMG preconditioner: at least one V-cycle per solve");
         require_mpi_and_hypre();
     }
     AmgBlockSolver(const AmgBlockSolver&) = delete;
@@ -255,7 +252,7 @@ public:
             system_ = std::make_unique<HypreSystem>(comm_, HYPRE_BigInt(first_row_), HYPRE_BigInt(block.rows));
             system_->set_pattern_and_values(block);
         }
-        hierarchy_ = std::make_unique<AmgHierarchy>(unknowns_per_node, *system_);
+        hierarchy_ = std::make_unique<AmgHierarchy>(unknowns_per_node, cycles_, *system_);
     }
 
     void solve(const double* r, double* z) override {
@@ -267,18 +264,20 @@ public:
 private:
     MPI_Comm comm_;
     std::int64_t first_row_;
+    int cycles_;
     std::unique_ptr<HypreSystem> system_;
     std::unique_ptr<AmgHierarchy> hierarchy_;
 };
 
 }  // namespace
 
-std::unique_ptr<BlockSolverBackend> make_amg_block_solver() {
-    return std::make_unique<AmgBlockSolver>(MPI_COMM_SELF, 0);
+std::unique_ptr<BlockSolverBackend> make_amg_block_solver(int cycles) {
+    return std::make_unique<AmgBlockSolver>(MPI_COMM_SELF, 0, cycles);
 }
 
-std::unique_ptr<BlockSolverBackend> make_distributed_amg_block_solver(MPI_Comm comm, std::int64_t first_row) {
-    return std::make_unique<AmgBlockSolver>(comm, first_row);
+std::unique_ptr<BlockSolverBackend> make_distributed_amg_block_solver(MPI_Comm comm, std::int64_t first_row,
+                                                                     int cycles) {
+    return std::make_unique<AmgBlockSolver>(comm, first_row, cycles);
 }
 
 }  // namespace mesotherm

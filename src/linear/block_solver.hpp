@@ -28,17 +28,18 @@ public:
 
 /// Sparse LU (Eigen::SparseLU): exact, cost and memory grow faster than N.
 std::unique_ptr<BlockSolverBackend> make_sparse_lu_block_solver();
-/// A few BoomerAMG V-cycles (hypre) per solve: approximate, cost linear in N. Initialises MPI
+/// @p cycles BoomerAMG V-cycles (hypre) per solve: approximate, cost linear in N. Initialises MPI
 /// (single process) when the host has not (see mpi_runtime.hpp).
-std::unique_ptr<BlockSolverBackend> make_amg_block_solver();
+std::unique_ptr<BlockSolverBackend> make_amg_block_solver(int cycles);
 
 /// The same, on the processes of @p comm: each process factors its rows first_row ..
 /// first_row + block.rows - 1 of one matrix (block.col_index in the global numbering), and
 /// solve() takes and returns those rows. factor() and solve() are collective over @p comm.
-std::unique_ptr<BlockSolverBackend> make_distributed_amg_block_solver(MPI_Comm comm, std::int64_t first_row);
+std::unique_ptr<BlockSolverBackend> make_distributed_amg_block_solver(MPI_Comm comm, std::int64_t first_row,
+                                                                     int cycles);
 
 /// The solver @p choice names for a model of @p particles (Automatic resolved by size).
 BlockSolver resolve_block_solver(BlockSolver choice, int particles);
-std::unique_ptr<BlockSolverBackend> make_block_solver(BlockSolver resolved);
+std::unique_ptr<BlockSolverBackend> make_block_solver(BlockSolver resolved, int amg_cycles);
 
 }  // namespace mesotherm

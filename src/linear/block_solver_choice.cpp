@@ -8,10 +8,10 @@ BlockSolver resolve_block_solver(BlockSolver choice, int particles) {
     return particles <= largest_sparse_lu_preconditioner ? BlockSolver::SparseLu : BlockSolver::Amg;
 }
 
-std::unique_ptr<BlockSolverBackend> make_block_solver(BlockSolver resolved) {
+std::unique_ptr<BlockSolverBackend> make_block_solver(BlockSolver resolved, int amg_cycles) {
     switch (resolved) {
     case BlockSolver::SparseLu: return make_sparse_lu_block_solver();
-    case BlockSolver::Amg: return make_amg_block_solver();
+    case BlockSolver::Amg: return make_amg_block_solver(amg_cycles);
     case BlockSolver::Automatic: break;
     }
     throw Error("block solver: resolve Automatic before making one");
@@ -24,6 +24,14 @@ std::string to_string(BlockSolver solver) {
     case BlockSolver::Amg: return "amg";
     }
     return "?";
+}
+
+std::string to_string(VelocityBlock block) { return block == VelocityBlock::Compact ? "compact" : "exact"; }
+
+VelocityBlock parse_velocity_block(const std::string& name) {
+    if (name == "compact") return VelocityBlock::Compact;
+    if (name == "exact") return VelocityBlock::Exact;
+    throw Error("unknown velocity block '" + name + "' (known: compact, exact)");
 }
 
 BlockSolver parse_block_solver(const std::string& name) {

@@ -48,6 +48,9 @@ void ModelOptions::validate() const {
     if (dissipation_enabled) dissipation.validate();
     heat.validate();
     require(skin > 0.0 && std::isfinite(skin), "model: skin must be positive, got " + std::to_string(skin));
+    require(amg_cycles >= 1, "model: amg_cycles must be >= 1, got " + std::to_string(amg_cycles));
+    require(std::isfinite(compact_block_radius) && compact_block_radius >= 1.0,
+            "model: compact_block_radius must be >= 1 (units of r0), got " + std::to_string(compact_block_radius));
     for (const GroupCondition& c : conditions) {
         require(!c.group.empty(), "group condition: the group has no name");
         require(c.velocity.allFinite() && c.force.allFinite(),

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "linear/block_solver.hpp"
+#include "model/neighbourhoods.hpp"
 #include "mesotherm/model.hpp"
 #include "mesotherm/neighbors.hpp"
 #include "mesotherm/pair_geometry.hpp"
@@ -33,18 +34,6 @@ struct OutputBuffers {
     double dissipation_rate = 0.0;
 
     void reset(int dim, int particles);
-};
-
-/// For each particle, the particles within two neighbour-list hops (itself included), sorted: the
-/// columns its v and T rows of the Jacobian pattern hold, and so the slot of any coupling (i, j).
-struct TwoHopNeighbourhoods {
-    std::vector<std::int64_t> start;   // N + 1
-    std::vector<int> members;
-
-    void build(const NeighborList& list, int particles);
-    /// Position of @p j among the members of @p i, or -1.
-    std::int64_t position(int i, int j) const;
-    std::int64_t size(int i) const { return start[i + 1] - start[i]; }
 };
 
 /// Which outputs of one term enter the derivative of a part (the Jacobian and the product read the same).
@@ -112,7 +101,7 @@ struct Model::Impl {
 
     // Jacobian.
     CsrMatrix pattern;                    // the one copy of the pattern; its values stay empty
-    TwoHopNeighbourhoods hoods;           // the particles each v and T row of the pattern couples to
+    Neighbourhoods hoods;                 // two hops: the particles each v and T row of the pattern couples to
     std::int64_t hoods_built_at = -1;     // neighbour build count the hoods belong to
     std::int64_t pattern_built_at = -1;   // neighbour build count the pattern belongs to
     std::vector<double> cached_values;    // the Jacobian at (jacobian_time, jacobian_state), for jacobian() and the preconditioner
@@ -122,8 +111,12 @@ struct Model::Impl {
     int jacobian_part = -1;
     std::int64_t jacobian_build = -1;
 
-    CsrMatrix velocity_block, temperature_block;   // I - gamma J_vv and I - gamma J_TT, on the hoods
+    CsrMatrix velocity_block, temperature_block;   // I - gamma J_vv and I - gamma J_TT, on their hoods
     std::int64_t blocks_built_at = -1;              // neighbour build count their patterns belong to
+    // With VelocityBlock::Compact the blocks have hoods of their own (the exact blocks use `hoods`):
+    // particles sharing a compact stencil, and one list hop for the temperatures.
+    Neighbourhoods compact_velocity_hoods, one_hop_hoods;
+    std::vector<char> compact_members;             // per pair-geometry entry: in the compact stencil (fixed per build)
     // Made at the first preconditioner setup (an AMG solver starts MPI, see linear/mpi_runtime.hpp).
     std::unique_ptr<BlockSolverBackend> velocity_solver, temperature_solver;
     double preconditioner_gamma = 0.0;     // coupling of the x block to z_v (0 when x' = v is not in the part)
@@ -174,11 +167,16 @@ struct Model::Impl {
     /// Builds the two-hop Jacobian pattern for the current neighbour list.
     void rebuild_pattern();
     /// The two-hop neighbourhoods for the current neighbour list (rebuilt when the list was).
-    const TwoHopNeighbourhoods& current_hoods();
+    const Neighbourhoods& current_hoods();
     /// The pattern for the current neighbour list (rebuilt when the list was).
     const CsrMatrix& current_pattern();
     /// Row scales of d y'/d y for the evaluated state: 1/m_i, 1/c_i, -P_i/c_i^2 (0 for held rows).
     void update_row_scales();
+    /// The neighbourhoods of the velocity and temperature blocks (rebuilt with the blocks' patterns).
+    const Neighbourhoods& velocity_block_hoods() const;
+    const Neighbourhoods& temperature_block_hoods() const;
+    /// Builds the blocks' neighbourhoods and patterns for the current neighbour list.
+    void rebuild_block_patterns();
     /// Fills velocity_block and temperature_block with I - gamma J_vv and I - gamma J_TT of @p part at (t, y).
     void assemble_blocks(double t, const double* y, double gamma, RhsPart part);
     /// The coupling of the x block to z_v: gamma when x' = v belongs to @p part, else 0.

@@ -10,32 +10,6 @@
 
 namespace mesotherm {
 
-void TwoHopNeighbourhoods::build(const NeighborList& list, int particles) {
-    const auto& off = list.full_offsets();
-    const auto& idx = list.full_indices();
-    start.assign(1, 0);
-    members.clear();
-    std::vector<int> hood;
-    for (int i = 0; i < particles; ++i) {
-        hood.assign(1, i);
-        for (std::int64_t a = off[i]; a < off[i + 1]; ++a) {
-            const int j = idx[a];
-            hood.push_back(j);
-            for (std::int64_t b = off[j]; b < off[j + 1]; ++b) hood.push_back(idx[b]);
-        }
-        std::sort(hood.begin(), hood.end());
-        hood.erase(std::unique(hood.begin(), hood.end()), hood.end());
-        members.insert(members.end(), hood.begin(), hood.end());
-        start.push_back(std::int64_t(members.size()));
-    }
-}
-
-std::int64_t TwoHopNeighbourhoods::position(int i, int j) const {
-    const auto first = members.begin() + start[i], last = members.begin() + start[i + 1];
-    const auto it = std::lower_bound(first, last, j);
-    return (it != last && *it == j) ? std::int64_t(it - first) : -1;
-}
-
 namespace {
 
 /// Scales physics blocks into rows of d y'/d y: Force rows by 1/m_i into v_i, Heat rows by
@@ -44,7 +18,7 @@ namespace {
 /// channel switched off drops the block (an output the requested part excludes).
 class ScatterSink final : public JacobianSink {
 public:
-    ScatterSink(const StateLayout& layout, const TwoHopNeighbourhoods& hoods, const CsrMatrix& pattern, double* values)
+    ScatterSink(const StateLayout& layout, const Neighbourhoods& hoods, const CsrMatrix& pattern, double* values)
         : layout_(layout), hoods_(hoods), pattern_(pattern), values_(values) {}
 
     const Vector* force_scale = nullptr;
@@ -108,7 +82,7 @@ private:
     }
 
     const StateLayout& layout_;
-    const TwoHopNeighbourhoods& hoods_;
+    const Neighbourhoods& hoods_;
     const CsrMatrix& pattern_;
     double* values_;
 };
@@ -157,9 +131,9 @@ void Model::Impl::rebuild_pattern() {
     pattern_built_at = neighbors.build_count();
 }
 
-const TwoHopNeighbourhoods& Model::Impl::current_hoods() {
+const Neighbourhoods& Model::Impl::current_hoods() {
     if (hoods_built_at != neighbors.build_count()) {
-        hoods.build(neighbors, layout.particles);
+        hoods.build_two_hop(neighbors, layout.particles);
         hoods_built_at = neighbors.build_count();
     }
     return hoods;

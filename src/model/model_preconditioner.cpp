@@ -1,9 +1,12 @@
-// Block preconditioner of the model: exact velocity-velocity and temperature-temperature blocks,
+// Block preconditioner of the model: velocity-velocity and temperature-temperature blocks,
 // assembled on their own (the terms skip every position coupling for it).
 //
 // P = [[I, -gamma I, 0], [0, I - gamma J_vv, 0], [0, 0, I - gamma J_TT]] is block upper
-// triangular, so P z = r is solved by two block solves (sparse LU or three AMG V-cycles,
-// ModelOptions::block_solver) and one update of the x block.
+// triangular, so P z = r is solved by two block solves (sparse LU or AMG V-cycles,
+// ModelOptions::block_solver) and one update of the x block. The velocity block is exact (two
+// hops) or compact (the viscous operator of each particle's nearest stencil members, one hop;
+// ModelOptions::velocity_block); the temperature block is exact either way (the built-in terms
+// couple temperatures within one list hop, so the compact mode stores only that).
 
 #include "mesotherm/error.hpp"
 #include "linear/block_solver.hpp"
@@ -14,7 +17,7 @@ namespace {
 
 /// The pattern of a block whose row r of particle i = r / width couples to every member j of
 /// hood(i), @p width columns each (velocity block: width D, temperature block: 1).
-void build_block_pattern(const TwoHopNeighbourhoods& hoods, int particles, int width, CsrMatrix& block) {
+void build_block_pattern(const Neighbourhoods& hoods, int particles, int width, CsrMatrix& block) {
     block.rows = block.cols = std::int64_t(particles) * width;
     block.row_start.assign(1, 0);
     block.row_start.reserve(std::size_t(block.rows) + 1);
@@ -34,7 +37,7 @@ void build_block_pattern(const TwoHopNeighbourhoods& hoods, int particles, int w
 /// Adds -gamma times the velocity-velocity blocks (force rows, scaled by 1/m_i) and the
 /// temperature-temperature blocks (heat rows by 1/c_i, dE/dT rows by -P_i/c_i^2) of d f / dy
 /// into their patterns, and tells the terms that nothing else is wanted, so they skip the
-/// position couplings.
+/// position couplings. Every block goes to row i alone, so terms may add rows concurrently.
 class StiffBlockSink final : public JacobianSink {
 public:
     /// Row scales of d y'/d y: 1/m_i, 1/c_i and -P_i/c_i^2 (0 for held rows).
@@ -43,10 +46,18 @@ public:
         const Vector& heat;
         const Vector& gradient;
     };
+    /// The blocks, their neighbourhoods and, for a compact velocity block, its stencil members
+    /// (null: exact blocks, and a coupling outside the pattern is a bug).
+    struct Blocks {
+        CsrMatrix& velocity;
+        const Neighbourhoods& velocity_hoods;
+        CsrMatrix& temperature;
+        const Neighbourhoods& temperature_hoods;
+        const std::vector<char>* compact_members;
+    };
 
-    StiffBlockSink(int dim, double gamma, RowScales scales, const TwoHopNeighbourhoods& hoods, CsrMatrix& velocity,
-                   CsrMatrix& temperature)
-        : dim_(dim), gamma_(gamma), scales_(scales), hoods_(hoods), velocity_(velocity), temperature_(temperature) {}
+    StiffBlockSink(int dim, double gamma, RowScales scales, Blocks blocks)
+        : dim_(dim), gamma_(gamma), scales_(scales), blocks_(blocks) {}
 
     DerivativeChannels on;
 
@@ -59,34 +70,42 @@ public:
         }
         return false;
     }
+    bool concurrent_rows() const override { return true; }
+    const std::vector<char>* compact_members() const override { return blocks_.compact_members; }
 
     void add(Output out, Block var, int i, int j, const double* block) override {
         if (!wants(out, var)) return;
-        const std::int64_t slot = hoods_.position(i, j);
-        require_invariant(slot >= 0, "preconditioner: a coupling lies outside the two-hop neighbourhood");
-        if (out == Output::Force) {
+        const bool velocity = out == Output::Force;
+        const std::int64_t slot = (velocity ? blocks_.velocity_hoods : blocks_.temperature_hoods).position(i, j);
+        if (slot < 0) {
+            // A compact block is an approximation: couplings beyond it (a host term's) are left out.
+            require_invariant(blocks_.compact_members != nullptr,
+                              "preconditioner: a coupling lies outside the two-hop neighbourhood");
+            return;
+        }
+        if (velocity) {
             const double scale = -gamma_ * scales_.force[i];
+            CsrMatrix& v = blocks_.velocity;
             for (int r = 0; r < dim_; ++r) {
-                double* row = velocity_.values.data() + velocity_.row_start[std::int64_t(i) * dim_ + r] + slot * dim_;
+                double* row = v.values.data() + v.row_start[std::int64_t(i) * dim_ + r] + slot * dim_;
                 for (int c = 0; c < dim_; ++c) row[c] += scale * block[c * dim_ + r];
             }
             return;
         }
         const double scale = -gamma_ * (out == Output::Heat ? scales_.heat[i] : scales_.gradient[i]);
-        temperature_.values[temperature_.row_start[i] + slot] += scale * block[0];
+        CsrMatrix& T = blocks_.temperature;
+        T.values[T.row_start[i] + slot] += scale * block[0];
     }
 
 private:
     int dim_;
     double gamma_;
     RowScales scales_;
-    const TwoHopNeighbourhoods& hoods_;
-    CsrMatrix& velocity_;
-    CsrMatrix& temperature_;
+    Blocks blocks_;
 };
 
 /// Adds @p amount times the identity to @p block (every row holds its diagonal: i is in hood(i)).
-void add_to_diagonal(const TwoHopNeighbourhoods& hoods, int width, double amount, CsrMatrix& block) {
+void add_to_diagonal(const Neighbourhoods& hoods, int width, double amount, CsrMatrix& block) {
     for (std::int64_t row = 0; row < block.rows; ++row) {
         const int i = static_cast<int>(row / width);
         block.values[block.row_start[row] + hoods.position(i, i) * width + row % width] += amount;
@@ -95,7 +114,7 @@ void add_to_diagonal(const TwoHopNeighbourhoods& hoods, int width, double amount
 
 /// I - gamma J becomes I - (ratio gamma) J: every entry times ratio, plus 1 - ratio on the
 /// diagonal. The J part then carries an absolute error of about 1e-16, nothing beside 1.
-void rescale_block(const TwoHopNeighbourhoods& hoods, int width, double ratio, CsrMatrix& block) {
+void rescale_block(const Neighbourhoods& hoods, int width, double ratio, CsrMatrix& block) {
     for (double& value : block.values) value *= ratio;
     add_to_diagonal(hoods, width, 1.0 - ratio, block);
 }
@@ -117,8 +136,8 @@ void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPar
     m.throw_if_stop_requested();  // each factorisation is one uninterruptible library call
     if (!m.velocity_solver) {
         const BlockSolver kind = resolve_block_solver(m.options.block_solver, m.layout.particles);
-        m.velocity_solver = make_block_solver(kind);
-        m.temperature_solver = make_block_solver(kind);
+        m.velocity_solver = make_block_solver(kind, m.options.amg_cycles);
+        m.temperature_solver = make_block_solver(kind, m.options.amg_cycles);
     }
     m.factor_blocks(gamma, part);
 }
@@ -144,25 +163,48 @@ double Model::Impl::position_coupling(double gamma, RhsPart part) const {
     return kinematics ? gamma : 0.0;
 }
 
+const Neighbourhoods& Model::Impl::velocity_block_hoods() const {
+    return options.velocity_block == VelocityBlock::Compact ? compact_velocity_hoods : hoods;
+}
+
+const Neighbourhoods& Model::Impl::temperature_block_hoods() const {
+    return options.velocity_block == VelocityBlock::Compact ? one_hop_hoods : hoods;
+}
+
+void Model::Impl::rebuild_block_patterns() {
+    const int n = layout.particles, dim = layout.dim;
+    if (options.velocity_block == VelocityBlock::Compact) {
+        // Members are fixed for the list's lifetime, so the pattern is too.
+        const PairGeometry& pairs = geometry.view();
+        const double radius = options.compact_block_radius * options.potential.r0;
+        compact_members.assign(std::size_t(pairs.entries()), 0);
+        for (std::int64_t e = 0; e < pairs.entries(); ++e) compact_members[std::size_t(e)] = pairs.distance[e] < radius;
+        compact_velocity_hoods.build_stencil_sharing(pairs, compact_members);
+        one_hop_hoods.build_one_hop(neighbors, n);
+    } else {
+        current_hoods();
+    }
+    build_block_pattern(velocity_block_hoods(), n, dim, velocity_block);
+    build_block_pattern(temperature_block_hoods(), n, 1, temperature_block);
+    blocks_built_at = neighbors.build_count();
+}
+
 void Model::Impl::assemble_blocks(double t, const double* y, double gamma, RhsPart part) {
     Impl& m = *this;
     m.blocks_gamma = 0.0;  // until the new blocks are factorised
     m.evaluate(t, y, part, true);
     m.update_row_scales();
-    const int n = m.layout.particles, dim = m.layout.dim;
-    const TwoHopNeighbourhoods& hoods = m.current_hoods();
-    if (m.blocks_built_at != m.neighbors.build_count()) {
-        build_block_pattern(hoods, n, dim, m.velocity_block);
-        build_block_pattern(hoods, n, 1, m.temperature_block);
-        m.blocks_built_at = m.neighbors.build_count();
-    }
+    const int dim = m.layout.dim;
+    if (m.blocks_built_at != m.neighbors.build_count()) m.rebuild_block_patterns();
     std::fill(m.velocity_block.values.begin(), m.velocity_block.values.end(), 0.0);
     std::fill(m.temperature_block.values.begin(), m.temperature_block.values.end(), 0.0);
-    StiffBlockSink sink(dim, gamma, {m.force_scale, m.heat_scale, m.gradient_scale}, hoods, m.velocity_block,
-                        m.temperature_block);
+    const bool compact = m.options.velocity_block == VelocityBlock::Compact;
+    StiffBlockSink sink(dim, gamma, {m.force_scale, m.heat_scale, m.gradient_scale},
+                        {m.velocity_block, m.velocity_block_hoods(), m.temperature_block, m.temperature_block_hoods(),
+                         compact ? &m.compact_members : nullptr});
     m.add_term_jacobians(t, y, part, sink.on, sink);
-    add_to_diagonal(hoods, dim, 1.0, m.velocity_block);
-    add_to_diagonal(hoods, 1, 1.0, m.temperature_block);
+    add_to_diagonal(m.velocity_block_hoods(), dim, 1.0, m.velocity_block);
+    add_to_diagonal(m.temperature_block_hoods(), 1, 1.0, m.temperature_block);
 }
 
 bool Model::preconditioner_rescale(double gamma, RhsPart part) {
@@ -172,9 +214,8 @@ bool Model::preconditioner_rescale(double gamma, RhsPart part) {
         return false;
     const double ratio = gamma / m.blocks_gamma;
     m.blocks_gamma = 0.0;  // until the factorisations below succeed
-    const TwoHopNeighbourhoods& hoods = m.current_hoods();
-    rescale_block(hoods, m.layout.dim, ratio, m.velocity_block);
-    rescale_block(hoods, 1, ratio, m.temperature_block);
+    rescale_block(m.velocity_block_hoods(), m.layout.dim, ratio, m.velocity_block);
+    rescale_block(m.temperature_block_hoods(), 1, ratio, m.temperature_block);
     m.throw_if_stop_requested();
     m.factor_blocks(gamma, part);
     return true;

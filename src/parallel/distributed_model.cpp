@@ -292,8 +292,8 @@ std::int64_t DistributedModel::pattern_version() const {
 void DistributedModel::Impl::factor_global() {
     const int dim = owned_layout.dim;
     if (!velocity_amg) {
-        velocity_amg = make_distributed_amg_block_solver(comm, first_particle[std::size_t(rank)] * dim);
-        temperature_amg = make_distributed_amg_block_solver(comm, first_particle[std::size_t(rank)]);
+        velocity_amg = make_distributed_amg_block_solver(comm, first_particle[std::size_t(rank)] * dim, options.amg_cycles);
+        temperature_amg = make_distributed_amg_block_solver(comm, first_particle[std::size_t(rank)], options.amg_cycles);
     }
     velocity_amg->factor(velocity_rows, dim);
     temperature_amg->factor(temperature_rows, 1);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mesotherm/error.hpp"
+#include "physics/rheology.hpp"
 #include "threading.hpp"
 
 namespace mesotherm {
@@ -38,29 +39,6 @@ struct LocalStencil {
         Mat<Dim> L = Mat<Dim>::Zero();
         for (int s = 0; s < size(); ++s) L.noalias() += Vec<Dim>(v.col(particle[s])) * coeff(s).transpose();
         return L;
-    }
-};
-
-/// Q(S) and sigma = dQ/dS for strain rate S.
-template <int Dim>
-struct Rheology {
-    double eta;
-    double zeta;
-
-    double form(const Mat<Dim>& S) const {
-        const double tr = S.trace();
-        const Mat<Dim> dev = S - (tr / Dim) * Mat<Dim>::Identity();
-        return eta * dev.squaredNorm() + 0.5 * zeta * tr * tr;
-    }
-    /// sigma is linear in S, so it also maps a strain-rate change to a stress change.
-    Mat<Dim> stress(const Mat<Dim>& S) const {
-        const double tr = S.trace();
-        return 2.0 * eta * (S - (tr / Dim) * Mat<Dim>::Identity()) + zeta * tr * Mat<Dim>::Identity();
-    }
-    /// Block (s, t) of C per unit weight: d^2 Q / dv_s dv_t.
-    Mat<Dim> block(const Vec<Dim>& cs, const Vec<Dim>& ct) const {
-        return eta * (cs.dot(ct) * Mat<Dim>::Identity() + ct * cs.transpose()) +
-               (zeta - 2.0 * eta / Dim) * cs * ct.transpose();
     }
 };
 

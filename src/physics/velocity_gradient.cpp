@@ -34,24 +34,27 @@ void fit(Vector& v, Eigen::Index size) {
 }
 
 /// Entries within the support, compacted per particle: counts, offsets, then the entries.
+/// With @p members (a compact stencil) the per-entry arrays are sized to the members; without,
+/// to the full list.
 template <int Dim>
-void collect_neighbours(const PairGeometry& g, GradientStencil& st) {
+void collect_neighbours(const PairGeometry& g, const std::vector<char>* members, GradientStencil& st) {
     const int n = st.particles;
-    const std::int64_t capacity = g.entries();
+    const auto member = [&](std::int64_t e) { return g.distance[e] < st.support && (!members || (*members)[e]); };
     st.offsets.resize(n + 1);
     st.offsets[0] = 0;
 #pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         std::int64_t count = 0;
-        for (std::int64_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) count += g.distance[e] < st.support;
+        for (std::int64_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) count += member(e);
         st.offsets[i + 1] = count;
     }
     for (int i = 0; i < n; ++i) st.offsets[i + 1] += st.offsets[i];
     // Arrays keep the capacity of the full list, so later evaluations do not allocate.
+    const std::int64_t capacity = members ? st.offsets[n] : g.entries();
     st.neighbors.resize(capacity);
     st.list_entry.resize(capacity);
     st.reverse.resize(capacity);
-    st.stencil_entry.resize(capacity);
+    st.stencil_entry.resize(g.entries());
     fit(st.displacement, Dim, capacity);
     fit(st.weight, capacity);
     fit(st.weight_slope, capacity);
@@ -60,7 +63,7 @@ void collect_neighbours(const PairGeometry& g, GradientStencil& st) {
         std::int64_t c = st.offsets[i];
         for (std::int64_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
             const double r = g.distance[e];
-            if (!(r < st.support)) {
+            if (!member(e)) {
                 st.stencil_entry[e] = -1;
                 continue;
             }
@@ -126,9 +129,10 @@ void fit_moments(const DissipationParams& params, GradientStencil& st) {
 }
 
 template <int Dim>
-void fill_stencil(const PairGeometry& pairs, const DissipationParams& params, GradientStencil& st) {
-    collect_neighbours<Dim>(pairs, st);
-    const std::int64_t capacity = pairs.entries();
+void fill_stencil(const PairGeometry& pairs, const DissipationParams& params, const std::vector<char>* members,
+                  GradientStencil& st) {
+    collect_neighbours<Dim>(pairs, members, st);
+    const std::int64_t capacity = static_cast<std::int64_t>(st.neighbors.size());
     fit(st.coefficient, Dim, capacity);
     fit(st.coefficient_sum, Dim, st.particles);
     fit(st.inverse_moment, Dim * Dim, st.particles);
@@ -141,17 +145,33 @@ void fill_stencil(const PairGeometry& pairs, const DissipationParams& params, Gr
 
 }  // namespace
 
-void fill_gradient_stencil(const PairGeometry& pairs, const DissipationParams& params, double r0,
-                           GradientStencil& st) {
+namespace {
+
+void fill_any(const PairGeometry& pairs, const DissipationParams& params, double r0, const std::vector<char>* members,
+              GradientStencil& st) {
     st.dim = pairs.dim;
     st.particles = pairs.particles;
     st.support = params.radius * r0;
     require(pairs.range >= st.support * (1.0 - 1e-12),
             "velocity gradient: the pair geometry's range is shorter than the dissipation radius");
+    require(!members || std::int64_t(members->size()) == pairs.entries(),
+            "velocity gradient: need one member flag per entry of the pair geometry");
     if (st.dim == 2)
-        fill_stencil<2>(pairs, params, st);
+        fill_stencil<2>(pairs, params, members, st);
     else
-        fill_stencil<3>(pairs, params, st);
+        fill_stencil<3>(pairs, params, members, st);
+}
+
+}  // namespace
+
+void fill_gradient_stencil(const PairGeometry& pairs, const DissipationParams& params, double r0,
+                           GradientStencil& st) {
+    fill_any(pairs, params, r0, nullptr, st);
+}
+
+void fill_gradient_stencil(const PairGeometry& pairs, const DissipationParams& params, double r0,
+                           const std::vector<char>& members, GradientStencil& st) {
+    fill_any(pairs, params, r0, &members, st);
 }
 
 GradientStencil build_gradient_stencil(const Box& box, const ConstMatrixRef& positions,

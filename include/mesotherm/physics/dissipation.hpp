@@ -58,6 +58,13 @@ void add_dissipation_jacobian(const DissipationParams& params, HeatingMode heati
                               const GradientStencil& stencil, const ConstMatrixRef& velocities,
                               const ConstVectorRef& weights, JacobianSink& sink);
 
+/// Adds only the Force-Velocity blocks -C(x) of @p stencil (exact or compact), row by row: row k
+/// gathers w_i chi_i [...] from every stencil i it belongs to, in a fixed order. The same blocks as
+/// the Force-Velocity part of add_dissipation_jacobian() (summed in another order); the rows are
+/// threaded when sink.concurrent_rows(), with the same bits for any thread count.
+void add_friction_rows(const DissipationParams& params, const GradientStencil& stencil,
+                       const ConstVectorRef& weights, JacobianSink& sink);
+
 /// Scratch of add_dissipation_jacobian(), kept between calls so that refreshing the blocks
 /// allocates nothing once it has grown.
 struct DissipationJacobianWorkspace {

@@ -6,6 +6,8 @@
 /// respect to particle variables; the model turns those into rows of d y'/d y (dividing by
 /// mass or heat capacity). Terms never see the ODE or SUNDIALS.
 
+#include <vector>
+
 #include "mesotherm/state_layout.hpp"
 
 namespace mesotherm {
@@ -29,6 +31,13 @@ public:
     /// False when blocks d out / d var are dropped anyway: a physics routine may then skip
     /// computing them (a preconditioner needs only the velocity and temperature couplings).
     virtual bool wants(Output /*out*/, Block /*var*/) const { return true; }
+    /// True when add() may be called from several threads at once for different rows i (each
+    /// block goes to row i only): a physics routine may then assemble its rows in parallel.
+    virtual bool concurrent_rows() const { return false; }
+    /// Preconditioners only: non-null asks for a compact approximation of the Force-Velocity
+    /// coupling, built from the neighbour-list entries marked here (one flag per entry of the
+    /// pair geometry), instead of the exact coupling. Terms without one give the exact coupling.
+    virtual const std::vector<char>* compact_members() const { return nullptr; }
 };
 
 }  // namespace mesotherm

@@ -84,6 +84,12 @@ GradientStencil build_gradient_stencil(const Box& box, const ConstMatrixRef& pos
 void fill_gradient_stencil(const PairGeometry& pairs, const DissipationParams& params, double r0,
                            GradientStencil& stencil);
 
+/// Same, with only the entries of @p pairs flagged in @p members (one flag per entry, symmetric:
+/// (j, i) flagged with (i, j)) as stencil members: the compact stencil of a preconditioner. Its
+/// per-entry arrays are sized to the members, not to the full list.
+void fill_gradient_stencil(const PairGeometry& pairs, const DissipationParams& params, double r0,
+                           const std::vector<char>& members, GradientStencil& stencil);
+
 /// L_i of every particle as a D*D x N array (L_i(a, b) at row a + D b); zero where chi_i = 0.
 Matrix velocity_gradients(const GradientStencil& stencil, const ConstMatrixRef& velocities);
 

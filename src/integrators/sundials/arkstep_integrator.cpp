@@ -52,6 +52,7 @@ public:
                 check(ARKStepSetPreconditioner(solver_memory_, preconditioner_setup_trampoline,
                                                preconditioner_solve_trampoline),
                       "ARKStepSetPreconditioner");
+            check(ARKStepSetEpsLin(solver_memory_, options.linear_tolerance), "ARKStepSetEpsLin");
         }
         if (matrix_ != nullptr) {
             // The default 2/(1 + gamma ratio) scaling of the Newton correction is a BDF

@@ -51,6 +51,7 @@ public:
                 check(CVodeSetPreconditioner(solver_memory_, preconditioner_setup_trampoline,
                                              preconditioner_solve_trampoline),
                       "CVodeSetPreconditioner");
+            check(CVodeSetEpsLin(solver_memory_, options.linear_tolerance), "CVodeSetEpsLin");
         }
     }
 

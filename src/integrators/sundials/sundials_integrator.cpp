@@ -105,8 +105,7 @@ void SundialsIntegrator::build_linear_solver(LinearSolver kind, RhsPart part) {
         klu_ = inner;
         break;
     case LinearSolver::Gmres:
-        inner = SUNLinSol_SPGMR(y_, options_.use_preconditioner ? SUN_PREC_LEFT : SUN_PREC_NONE,
-                                options_.krylov_dimension, context_);
+        inner = SUNLinSol_SPGMR(y_, preconditioning_type(), options_.krylov_dimension, context_);
         break;
     case LinearSolver::Automatic: throw InternalError("unresolved automatic linear solver");
     }
@@ -119,7 +118,13 @@ void SundialsIntegrator::build_linear_solver(LinearSolver kind, RhsPart part) {
         callbacks_.assembler = assembler_.get();
     }
     description_ += " + " + to_string(kind);
-    if (kind == LinearSolver::Gmres) description_ += options_.use_preconditioner ? " (preconditioned)" : "";
+    if (kind == LinearSolver::Gmres && options_.use_preconditioner)
+        description_ += " (" + to_string(options_.preconditioner_side) + "-preconditioned)";
+}
+
+int SundialsIntegrator::preconditioning_type() const {
+    if (!options_.use_preconditioner) return SUN_PREC_NONE;
+    return options_.preconditioner_side == PreconditionerSide::Right ? SUN_PREC_RIGHT : SUN_PREC_LEFT;
 }
 
 double SundialsIntegrator::step_horizon() const {

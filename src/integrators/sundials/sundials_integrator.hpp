@@ -79,6 +79,8 @@ protected:
     N_Vector absolute_tolerances() const { return atol_; }
     /// Step horizon for step() when no output time is known (first-step estimate).
     double step_horizon() const;
+    /// SUN_PREC_NONE, SUN_PREC_LEFT or SUN_PREC_RIGHT for the options.
+    int preconditioning_type() const;
 
     OdeProblem& problem_;
     IntegratorOptions options_;

@@ -40,13 +40,33 @@ void DissipationTerm::evaluate(const TermState& state, TermOutputs& out) {
 }
 
 void DissipationTerm::add_jacobian(const TermState& state, JacobianSink& sink) {
-    add_dissipation_jacobian(params_, heating_, stencil_, state.v, weights_, scratch_, sink);
+    const bool only_friction = !sink.wants(Output::Force, Block::Position) && !sink.wants(Output::Heat, Block::Velocity) &&
+                               !sink.wants(Output::Heat, Block::Position);
+    if (only_friction) {
+        if (sink.wants(Output::Force, Block::Velocity)) add_friction(state, sink);
+    } else {
+        add_dissipation_jacobian(params_, heating_, stencil_, state.v, weights_, scratch_, sink);
+    }
     // The weights |e_i| depend on x and T only.
     const bool weight_blocks_wanted = sink.wants(Output::Force, Block::Position) ||
                                       sink.wants(Output::Force, Block::Temperature) ||
                                       sink.wants(Output::Heat, Block::Position) ||
                                       sink.wants(Output::Heat, Block::Temperature);
     if (params_.weight == DissipationWeight::PotentialShare && weight_blocks_wanted) add_weight_dependence(state, sink);
+}
+
+void DissipationTerm::add_friction(const TermState& state, JacobianSink& sink) {
+    const std::vector<char>* members = sink.compact_members();
+    if (members == nullptr) {
+        add_friction_rows(params_, stencil_, weights_, sink);
+        return;
+    }
+    // The compact fit of each particle carries its full fit's confidence beside its own.
+    const int n = static_cast<int>(state.x.cols());
+    if (compact_weights_.size() != n) compact_weights_.resize(n);
+    for (int i = 0; i < n; ++i) compact_weights_[i] = weights_[i] * stencil_.confidence[i];
+    fill_gradient_stencil(state.pairs, params_, r0_, *members, compact_stencil_);
+    add_friction_rows(params_, compact_stencil_, compact_weights_, sink);
 }
 
 void DissipationTerm::add_weight_dependence(const TermState& state, JacobianSink& sink) {

@@ -29,6 +29,8 @@ public:
 
 private:
     void add_weight_dependence(const TermState& state, JacobianSink& sink);
+    /// The Force-Velocity blocks alone (a preconditioner): exact, or compact when the sink asks.
+    void add_friction(const TermState& state, JacobianSink& sink);
     /// de_i/d(x, T) at the state of the last evaluate(), computed once for all the products
     /// and Jacobians taken there (GMRES asks for many products at one state).
     const ParticleEnergyJacobian& energy_jacobian(const TermState& state);
@@ -46,6 +48,8 @@ private:
     ParticleEnergyJacobian energy_jacobian_;
     bool energy_jacobian_current_ = false;  // energy_jacobian_ belongs to the last evaluate()
     DissipationJacobianWorkspace scratch_;
+    GradientStencil compact_stencil_;   // the preconditioner's compact stencil (JacobianSink::compact_members)
+    Vector compact_weights_;            // w_i chi_i of the full stencil, for the compact one
     DissipationProductWorkspace product_work_;
     Vector weight_change_;
 };
