@@ -115,7 +115,9 @@ void IntegratorOptions::validate() const {
 std::string to_string(const IntegratorStats& s) {
     return fmt::format(
         "steps                  {}\n"
-        "failed steps           {}\n"
+        "failed steps           {} (error test {}, convergence {})\n"
+        "refused trial states   {}\n"
+        "trial-state rebuilds   {}\n"
         "rhs evaluations        {}\n"
         "jacobian setups        {}\n"
         "preconditioner setups  {}\n"
@@ -123,17 +125,19 @@ std::string to_string(const IntegratorStats& s) {
         "preconditioner solves  {}\n"
         "newton iterations      {}\n"
         "linear iterations      {}\n"
+        "jacobian products      {}\n"
         "neighbor rebuilds      {}\n"
         "model evaluations      {}\n"
         "klu symbolic analyses  {}\n"
         "time rhs               {:.6f} s\n"
         "time jacobian          {:.6f} s\n"
-        "time linear solve      {:.6f} s\n"
+        "time linear solve      {:.6f} s (products {:.6f} s, preconditioner solves {:.6f} s)\n"
         "time total             {:.6f} s\n",
-        s.steps, s.failed_steps, s.rhs_evaluations, s.jacobian_setups, s.preconditioner_setups,
-        s.preconditioner_rescales, s.preconditioner_solves, s.newton_iterations, s.linear_iterations, s.neighbor_rebuilds,
+        s.steps, s.failed_steps, s.error_test_failures, s.convergence_failures, s.refused_states, s.trial_rebuilds,
+        s.rhs_evaluations, s.jacobian_setups, s.preconditioner_setups, s.preconditioner_rescales,
+        s.preconditioner_solves, s.newton_iterations, s.linear_iterations, s.jacobian_products, s.neighbor_rebuilds,
         s.model_evaluations, s.klu_symbolic_analyses, s.rhs_seconds, s.jacobian_seconds, s.linear_solve_seconds,
-        s.total_seconds);
+        s.jacobian_product_seconds, s.preconditioner_solve_seconds, s.total_seconds);
 }
 
 LinearSolver resolve_linear_solver(LinearSolver requested, const OdeProblem& problem) {

@@ -44,6 +44,10 @@ SolverStatistics statistics_of(const IntegratorStats& s, const std::string& back
     (void)backend;
     return {{"steps", s.steps},
             {"failed_steps", s.failed_steps},
+            {"error_test_failures", s.error_test_failures},
+            {"convergence_failures", s.convergence_failures},
+            {"refused_states", s.refused_states},
+            {"trial_rebuilds", s.trial_rebuilds},
             {"rhs_evaluations", s.rhs_evaluations},
             {"jacobian_setups", s.jacobian_setups},
             {"preconditioner_setups", s.preconditioner_setups},
@@ -51,12 +55,15 @@ SolverStatistics statistics_of(const IntegratorStats& s, const std::string& back
             {"preconditioner_solves", s.preconditioner_solves},
             {"newton_iterations", s.newton_iterations},
             {"linear_iterations", s.linear_iterations},
+            {"jacobian_products", s.jacobian_products},
             {"neighbor_rebuilds", s.neighbor_rebuilds},
             {"model_evaluations", s.model_evaluations},
             {"klu_symbolic_analyses", s.klu_symbolic_analyses},
             {"rhs_seconds", s.rhs_seconds},
             {"jacobian_seconds", s.jacobian_seconds},
             {"linear_solve_seconds", s.linear_solve_seconds},
+            {"jacobian_product_seconds", s.jacobian_product_seconds},
+            {"preconditioner_solve_seconds", s.preconditioner_solve_seconds},
             {"total_seconds", s.total_seconds}};
 }
 

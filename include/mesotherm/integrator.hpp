@@ -107,6 +107,13 @@ struct IntegratorOptions {
 struct IntegratorStats {
     std::int64_t steps = 0;                  ///< accepted internal steps
     std::int64_t failed_steps = 0;           ///< error-test plus nonlinear-convergence failures
+    std::int64_t error_test_failures = 0;    ///< of which the local error estimate was too large
+    std::int64_t convergence_failures = 0;   ///< of which the Newton (or fixed-point) iteration failed
+    /// Trial states the problem refused (a particle beyond half the neighbour-list skin, where it
+    /// cannot rebuild the list; each cuts a step); reported by the problem.
+    std::int64_t refused_states = 0;
+    /// Neighbour lists rebuilt at a trial state instead of refusing it; reported by the problem.
+    std::int64_t trial_rebuilds = 0;
     std::int64_t rhs_evaluations = 0;        ///< evaluations of f (explicit and implicit parts)
     std::int64_t jacobian_setups = 0;        ///< Jacobian matrix evaluations
     std::int64_t preconditioner_setups = 0;  ///< preconditioner setups with new Jacobian data
@@ -115,6 +122,7 @@ struct IntegratorStats {
     std::int64_t preconditioner_solves = 0;  ///< preconditioner_solve calls
     std::int64_t newton_iterations = 0;      ///< nonlinear (Newton or fixed-point) iterations
     std::int64_t linear_iterations = 0;      ///< Krylov iterations (GMRES)
+    std::int64_t jacobian_products = 0;      ///< Jacobian-vector products (GMRES)
     std::int64_t neighbor_rebuilds = 0;      ///< reported by the problem
     /// Evaluations the problem made for its own bookkeeping (energy flows at accepted steps),
     /// beyond the integrator's rhs_evaluations.
@@ -125,6 +133,8 @@ struct IntegratorStats {
     /// Wall time in linear-solver setup and solve (for GMRES this includes the Jacobian-vector
     /// products and preconditioner solves done inside the Krylov iteration).
     double linear_solve_seconds = 0.0;
+    double jacobian_product_seconds = 0.0;   ///< of which in Jacobian-vector products
+    double preconditioner_solve_seconds = 0.0;  ///< of which in preconditioner solves
     double total_seconds = 0.0;              ///< wall time in advance_to() and step()
 };
 

@@ -47,7 +47,8 @@ struct ModelCounters {
     std::int64_t own_evaluations = 0;  ///< of which for the model's bookkeeping (energy flows at accepted steps)
     std::int64_t jacobians = 0;        ///< Jacobian assemblies
     std::int64_t products = 0;         ///< Jacobian-vector products
-    std::int64_t skin_violations = 0;  ///< trial states refused for moving a particle beyond half the skin
+    std::int64_t skin_violations = 0;  ///< trial states refused for moving a particle beyond an interaction range
+    std::int64_t trial_rebuilds = 0;   ///< neighbour lists rebuilt at a trial state beyond half the skin
 };
 
 /// Per-particle fields at one state, for output and analysis (each of length N).
@@ -118,6 +119,8 @@ public:
     void step_accepted(double t, const double* y) override;
     double energy(double t, const double* y) override;
     std::int64_t neighbor_rebuilds() const override;
+    std::int64_t refused_states() const override;
+    std::int64_t trial_rebuilds() const override;
     std::int64_t model_evaluations() const override;
     bool conservative_dynamics() const override;
 

@@ -82,6 +82,10 @@ public:
 
     /// Work counters that the model keeps (copied into the integrator statistics).
     virtual std::int64_t neighbor_rebuilds() const { return 0; }
+    /// Trial states refused because a particle moved beyond half the neighbour-list skin.
+    virtual std::int64_t refused_states() const { return 0; }
+    /// Neighbour lists rebuilt at a trial state that had moved beyond half the skin.
+    virtual std::int64_t trial_rebuilds() const { return 0; }
     /// Evaluations the problem made for its own bookkeeping (e.g. energy flows in step_accepted).
     virtual std::int64_t model_evaluations() const { return 0; }
     /// True when the velocity rows of f depend on positions (and constant temperatures) alone

@@ -114,6 +114,10 @@ py::dict stats_dict(const IntegratorStats& s) {
     py::dict d;
     d["steps"] = s.steps;
     d["failed_steps"] = s.failed_steps;
+    d["error_test_failures"] = s.error_test_failures;
+    d["convergence_failures"] = s.convergence_failures;
+    d["refused_states"] = s.refused_states;
+    d["trial_rebuilds"] = s.trial_rebuilds;
     d["rhs_evaluations"] = s.rhs_evaluations;
     d["jacobian_setups"] = s.jacobian_setups;
     d["preconditioner_setups"] = s.preconditioner_setups;
@@ -121,11 +125,14 @@ py::dict stats_dict(const IntegratorStats& s) {
     d["preconditioner_solves"] = s.preconditioner_solves;
     d["newton_iterations"] = s.newton_iterations;
     d["linear_iterations"] = s.linear_iterations;
+    d["jacobian_products"] = s.jacobian_products;
     d["neighbor_rebuilds"] = s.neighbor_rebuilds;
     d["klu_symbolic_analyses"] = s.klu_symbolic_analyses;
     d["rhs_seconds"] = s.rhs_seconds;
     d["jacobian_seconds"] = s.jacobian_seconds;
     d["linear_solve_seconds"] = s.linear_solve_seconds;
+    d["jacobian_product_seconds"] = s.jacobian_product_seconds;
+    d["preconditioner_solve_seconds"] = s.preconditioner_solve_seconds;
     d["total_seconds"] = s.total_seconds;
     return d;
 }
@@ -147,6 +154,14 @@ void bind_stats(py::module_& m) {
     py::class_<IntegratorStats>(m, "IntegratorStats", "Solver work counters and wall times since the start or the last restart.")
         .def_readonly("steps", &IntegratorStats::steps, "Accepted internal steps.")
         .def_readonly("failed_steps", &IntegratorStats::failed_steps, "Error-test plus convergence failures.")
+        .def_readonly("error_test_failures", &IntegratorStats::error_test_failures,
+                      "Failed steps whose local error estimate was too large.")
+        .def_readonly("convergence_failures", &IntegratorStats::convergence_failures,
+                      "Failed steps whose Newton (or fixed-point) iteration did not converge.")
+        .def_readonly("refused_states", &IntegratorStats::refused_states,
+                      "Trial states refused for moving a particle beyond half the neighbour-list skin.")
+        .def_readonly("trial_rebuilds", &IntegratorStats::trial_rebuilds,
+                      "Neighbour lists rebuilt at a trial state instead of refusing it.")
         .def_readonly("rhs_evaluations", &IntegratorStats::rhs_evaluations, "Evaluations of f.")
         .def_readonly("jacobian_setups", &IntegratorStats::jacobian_setups, "Jacobian evaluations.")
         .def_readonly("preconditioner_setups", &IntegratorStats::preconditioner_setups,
@@ -156,11 +171,16 @@ void bind_stats(py::module_& m) {
         .def_readonly("preconditioner_solves", &IntegratorStats::preconditioner_solves, "Preconditioner solves.")
         .def_readonly("newton_iterations", &IntegratorStats::newton_iterations, "Nonlinear iterations.")
         .def_readonly("linear_iterations", &IntegratorStats::linear_iterations, "Krylov iterations.")
+        .def_readonly("jacobian_products", &IntegratorStats::jacobian_products, "Jacobian-vector products (GMRES).")
         .def_readonly("neighbor_rebuilds", &IntegratorStats::neighbor_rebuilds, "Neighbour-list rebuilds.")
         .def_readonly("klu_symbolic_analyses", &IntegratorStats::klu_symbolic_analyses, "KLU symbolic factorisations.")
         .def_readonly("rhs_seconds", &IntegratorStats::rhs_seconds, "Wall time in f.")
         .def_readonly("jacobian_seconds", &IntegratorStats::jacobian_seconds, "Wall time in Jacobian setups.")
         .def_readonly("linear_solve_seconds", &IntegratorStats::linear_solve_seconds, "Wall time in linear solves.")
+        .def_readonly("jacobian_product_seconds", &IntegratorStats::jacobian_product_seconds,
+                      "Wall time in Jacobian-vector products (part of linear_solve_seconds).")
+        .def_readonly("preconditioner_solve_seconds", &IntegratorStats::preconditioner_solve_seconds,
+                      "Wall time in preconditioner solves (part of linear_solve_seconds).")
         .def_readonly("total_seconds", &IntegratorStats::total_seconds, "Wall time advancing.")
         .def("as_dict", &stats_dict, "Every counter as a dict.")
         .def("__str__", [](const IntegratorStats& s) { return to_string(s); })

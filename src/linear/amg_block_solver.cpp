@@ -199,6 +199,7 @@ public:
         HYPRE_BoomerAMGSetPMaxElmts(solver_, 4);
         HYPRE_BoomerAMGSetRelaxType(solver_, 8);  // l1-scaled symmetric Gauss-Seidel
         HYPRE_BoomerAMGSetStrongThreshold(solver_, unknowns_per_node == 3 ? 0.5 : 0.25);
+
         if (unknowns_per_node > 1) HYPRE_BoomerAMGSetNumFunctions(solver_, unknowns_per_node);
         // The set-up reads only the matrix; the vectors give it the layout.
         check(HYPRE_BoomerAMGSetup(solver_, system.matrix(), system.zero_rhs(), system.zero_solution()),

@@ -205,10 +205,19 @@ void Model::Impl::evaluate(double t, const double* y, RhsPart part, bool may_sto
     require(Eigen::Map<const Vector>(y, layout.size()).allFinite(), "model: a position, velocity or temperature is not finite");
     const double moved = neighbors.max_displacement(system.box(), x);
     if (!(moved <= 0.5 * neighbors.skin())) {
-        ++counters.skin_violations;
-        throw StepTooLarge("model: the trial state moved a particle " + std::to_string(moved) +
-                    " since the neighbour list was built, more than half the skin (" +
-                    std::to_string(0.5 * neighbors.skin()) + "): the step must be smaller");
+        // The list no longer holds every pair within range here. Every valid list gives the same
+        // sums (entries are sorted by neighbour, and only pairs within range count), so one rebuilt
+        // at the trial state serves it as well: the step is not cut. A particle that moved more than
+        // an interaction range within one step means a step far too large: refuse that.
+        if (!(moved <= range)) {
+            ++counters.skin_violations;
+            throw StepTooLarge("model: the trial state moved a particle " + std::to_string(moved) +
+                               " since the neighbour list was built, more than an interaction range (" +
+                               std::to_string(range) + "): the step must be smaller");
+        }
+        neighbors.build(system.box(), x);
+        displacement_at_last_step = 0.0;
+        ++counters.trial_rebuilds;
     }
     geometry.build(system.box(), neighbors, x, range);
     outputs.reset(layout.dim, layout.particles);
@@ -309,6 +318,8 @@ const ModelOptions& Model::options() const { return impl_->options; }
 StateLayout Model::layout() const { return impl_->layout; }
 std::int64_t Model::pattern_version() const { return impl_->neighbors.build_count(); }
 std::int64_t Model::neighbor_rebuilds() const { return impl_->neighbors.build_count() - 1; }
+std::int64_t Model::refused_states() const { return impl_->counters.skin_violations; }
+std::int64_t Model::trial_rebuilds() const { return impl_->counters.trial_rebuilds; }
 std::int64_t Model::model_evaluations() const { return impl_->counters.own_evaluations; }
 const ModelCounters& Model::counters() const { return impl_->counters; }
 

@@ -113,9 +113,9 @@ struct Model::Impl {
 
     CsrMatrix velocity_block, temperature_block;   // I - gamma J_vv and I - gamma J_TT, on their hoods
     std::int64_t blocks_built_at = -1;              // neighbour build count their patterns belong to
-    // With VelocityBlock::Compact the blocks have hoods of their own (the exact blocks use `hoods`):
+    // The blocks' neighbourhoods: two list hops for exact blocks; for a compact velocity block the
     // particles sharing a compact stencil, and one list hop for the temperatures.
-    Neighbourhoods compact_velocity_hoods, one_hop_hoods;
+    Neighbourhoods velocity_hoods, temperature_hoods;
     std::vector<char> compact_members;             // per pair-geometry entry: in the compact stencil (fixed per build)
     // Made at the first preconditioner setup (an AMG solver starts MPI, see linear/mpi_runtime.hpp).
     std::unique_ptr<BlockSolverBackend> velocity_solver, temperature_solver;
@@ -172,11 +172,11 @@ struct Model::Impl {
     const CsrMatrix& current_pattern();
     /// Row scales of d y'/d y for the evaluated state: 1/m_i, 1/c_i, -P_i/c_i^2 (0 for held rows).
     void update_row_scales();
-    /// The neighbourhoods of the velocity and temperature blocks (rebuilt with the blocks' patterns).
-    const Neighbourhoods& velocity_block_hoods() const;
-    const Neighbourhoods& temperature_block_hoods() const;
-    /// Builds the blocks' neighbourhoods and patterns for the current neighbour list.
-    void rebuild_block_patterns();
+    /// Builds the blocks' neighbourhoods (and compact members) for the current neighbour list and,
+    /// where they changed, the blocks' patterns; true when the patterns stayed the same (the
+    /// blocks' values are then still those of their Jacobian data). Needs the pair geometry of
+    /// the current list (an evaluation since its build).
+    bool rebuild_block_patterns();
     /// Fills velocity_block and temperature_block with I - gamma J_vv and I - gamma J_TT of @p part at (t, y).
     void assemble_blocks(double t, const double* y, double gamma, RhsPart part);
     /// The coupling of the x block to z_v: gamma when x' = v belongs to @p part, else 0.

@@ -153,6 +153,8 @@ void Model::release_preconditioner_blocks() {
     Impl& m = *impl_;
     m.velocity_block = CsrMatrix{};
     m.temperature_block = CsrMatrix{};
+    m.velocity_hoods = Neighbourhoods{};
+    m.temperature_hoods = Neighbourhoods{};
     m.blocks_built_at = -1;  // the next set-up builds the patterns again
     m.blocks_gamma = 0.0;
 }
@@ -163,30 +165,29 @@ double Model::Impl::position_coupling(double gamma, RhsPart part) const {
     return kinematics ? gamma : 0.0;
 }
 
-const Neighbourhoods& Model::Impl::velocity_block_hoods() const {
-    return options.velocity_block == VelocityBlock::Compact ? compact_velocity_hoods : hoods;
-}
-
-const Neighbourhoods& Model::Impl::temperature_block_hoods() const {
-    return options.velocity_block == VelocityBlock::Compact ? one_hop_hoods : hoods;
-}
-
-void Model::Impl::rebuild_block_patterns() {
+bool Model::Impl::rebuild_block_patterns() {
     const int n = layout.particles, dim = layout.dim;
+    Neighbourhoods velocity, temperature;
     if (options.velocity_block == VelocityBlock::Compact) {
         // Members are fixed for the list's lifetime, so the pattern is too.
         const PairGeometry& pairs = geometry.view();
         const double radius = options.compact_block_radius * options.potential.r0;
         compact_members.assign(std::size_t(pairs.entries()), 0);
         for (std::int64_t e = 0; e < pairs.entries(); ++e) compact_members[std::size_t(e)] = pairs.distance[e] < radius;
-        compact_velocity_hoods.build_stencil_sharing(pairs, compact_members);
-        one_hop_hoods.build_one_hop(neighbors, n);
+        velocity.build_stencil_sharing(pairs, compact_members);
+        temperature.build_one_hop(neighbors, n);
     } else {
-        current_hoods();
+        velocity.build_two_hop(neighbors, n);
+        temperature = velocity;
     }
-    build_block_pattern(velocity_block_hoods(), n, dim, velocity_block);
-    build_block_pattern(temperature_block_hoods(), n, 1, temperature_block);
     blocks_built_at = neighbors.build_count();
+    const bool same = velocity == velocity_hoods && temperature == temperature_hoods && velocity_block.rows > 0;
+    if (same) return true;
+    velocity_hoods = std::move(velocity);
+    temperature_hoods = std::move(temperature);
+    build_block_pattern(velocity_hoods, n, dim, velocity_block);
+    build_block_pattern(temperature_hoods, n, 1, temperature_block);
+    return false;
 }
 
 void Model::Impl::assemble_blocks(double t, const double* y, double gamma, RhsPart part) {
@@ -200,22 +201,28 @@ void Model::Impl::assemble_blocks(double t, const double* y, double gamma, RhsPa
     std::fill(m.temperature_block.values.begin(), m.temperature_block.values.end(), 0.0);
     const bool compact = m.options.velocity_block == VelocityBlock::Compact;
     StiffBlockSink sink(dim, gamma, {m.force_scale, m.heat_scale, m.gradient_scale},
-                        {m.velocity_block, m.velocity_block_hoods(), m.temperature_block, m.temperature_block_hoods(),
+                        {m.velocity_block, m.velocity_hoods, m.temperature_block, m.temperature_hoods,
                          compact ? &m.compact_members : nullptr});
     m.add_term_jacobians(t, y, part, sink.on, sink);
-    add_to_diagonal(m.velocity_block_hoods(), dim, 1.0, m.velocity_block);
-    add_to_diagonal(m.temperature_block_hoods(), 1, 1.0, m.temperature_block);
+    add_to_diagonal(m.velocity_hoods, dim, 1.0, m.velocity_block);
+    add_to_diagonal(m.temperature_hoods, 1, 1.0, m.temperature_block);
 }
 
 bool Model::preconditioner_rescale(double gamma, RhsPart part) {
     Impl& m = *impl_;
-    if (m.blocks_gamma <= 0.0 || m.blocks_part != static_cast<int>(part) ||
-        m.blocks_built_at != m.neighbors.build_count() || !(gamma > 0.0))
-        return false;
+    if (m.blocks_gamma <= 0.0 || m.blocks_part != static_cast<int>(part) || !(gamma > 0.0)) return false;
+    if (m.blocks_built_at != m.neighbors.build_count()) {
+        // A rebuilt list leaves the blocks' Jacobian data as good as it was, and their values usable
+        // when their patterns came out the same (a solid, or members that stayed members).
+        if (m.evaluated_build != m.neighbors.build_count() || !m.rebuild_block_patterns()) {
+            m.blocks_gamma = 0.0;
+            return false;
+        }
+    }
     const double ratio = gamma / m.blocks_gamma;
     m.blocks_gamma = 0.0;  // until the factorisations below succeed
-    rescale_block(m.velocity_block_hoods(), m.layout.dim, ratio, m.velocity_block);
-    rescale_block(m.temperature_block_hoods(), 1, ratio, m.temperature_block);
+    rescale_block(m.velocity_hoods, m.layout.dim, ratio, m.velocity_block);
+    rescale_block(m.temperature_hoods, 1, ratio, m.temperature_block);
     m.throw_if_stop_requested();
     m.factor_blocks(gamma, part);
     return true;

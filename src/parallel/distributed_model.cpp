@@ -117,6 +117,7 @@ struct DistributedModel::Impl {
     void rebuild(double t, const double* y_owned, bool keep_flows);
     /// Refuses a trial state that moved a particle beyond half the skin since the ghost set was made.
     void require_within_skin(const double* y_owned) const;
+    mutable std::int64_t refused = 0;   // trial states this process refused (beyond half the skin)
     /// Factorises the global blocks (collective: BoomerAMG set-ups over every process).
     void factor_global();
     /// The local System: owned particles at @p y_owned, then the ghosts @p ghost_state (local layout).
@@ -221,10 +222,12 @@ void DistributedModel::Impl::require_within_skin(const double* y_owned) const {
     const double limit = 0.5 * skin;
     for (int p = 0; p < owned_layout.particles; ++p) {
         const double squared = (x.col(p) - x_at_halo.col(p)).squaredNorm();
-        if (!(squared <= limit * limit))
+        if (!(squared <= limit * limit)) {
+            ++refused;
             throw StepTooLarge(fmt::format("distributed model: the trial state moves particle {} by {:.6g}, beyond "
                                            "half the skin ({:.6g}) since the ghosts were chosen",
                                            owned_ids[p], std::sqrt(squared), limit));
+        }
     }
 }
 
@@ -402,6 +405,8 @@ double DistributedModel::energy(double t, const double* y) { return energy_parts
 std::int64_t DistributedModel::neighbor_rebuilds() const {
     return impl_->earlier_rebuilds + impl_->local->neighbor_rebuilds() + impl_->halo_rebuilds;
 }
+
+std::int64_t DistributedModel::refused_states() const { return impl_->refused; }
 
 std::int64_t DistributedModel::model_evaluations() const {
     return impl_->earlier_evaluations + impl_->local->model_evaluations();

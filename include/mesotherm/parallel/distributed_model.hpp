@@ -60,6 +60,7 @@ public:
     void step_accepted(double t, const double* y) override;
     double energy(double t, const double* y) override;
     std::int64_t neighbor_rebuilds() const override;
+    std::int64_t refused_states() const override;
     std::int64_t model_evaluations() const override;
     bool conservative_dynamics() const override;
 

@@ -93,7 +93,9 @@ private:
     void collect_solver_stats(IntegratorStats& s) const override {
         auto get = [this](int (*fn)(void*, long*), const char* name) { return sundials_counter(solver_memory_, fn, name); };
         s.steps = get(ARKStepGetNumSteps, "ARKStepGetNumSteps");
-        s.failed_steps = get(ARKStepGetNumErrTestFails, "ARKStepGetNumErrTestFails") + get(ARKStepGetNumNonlinSolvConvFails, "ARKStepGetNumNonlinSolvConvFails");
+        s.error_test_failures = get(ARKStepGetNumErrTestFails, "ARKStepGetNumErrTestFails");
+        s.convergence_failures = get(ARKStepGetNumNonlinSolvConvFails, "ARKStepGetNumNonlinSolvConvFails");
+        s.failed_steps = s.error_test_failures + s.convergence_failures;
         long explicit_evaluations = 0, implicit_evaluations = 0;
         const int flag = ARKStepGetNumRhsEvals(solver_memory_, &explicit_evaluations, &implicit_evaluations);
         if (flag != 0) throw InternalError(fmt::format("ARKStepGetNumRhsEvals failed with return code {}", flag));
@@ -105,6 +107,7 @@ private:
         s.preconditioner_setups = get(ARKStepGetNumPrecEvals, "ARKStepGetNumPrecEvals");
         s.preconditioner_solves = get(ARKStepGetNumPrecSolves, "ARKStepGetNumPrecSolves");
         s.linear_iterations = get(ARKStepGetNumLinIters, "ARKStepGetNumLinIters");
+        s.jacobian_products = get(ARKStepGetNumJtimesEvals, "ARKStepGetNumJtimesEvals");
     }
 
     bool imex_;

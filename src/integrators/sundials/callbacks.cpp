@@ -97,6 +97,7 @@ int jacobian_times_trampoline(N_Vector v, N_Vector jv, realtype t, N_Vector y, N
                               void* user_data, N_Vector /*tmp*/) {
     // Runs inside the Krylov solve, whose time is counted as linear_solve.
     CallbackContext& context = context_of(user_data);
+    ScopedPhaseTimer timer(context.seconds.jacobian_product);
     return guarded(context, "jacobian-vector product", t, [&] {
         context.problem->jacobian_times_vector(t, data_of(y), data_of(v), data_of(jv), context.jacobian_part);
         require_finite(data_of(jv), context.problem->size(), context.problem->layout(), "the Jacobian-vector product");
@@ -123,6 +124,7 @@ int preconditioner_setup_trampoline(realtype t, N_Vector y, N_Vector /*fy*/, boo
 int preconditioner_solve_trampoline(realtype t, N_Vector /*y*/, N_Vector /*fy*/, N_Vector r, N_Vector z,
                                     realtype /*gamma*/, realtype /*delta*/, int /*lr*/, void* user_data) {
     CallbackContext& context = context_of(user_data);
+    ScopedPhaseTimer timer(context.seconds.preconditioner_solve);
     return guarded(context, "preconditioner solve", t, [&] {
         context.problem->preconditioner_solve(data_of(r), data_of(z));
         require_finite(data_of(z), context.problem->size(), context.problem->layout(), "the preconditioner solve");

@@ -25,6 +25,8 @@ struct PhaseSeconds {
     double rhs = 0.0;           ///< in OdeProblem::rhs
     double jacobian = 0.0;      ///< in Jacobian assembly and preconditioner setup
     double linear_solve = 0.0;  ///< in linear-solver setup and solve
+    double jacobian_product = 0.0;       ///< in Jacobian-vector products (inside linear_solve)
+    double preconditioner_solve = 0.0;   ///< in preconditioner solves (inside linear_solve)
 };
 
 /// What the trampolines reach through SUNDIALS' user_data pointer; one per integrator.

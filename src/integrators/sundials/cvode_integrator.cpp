@@ -75,7 +75,9 @@ private:
     void collect_solver_stats(IntegratorStats& s) const override {
         auto get = [this](int (*fn)(void*, long*), const char* name) { return sundials_counter(solver_memory_, fn, name); };
         s.steps = get(CVodeGetNumSteps, "CVodeGetNumSteps");
-        s.failed_steps = get(CVodeGetNumErrTestFails, "CVodeGetNumErrTestFails") + get(CVodeGetNumNonlinSolvConvFails, "CVodeGetNumNonlinSolvConvFails");
+        s.error_test_failures = get(CVodeGetNumErrTestFails, "CVodeGetNumErrTestFails");
+        s.convergence_failures = get(CVodeGetNumNonlinSolvConvFails, "CVodeGetNumNonlinSolvConvFails");
+        s.failed_steps = s.error_test_failures + s.convergence_failures;
         s.rhs_evaluations = get(CVodeGetNumRhsEvals, "CVodeGetNumRhsEvals");
         s.newton_iterations = get(CVodeGetNumNonlinSolvIters, "CVodeGetNumNonlinSolvIters");
         if (linear_solver_ != nullptr) {
@@ -84,6 +86,7 @@ private:
             s.preconditioner_setups = get(CVodeGetNumPrecEvals, "CVodeGetNumPrecEvals");
             s.preconditioner_solves = get(CVodeGetNumPrecSolves, "CVodeGetNumPrecSolves");
             s.linear_iterations = get(CVodeGetNumLinIters, "CVodeGetNumLinIters");
+            s.jacobian_products = get(CVodeGetNumJtimesEvals, "CVodeGetNumJtimesEvals");
         }
     }
 };

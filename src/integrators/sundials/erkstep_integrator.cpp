@@ -54,7 +54,8 @@ private:
 
     void collect_solver_stats(IntegratorStats& s) const override {
         s.steps = sundials_counter(solver_memory_, ERKStepGetNumSteps, "ERKStepGetNumSteps");
-        s.failed_steps = sundials_counter(solver_memory_, ERKStepGetNumErrTestFails, "ERKStepGetNumErrTestFails");
+        s.error_test_failures = sundials_counter(solver_memory_, ERKStepGetNumErrTestFails, "ERKStepGetNumErrTestFails");
+        s.failed_steps = s.error_test_failures;
         s.rhs_evaluations = sundials_counter(solver_memory_, ERKStepGetNumRhsEvals, "ERKStepGetNumRhsEvals");
     }
 };

@@ -256,12 +256,16 @@ IntegratorStats SundialsIntegrator::stats() const {
     IntegratorStats s;
     collect_solver_stats(s);
     s.neighbor_rebuilds = problem_.neighbor_rebuilds();
+    s.refused_states = problem_.refused_states();
+    s.trial_rebuilds = problem_.trial_rebuilds();
     s.model_evaluations = problem_.model_evaluations();
     s.klu_symbolic_analyses = assembler_ ? assembler_->symbolic_analyses() : 0;
     s.preconditioner_rescales = callbacks_.preconditioner_rescales;
     s.rhs_seconds = callbacks_.seconds.rhs;
     s.jacobian_seconds = callbacks_.seconds.jacobian;
     s.linear_solve_seconds = callbacks_.seconds.linear_solve;
+    s.jacobian_product_seconds = callbacks_.seconds.jacobian_product;
+    s.preconditioner_solve_seconds = callbacks_.seconds.preconditioner_solve;
     s.total_seconds = total_seconds_;
     return s;
 }
