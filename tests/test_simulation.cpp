@@ -113,16 +113,23 @@ double rms_difference(const Matrix& a, const Matrix& b) {
 }
 
 /// The linear solves an implicit run can use: the default (dense or KLU at these sizes) and
-/// GMRES preconditioned by AMG on the stiff blocks (the path of large systems, forced here).
+/// GMRES preconditioned by AMG on the stiff blocks (the path of large systems, forced here), with
+/// the default velocity block (scalar) and with the exact one.
 struct SolverChoice {
     const char* name;
     bool amg;
+    VelocityBlock block = ModelOptions{}.velocity_block;
 };
 
-std::vector<SolverChoice> solver_choices() { return {{"default direct solver", false}, {"gmres + amg", true}}; }
+std::vector<SolverChoice> solver_choices() {
+    return {{"default direct solver", false},
+            {"gmres + amg (default velocity block)", true},
+            {"gmres + amg (exact velocity block)", true, VelocityBlock::Exact}};
+}
 
 ModelOptions with(ModelOptions o, const SolverChoice& solver) {
     if (solver.amg) o.block_solver = BlockSolver::Amg;
+    o.velocity_block = solver.block;
     return o;
 }
 

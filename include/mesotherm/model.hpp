@@ -147,7 +147,8 @@ public:
     void set_owned_particles(int owned, std::vector<int> ids = {});
     /// The stiff blocks of the preconditioner, as preconditioner_setup() builds them.
     struct PreconditionerBlocks {
-        const CsrMatrix& velocity;     ///< I - gamma J_vv: D N rows, particle-major (row i D + a)
+        const CsrMatrix& velocity;     ///< I - gamma J_vv: width N rows, particle-major (row i width + a)
+        int velocity_width;            ///< D, or 1 for a scalar block shared by the D components
         const CsrMatrix& temperature;  ///< I - gamma J_TT: N rows
         double position_coupling;      ///< z_x = r_x + position_coupling z_v (gamma, or 0 when x' = v is not in the part)
     };

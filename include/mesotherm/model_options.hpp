@@ -37,16 +37,20 @@ enum class BlockSolver {
 /// What the preconditioner's velocity block I - gamma J_vv holds (J_vv = -M^-1 C, C = B^T H B: B the
 /// least-squares strain-rate operator of each particle's stencil, H its viscosity).
 enum class VelocityBlock {
-    /// The same operator built from each particle's nearest stencil members only (closer than
-    /// compact_block_radius): the nearest-neighbour pattern instead of two stencil hops, a
-    /// fraction of the memory and of each V-cycle, spectrally close to the exact block
-    /// (docs/theory.md, "Preconditioner (GMRES)").
+    /// The compact operator reduced to one scalar matrix shared by the D velocity components: each
+    /// D x D coupling replaced by its mean diagonal (trace / D) times the identity. A D^2-th of the
+    /// compact block's memory and D solves of a scalar matrix per application; spectrally about as
+    /// close to the exact block as the compact one (docs/theory.md, "Preconditioner (GMRES)").
+    Scalar,
+    /// The same operator as the exact block, built from each particle's nearest stencil members
+    /// only (closer than compact_block_radius): the pattern of the particles sharing such a
+    /// stencil instead of two stencil hops, a fraction of the memory and of each V-cycle.
     Compact,
     /// The exact block on the two-hop pattern.
     Exact
 };
 
-/// "compact" or "exact".
+/// "scalar", "compact" or "exact".
 std::string to_string(VelocityBlock block);
 /// Inverse of to_string(VelocityBlock); throws mesotherm::Error listing the valid names.
 VelocityBlock parse_velocity_block(const std::string& name);
@@ -76,8 +80,8 @@ struct ModelOptions {
     /// BoomerAMG V-cycles per block solve (BlockSolver::Amg; measured, docs/performance.md).
     int amg_cycles = 1;
     /// What the preconditioner's velocity block holds (costs, not results).
-    VelocityBlock velocity_block = VelocityBlock::Compact;
-    /// VelocityBlock::Compact: stencil members closer than this (units of r0) enter the block.
+    VelocityBlock velocity_block = VelocityBlock::Scalar;
+    /// Scalar and Compact blocks: stencil members closer than this (units of r0) enter the block.
     double compact_block_radius = 1.5;
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.

@@ -176,10 +176,11 @@ dissipation_enabled=False is given too. The nested options are live references:
                     "'auto' (default: LU up to 500 particles).");
     MESOTHERM_VALUE(c, ModelOptions, amg_cycles, "BoomerAMG V-cycles per block solve (default 1).");
     MESOTHERM_NAMED(c, ModelOptions, velocity_block, parse_velocity_block,
-                    "The preconditioner's velocity block: 'compact' (default: the viscous operator of each "
-                    "particle's nearest stencil members) or 'exact' (the two-hop block).");
+                    "The preconditioner's velocity block: 'scalar' (default: the compact operator as one scalar "
+                    "matrix shared by the components), 'compact' (the viscous operator of each particle's nearest "
+                    "stencil members) or 'exact' (the two-hop block).");
     MESOTHERM_NUMBER(c, ModelOptions, compact_block_radius,
-                     "velocity_block 'compact': stencil members closer than this enter, units of r0 (default 1.5).");
+                     "'scalar' and 'compact' blocks: stencil members closer than this enter, units of r0 (default 1.5).");
 }
 
 py::dict atol_dict(const IntegratorOptions& o) {

@@ -103,15 +103,17 @@ std::vector<OptionSpec> integrator_options() {
         integer_option(i, "amg_cycles", MESOTHERM_CASE_FIELD(model.amg_cycles), Range::at_least(1),
                        "`gmres` with `amg` blocks: BoomerAMG V-cycles per block solve", "3"),
         choice_option(i, "velocity_block", MESOTHERM_CASE_FIELD(model.velocity_block),
-                      std::vector<std::pair<std::string, VelocityBlock>>{{"compact", VelocityBlock::Compact},
+                      std::vector<std::pair<std::string, VelocityBlock>>{{"scalar", VelocityBlock::Scalar},
+                                                                         {"compact", VelocityBlock::Compact},
                                                                          {"exact", VelocityBlock::Exact}},
                       parse_velocity_block,
                       "`gmres` only: the preconditioner's velocity block: `compact` builds the viscous operator from "
-                      "each particle's nearest stencil members (`compact_block_radius`; one neighbour hop, a "
-                      "fraction of the memory), `exact` is the exact two-hop block (docs/theory.md)",
+                      "each particle's nearest stencil members (`compact_block_radius`; one neighbour hop), `scalar` "
+                      "reduces it to one scalar matrix shared by the velocity components (a D^2-th of the memory), "
+                      "`exact` is the exact two-hop block (docs/theory.md)",
                       "\"exact\""),
         real_option(i, "compact_block_radius", MESOTHERM_CASE_FIELD(model.compact_block_radius), Range::at_least(1.0),
-                    "`velocity_block = \"compact\"`: stencil members closer than this enter the block", "1.8")
+                    "`scalar` and `compact` velocity blocks: stencil members closer than this enter the block", "1.8")
             .with_range(">= 1 (units of r0)"),
         integer_option(i, "krylov_dimension", MESOTHERM_CASE_FIELD(integrator.krylov_dimension), Range::non_negative(),
                        "`gmres` only: Krylov subspace dimension (0: the SUNDIALS default, 5)", "10"),

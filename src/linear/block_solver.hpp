@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "mesotherm/model_options.hpp"
 #include "mesotherm/sparse.hpp"
@@ -37,6 +38,11 @@ std::unique_ptr<BlockSolverBackend> make_amg_block_solver(int cycles);
 /// solve() takes and returns those rows. factor() and solve() are collective over @p comm.
 std::unique_ptr<BlockSolverBackend> make_distributed_amg_block_solver(MPI_Comm comm, std::int64_t first_row,
                                                                      int cycles);
+
+/// z = B^-1 r for a velocity vector (D interleaved components per particle) and a scalar block B
+/// shared by the components: D solves with @p scalar, one per component; @p scratch holds 2 N values.
+void solve_by_component(BlockSolverBackend& scalar, int dim, int particles, const double* r, double* z,
+                        std::vector<double>& scratch);
 
 /// The solver @p choice names for a model of @p particles (Automatic resolved by size).
 BlockSolver resolve_block_solver(BlockSolver choice, int particles);

@@ -26,12 +26,19 @@ std::string to_string(BlockSolver solver) {
     return "?";
 }
 
-std::string to_string(VelocityBlock block) { return block == VelocityBlock::Compact ? "compact" : "exact"; }
+std::string to_string(VelocityBlock block) {
+    switch (block) {
+    case VelocityBlock::Scalar: return "scalar";
+    case VelocityBlock::Compact: return "compact";
+    case VelocityBlock::Exact: return "exact";
+    }
+    return "?";
+}
 
 VelocityBlock parse_velocity_block(const std::string& name) {
-    if (name == "compact") return VelocityBlock::Compact;
-    if (name == "exact") return VelocityBlock::Exact;
-    throw Error("unknown velocity block '" + name + "' (known: compact, exact)");
+    for (VelocityBlock block : {VelocityBlock::Scalar, VelocityBlock::Compact, VelocityBlock::Exact})
+        if (name == to_string(block)) return block;
+    throw Error("unknown velocity block '" + name + "' (known: scalar, compact, exact)");
 }
 
 BlockSolver parse_block_solver(const std::string& name) {

@@ -117,6 +117,7 @@ struct Model::Impl {
     // particles sharing a compact stencil, and one list hop for the temperatures.
     Neighbourhoods velocity_hoods, temperature_hoods;
     std::vector<char> compact_members;             // per pair-geometry entry: in the compact stencil (fixed per build)
+    std::vector<double> component_scratch;         // one velocity component in and out, for a scalar block
     // Made at the first preconditioner setup (an AMG solver starts MPI, see linear/mpi_runtime.hpp).
     std::unique_ptr<BlockSolverBackend> velocity_solver, temperature_solver;
     double preconditioner_gamma = 0.0;     // coupling of the x block to z_v (0 when x' = v is not in the part)
@@ -177,6 +178,8 @@ struct Model::Impl {
     /// blocks' values are then still those of their Jacobian data). Needs the pair geometry of
     /// the current list (an evaluation since its build).
     bool rebuild_block_patterns();
+    /// Unknowns per particle of the velocity block: D, or 1 for VelocityBlock::Scalar.
+    int velocity_block_width() const;
     /// Fills velocity_block and temperature_block with I - gamma J_vv and I - gamma J_TT of @p part at (t, y).
     void assemble_blocks(double t, const double* y, double gamma, RhsPart part);
     /// The coupling of the x block to z_v: gamma when x' = v belongs to @p part, else 0.

@@ -56,8 +56,10 @@ public:
         const std::vector<char>* compact_members;
     };
 
-    StiffBlockSink(int dim, double gamma, RowScales scales, Blocks blocks)
-        : dim_(dim), gamma_(gamma), scales_(scales), blocks_(blocks) {}
+    /// @p velocity_width: D for a block of D x D couplings, 1 for a scalar block (each coupling
+    /// reduced to its mean diagonal).
+    StiffBlockSink(int dim, int velocity_width, double gamma, RowScales scales, Blocks blocks)
+        : dim_(dim), width_(velocity_width), gamma_(gamma), scales_(scales), blocks_(blocks) {}
 
     DerivativeChannels on;
 
@@ -86,6 +88,12 @@ public:
         if (velocity) {
             const double scale = -gamma_ * scales_.force[i];
             CsrMatrix& v = blocks_.velocity;
+            if (width_ == 1) {
+                double trace = 0.0;
+                for (int r = 0; r < dim_; ++r) trace += block[r * dim_ + r];
+                v.values[v.row_start[i] + slot] += scale * trace / dim_;
+                return;
+            }
             for (int r = 0; r < dim_; ++r) {
                 double* row = v.values.data() + v.row_start[std::int64_t(i) * dim_ + r] + slot * dim_;
                 for (int c = 0; c < dim_; ++c) row[c] += scale * block[c * dim_ + r];
@@ -99,6 +107,7 @@ public:
 
 private:
     int dim_;
+    int width_;
     double gamma_;
     RowScales scales_;
     Blocks blocks_;
@@ -146,7 +155,7 @@ Model::PreconditionerBlocks Model::assemble_preconditioner_blocks(double t, cons
                                                                   RhsPart part) {
     Impl& m = *impl_;
     m.assemble_blocks(t, y, gamma, part);
-    return {m.velocity_block, m.temperature_block, m.position_coupling(gamma, part)};
+    return {m.velocity_block, m.velocity_block_width(), m.temperature_block, m.position_coupling(gamma, part)};
 }
 
 void Model::release_preconditioner_blocks() {
@@ -165,17 +174,21 @@ double Model::Impl::position_coupling(double gamma, RhsPart part) const {
     return kinematics ? gamma : 0.0;
 }
 
+int Model::Impl::velocity_block_width() const {
+    return options.velocity_block == VelocityBlock::Scalar ? 1 : layout.dim;
+}
+
 bool Model::Impl::rebuild_block_patterns() {
-    const int n = layout.particles, dim = layout.dim;
+    const int n = layout.particles;
     Neighbourhoods velocity, temperature;
-    if (options.velocity_block == VelocityBlock::Compact) {
-        // Members are fixed for the list's lifetime, so the pattern is too.
+    if (options.velocity_block != VelocityBlock::Exact) {
+        // Members are fixed for the list's lifetime, so the patterns are too.
         const PairGeometry& pairs = geometry.view();
         const double radius = options.compact_block_radius * options.potential.r0;
         compact_members.assign(std::size_t(pairs.entries()), 0);
         for (std::int64_t e = 0; e < pairs.entries(); ++e) compact_members[std::size_t(e)] = pairs.distance[e] < radius;
         velocity.build_stencil_sharing(pairs, compact_members);
-        temperature.build_one_hop(neighbors, n);
+        temperature.build_one_hop(pairs, range);
     } else {
         velocity.build_two_hop(neighbors, n);
         temperature = velocity;
@@ -185,7 +198,7 @@ bool Model::Impl::rebuild_block_patterns() {
     if (same) return true;
     velocity_hoods = std::move(velocity);
     temperature_hoods = std::move(temperature);
-    build_block_pattern(velocity_hoods, n, dim, velocity_block);
+    build_block_pattern(velocity_hoods, n, velocity_block_width(), velocity_block);
     build_block_pattern(temperature_hoods, n, 1, temperature_block);
     return false;
 }
@@ -195,16 +208,16 @@ void Model::Impl::assemble_blocks(double t, const double* y, double gamma, RhsPa
     m.blocks_gamma = 0.0;  // until the new blocks are factorised
     m.evaluate(t, y, part, true);
     m.update_row_scales();
-    const int dim = m.layout.dim;
     if (m.blocks_built_at != m.neighbors.build_count()) m.rebuild_block_patterns();
     std::fill(m.velocity_block.values.begin(), m.velocity_block.values.end(), 0.0);
     std::fill(m.temperature_block.values.begin(), m.temperature_block.values.end(), 0.0);
-    const bool compact = m.options.velocity_block == VelocityBlock::Compact;
-    StiffBlockSink sink(dim, gamma, {m.force_scale, m.heat_scale, m.gradient_scale},
+    const bool exact = m.options.velocity_block == VelocityBlock::Exact;
+    const int width = m.velocity_block_width();
+    StiffBlockSink sink(m.layout.dim, width, gamma, {m.force_scale, m.heat_scale, m.gradient_scale},
                         {m.velocity_block, m.velocity_hoods, m.temperature_block, m.temperature_hoods,
-                         compact ? &m.compact_members : nullptr});
+                         exact ? nullptr : &m.compact_members});
     m.add_term_jacobians(t, y, part, sink.on, sink);
-    add_to_diagonal(m.velocity_hoods, dim, 1.0, m.velocity_block);
+    add_to_diagonal(m.velocity_hoods, width, 1.0, m.velocity_block);
     add_to_diagonal(m.temperature_hoods, 1, 1.0, m.temperature_block);
 }
 
@@ -221,7 +234,7 @@ bool Model::preconditioner_rescale(double gamma, RhsPart part) {
     }
     const double ratio = gamma / m.blocks_gamma;
     m.blocks_gamma = 0.0;  // until the factorisations below succeed
-    rescale_block(m.velocity_hoods, m.layout.dim, ratio, m.velocity_block);
+    rescale_block(m.velocity_hoods, m.velocity_block_width(), ratio, m.velocity_block);
     rescale_block(m.temperature_hoods, 1, ratio, m.temperature_block);
     m.throw_if_stop_requested();
     m.factor_blocks(gamma, part);
@@ -229,7 +242,7 @@ bool Model::preconditioner_rescale(double gamma, RhsPart part) {
 }
 
 void Model::Impl::factor_blocks(double gamma, RhsPart part) {
-    factor(*velocity_solver, velocity_block, layout.dim, "velocity");
+    factor(*velocity_solver, velocity_block, velocity_block_width(), "velocity");
     throw_if_stop_requested();
     factor(*temperature_solver, temperature_block, 1, "temperature");
     preconditioner_gamma = position_coupling(gamma, part);
@@ -241,7 +254,11 @@ void Model::preconditioner_solve(const double* r, double* z) {
     Impl& m = *impl_;
     const StateLayout& L = m.layout;
     const std::int64_t nv = L.block_size(Block::Velocity);
-    m.velocity_solver->solve(r + L.offset(Block::Velocity), z + L.offset(Block::Velocity));
+    if (m.velocity_block_width() == 1)
+        solve_by_component(*m.velocity_solver, L.dim, L.particles, r + L.offset(Block::Velocity),
+                           z + L.offset(Block::Velocity), m.component_scratch);
+    else
+        m.velocity_solver->solve(r + L.offset(Block::Velocity), z + L.offset(Block::Velocity));
     m.temperature_solver->solve(r + L.offset(Block::Temperature), z + L.offset(Block::Temperature));
     Eigen::Map<Eigen::VectorXd> zx(z + L.offset(Block::Position), nv);
     const Eigen::Map<const Eigen::VectorXd> zv(z + L.offset(Block::Velocity), nv);

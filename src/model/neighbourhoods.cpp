@@ -36,14 +36,13 @@ void Neighbourhoods::build_two_hop(const NeighborList& list, int particles) {
     }
 }
 
-void Neighbourhoods::build_one_hop(const NeighborList& list, int particles) {
-    const auto& off = list.full_offsets();
-    const auto& idx = list.full_indices();
+void Neighbourhoods::build_one_hop(const PairGeometry& pairs, double radius) {
     reset(*this);
     std::vector<int> hood;
-    for (int i = 0; i < particles; ++i) {
+    for (int i = 0; i < pairs.particles; ++i) {
         hood.assign(1, i);
-        hood.insert(hood.end(), idx.begin() + off[i], idx.begin() + off[i + 1]);
+        for (std::int64_t e = pairs.offsets[i]; e < pairs.offsets[i + 1]; ++e)
+            if (pairs.distance[e] < radius) hood.push_back(pairs.neighbors[e]);
         append_sorted(hood, *this);
     }
 }

@@ -18,8 +18,9 @@ struct Neighbourhoods {
     /// Everything within two neighbour-list hops: the exact Jacobian (the many-body Hessian couples
     /// i and j through a common neighbour's density, the dissipation through a common stencil).
     void build_two_hop(const NeighborList& list, int particles);
-    /// The neighbour-list neighbours: the temperature couplings of the built-in terms.
-    void build_one_hop(const NeighborList& list, int particles);
+    /// The neighbour-list neighbours closer than @p radius in @p pairs: the temperature couplings of
+    /// the built-in terms for radius = their largest range.
+    void build_one_hop(const PairGeometry& pairs, double radius);
     /// Every pair of particles that share a stencil made of the entries of @p pairs flagged in
     /// @p member (symmetric flags): the compact velocity block.
     void build_stencil_sharing(const PairGeometry& pairs, const std::vector<char>& member);

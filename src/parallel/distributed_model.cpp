@@ -79,6 +79,8 @@ struct DistributedModel::Impl {
     // (each process gives its owned rows, global columns). Sparse LU: restricted additive
     // Schwarz, each process factorising its local model's blocks (owned and ghosts).
     bool global_amg = true;
+    int velocity_width = 0;                  // of the velocity block: D, or 1 when scalar (set at each setup)
+    std::vector<double> component_scratch;   // one velocity component, for a scalar block
     std::vector<int> local_ids;                      // per local particle (owned, then ghosts): its id
     std::vector<std::int64_t> solver_index;          // per local particle: its solver number
     CsrMatrix velocity_rows, temperature_rows;       // owned rows, global columns
@@ -293,12 +295,12 @@ std::int64_t DistributedModel::pattern_version() const {
 }
 
 void DistributedModel::Impl::factor_global() {
-    const int dim = owned_layout.dim;
     if (!velocity_amg) {
-        velocity_amg = make_distributed_amg_block_solver(comm, first_particle[std::size_t(rank)] * dim, options.amg_cycles);
+        velocity_amg = make_distributed_amg_block_solver(comm, first_particle[std::size_t(rank)] * velocity_width,
+                                                         options.amg_cycles);
         temperature_amg = make_distributed_amg_block_solver(comm, first_particle[std::size_t(rank)], options.amg_cycles);
     }
-    velocity_amg->factor(velocity_rows, dim);
+    velocity_amg->factor(velocity_rows, velocity_width);
     temperature_amg->factor(temperature_rows, 1);
 }
 
@@ -310,8 +312,9 @@ void DistributedModel::preconditioner_setup(double t, const double* y, double ga
             m.setup_part = -1;
             const Model::PreconditionerBlocks blocks = m.local->assemble_preconditioner_blocks(t, m.y.data(), gamma, part);
             const std::int64_t n = m.system.size();
-            global_rows(blocks.velocity, m.owned_layout.dim, m.owned_layout.particles, m.solver_index,
-                        n * m.owned_layout.dim, m.velocity_rows, m.velocity_diagonal);
+            m.velocity_width = blocks.velocity_width;
+            global_rows(blocks.velocity, m.velocity_width, m.owned_layout.particles, m.solver_index,
+                        n * m.velocity_width, m.velocity_rows, m.velocity_diagonal);
             global_rows(blocks.temperature, 1, m.owned_layout.particles, m.solver_index, n, m.temperature_rows,
                         m.temperature_diagonal);
             m.position_coupling = blocks.position_coupling;
@@ -367,7 +370,11 @@ void DistributedModel::preconditioner_solve(const double* r, double* z) {
         const StateLayout& L = m.owned_layout;
         require_invariant(m.setup_part >= 0, "distributed model: preconditioner_solve before any setup");
         agree_on_failure(m.comm, [&] {
-            m.velocity_amg->solve(r + L.offset(Block::Velocity), z + L.offset(Block::Velocity));
+            if (m.velocity_width == 1)
+                solve_by_component(*m.velocity_amg, L.dim, L.particles, r + L.offset(Block::Velocity),
+                                   z + L.offset(Block::Velocity), m.component_scratch);
+            else
+                m.velocity_amg->solve(r + L.offset(Block::Velocity), z + L.offset(Block::Velocity));
             m.temperature_amg->solve(r + L.offset(Block::Temperature), z + L.offset(Block::Temperature));
             const std::int64_t nv = L.block_size(Block::Velocity);
             for (std::int64_t k = 0; k < nv; ++k)

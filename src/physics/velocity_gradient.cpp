@@ -33,6 +33,12 @@ void fit(Vector& v, Eigen::Index size) {
     if (v.size() != size) v.resize(size);
 }
 
+/// Per-entry arrays hold at least @p needed entries, with an eighth to spare when they grow, and
+/// never shrink: a refill allocates only when the stencils grew past that.
+std::int64_t entry_capacity(std::int64_t current, std::int64_t needed) {
+    return current >= needed ? current : needed + needed / 8;
+}
+
 /// Entries within the support, compacted per particle: counts, offsets, then the entries.
 /// With @p members (a compact stencil) the per-entry arrays are sized to the members; without,
 /// to the full list.
@@ -49,8 +55,8 @@ void collect_neighbours(const PairGeometry& g, const std::vector<char>* members,
         st.offsets[i + 1] = count;
     }
     for (int i = 0; i < n; ++i) st.offsets[i + 1] += st.offsets[i];
-    // Arrays keep the capacity of the full list, so later evaluations do not allocate.
-    const std::int64_t capacity = members ? st.offsets[n] : g.entries();
+    // Sized to the stencil entries (about half the list's in 3D), not to the list.
+    const std::int64_t capacity = entry_capacity(std::int64_t(st.neighbors.size()), st.offsets[n]);
     st.neighbors.resize(capacity);
     st.list_entry.resize(capacity);
     st.reverse.resize(capacity);

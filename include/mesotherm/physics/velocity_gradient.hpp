@@ -45,8 +45,8 @@ double smooth_step_derivative(double t);
 /// The position-only part of the least-squares gradient around every particle.
 ///
 /// Particle i's neighbours (r_ij < support) are entries offsets[i] .. offsets[i+1] of the
-/// per-entry arrays (which may be longer than offsets[N]: they keep the capacity of the full
-/// neighbour list so that refilling them allocates nothing). chi_i is the confidence of the fit: 0 when A_i is singular or too
+/// per-entry arrays (which may be longer than offsets[N]: they keep some room, so that refilling
+/// them rarely allocates). chi_i is the confidence of the fit: 0 when A_i is singular or too
 /// anisotropic to resolve a D-dimensional gradient (isolated particle, collinear or coplanar
 /// neighbours), 1 when well conditioned. Where chi_i = 0, A_i^-1, g_ij and L_i are stored as 0.
 struct GradientStencil {
