@@ -1,7 +1,8 @@
-// Scaling of the stiff solve with the particle count (issue 14, docs/performance.md "Scaling"):
-// the viscous liquid layers of bench/cases/scaling-{2d,3d}.toml at 1e3 .. 1e6 particles (2D) and
-// 1e3 .. 1e5 (3D) under cvode-bdf + GMRES + AMG: `steps` internal steps timed after `warm_up`
-// untimed ones (the first step starts MPI for hypre, about 0.5 s, and sets the neighbour list up).
+// Scaling of the stiff solve with the particle count (docs/performance.md "Scaling"): the viscous
+// liquid layers of bench/cases/scaling-{2d,3d}.toml at 1e3 .. 1e6 particles in 2D and 3D under
+// cvode-bdf + GMRES + AMG with the default (scalar) velocity block, and with the exact block where
+// it fits in memory (2D to 1e5, 3D to 1e4): `steps` internal steps timed after `warm_up` untimed
+// ones (the first step starts MPI for hypre, about 0.5 s, and sets the neighbour list up).
 //
 // Peak memory is per process, so scripts/bench runs every size in a process of its own
 // (--benchmark_filter); run together, the larger sizes report the peak of the largest so far.
@@ -51,6 +52,7 @@ struct ScalingRun {
     std::string case_file;        // under bench/cases
     std::array<int, 3> cells;     // the system.cells override
     int dimension;
+    VelocityBlock block = ModelOptions{}.velocity_block;
 };
 
 std::string cells_override(const ScalingRun& run) {
@@ -79,6 +81,11 @@ IntegratorStats difference(const IntegratorStats& after, const IntegratorStats& 
     d.preconditioner_rescales = after.preconditioner_rescales - before.preconditioner_rescales;
     d.newton_iterations = after.newton_iterations - before.newton_iterations;
     d.linear_iterations = after.linear_iterations - before.linear_iterations;
+    d.jacobian_products = after.jacobian_products - before.jacobian_products;
+    d.jacobian_seconds = after.jacobian_seconds - before.jacobian_seconds;
+    d.jacobian_product_seconds = after.jacobian_product_seconds - before.jacobian_product_seconds;
+    d.preconditioner_solve_seconds = after.preconditioner_solve_seconds - before.preconditioner_solve_seconds;
+    d.rhs_seconds = after.rhs_seconds - before.rhs_seconds;
     return d;
 }
 
@@ -92,13 +99,15 @@ void scaling(benchmark::State& state, ScalingRun run, int warm_up, int steps) {
             const auto setup_start = Clock::now();
             const Case c = load_case(std::string(MESOTHERM_SOURCE_DIR) + "/bench/cases/" + run.case_file,
                                      {cells_override(run)});
-            const System system = build_system(c);
+            Case runnable = c;
+            runnable.model.velocity_block = run.block;
+            const System system = build_system(runnable);
             particles = system.size();
             {
-                Model probe(system, c.model);
+                Model probe(system, runnable.model);
                 rhs_seconds = seconds_per_rhs(probe, probe.initial_state(), particles);
             }
-            Simulation sim(system, c.model, c.integrator);
+            Simulation sim(system, runnable.model, runnable.integrator);
             setup_seconds = seconds_since(setup_start);
             for (int k = 0; k < warm_up; ++k) sim.step();
             const IntegratorStats before = sim.stats();
@@ -123,6 +132,11 @@ void scaling(benchmark::State& state, ScalingRun run, int warm_up, int steps) {
     state.counters["rhs_per_step"] = double(stats.rhs_evaluations) / n_steps;
     state.counters["psetups_per_step"] = double(stats.preconditioner_setups) / n_steps;
     state.counters["rescales_per_step"] = double(stats.preconditioner_rescales) / n_steps;
+    state.counters["products_per_step"] = double(stats.jacobian_products) / n_steps;
+    state.counters["setup_share"] = stats.jacobian_seconds / elapsed;
+    state.counters["product_share"] = stats.jacobian_product_seconds / elapsed;
+    state.counters["preconditioner_solve_share"] = stats.preconditioner_solve_seconds / elapsed;
+    state.counters["rhs_share"] = stats.rhs_seconds / elapsed;
     state.counters["seconds_per_rhs"] = rhs_seconds;
     state.counters["step_in_rhs_evaluations"] = per_step / rhs_seconds;
     state.counters["setup_seconds"] = setup_seconds;
@@ -141,11 +155,18 @@ const bool registered = [] {
         {"scaling-3d.toml", {6, 6, 7}, 3},        // 1,008
         {"scaling-3d.toml", {14, 14, 13}, 3},     // 10,192
         {"scaling-3d.toml", {29, 29, 30}, 3},     // 100,920
+        {"scaling-3d.toml", {63, 63, 63}, 3},     // 1,000,188
+        {"scaling-2d.toml", {32, 16, 1}, 2, VelocityBlock::Exact},
+        {"scaling-2d.toml", {100, 50, 1}, 2, VelocityBlock::Exact},
+        {"scaling-2d.toml", {316, 158, 1}, 2, VelocityBlock::Exact},
+        {"scaling-3d.toml", {6, 6, 7}, 3, VelocityBlock::Exact},
+        {"scaling-3d.toml", {14, 14, 13}, 3, VelocityBlock::Exact},
     };
     for (const ScalingRun& run : runs) {
         const int lattice_sites = run.dimension == 2 ? 2 : 4;
         const long n = long(lattice_sites) * run.cells[0] * run.cells[1] * (run.dimension == 3 ? run.cells[2] : 1);
-        const std::string name = "scaling/" + std::to_string(run.dimension) + "d/" + std::to_string(n);
+        std::string name = "scaling/" + std::to_string(run.dimension) + "d/" + std::to_string(n);
+        if (run.block != ModelOptions{}.velocity_block) name += "/" + to_string(run.block);
         bench::register_whole_run(name, scaling, run, warm_up, steps);
     }
     return true;

@@ -78,7 +78,7 @@ struct ModelOptions {
     /// How the GMRES block preconditioner solves its blocks (costs, not results).
     BlockSolver block_solver = BlockSolver::Automatic;
     /// BoomerAMG V-cycles per block solve (BlockSolver::Amg; measured, docs/performance.md).
-    int amg_cycles = 1;
+    int amg_cycles = 2;
     /// What the preconditioner's velocity block holds (costs, not results).
     VelocityBlock velocity_block = VelocityBlock::Scalar;
     /// Scalar and Compact blocks: stencil members closer than this (units of r0) enter the block.

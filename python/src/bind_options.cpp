@@ -174,7 +174,7 @@ dissipation_enabled=False is given too. The nested options are live references:
     MESOTHERM_NAMED(c, ModelOptions, block_solver, parse_block_solver,
                     "How the GMRES block preconditioner solves its blocks: 'lu', 'amg' (hypre BoomerAMG) or "
                     "'auto' (default: LU up to 500 particles).");
-    MESOTHERM_VALUE(c, ModelOptions, amg_cycles, "BoomerAMG V-cycles per block solve (default 1).");
+    MESOTHERM_VALUE(c, ModelOptions, amg_cycles, "BoomerAMG V-cycles per block solve (default 2).");
     MESOTHERM_NAMED(c, ModelOptions, velocity_block, parse_velocity_block,
                     "The preconditioner's velocity block: 'scalar' (default: the compact operator as one scalar "
                     "matrix shared by the components), 'compact' (the viscous operator of each particle's nearest "
