@@ -15,10 +15,18 @@ void particle_energy_jacobian(const ConservativePotential& potential, const Pair
             "particle energy Jacobian: needs an evaluation of the potential at the same state");
     const double pair_range = potential.pair().cutoff();
     const double kernel_range = potential.kernel().radius();
-    // Entries of particle i: itself, then its neighbour-list row.
-    const std::int64_t entries = pairs.entries() + n;
+    const auto in_range = [&](std::int64_t k) { return pairs.distance[k] < pair_range || pairs.distance[k] < kernel_range; };
+    // Entries of particle i: itself, then the neighbours that e_i depends on (the list without its skin).
     jac.offsets.resize(n + 1);
-    for (int i = 0; i <= n; ++i) jac.offsets[i] = pairs.offsets[i] + i;
+    jac.offsets[0] = 0;
+#pragma omp parallel for schedule(static) if (worth_threading(n))
+    for (int i = 0; i < n; ++i) {
+        std::int64_t count = 1;
+        for (std::int64_t k = pairs.offsets[i]; k < pairs.offsets[i + 1]; ++k) count += in_range(k);
+        jac.offsets[i + 1] = count;
+    }
+    for (int i = 0; i < n; ++i) jac.offsets[i + 1] += jac.offsets[i];
+    const std::int64_t entries = jac.offsets[n];
     jac.particle.resize(entries);
     if (jac.d_position.rows() != dim || jac.d_position.cols() != entries) jac.d_position.resize(dim, entries);
     if (jac.d_temperature.size() != entries) jac.d_temperature.resize(entries);
@@ -32,12 +40,12 @@ void particle_energy_jacobian(const ConservativePotential& potential, const Pair
         const std::int64_t self = jac.offsets[i];
         jac.particle[self] = i;
         double pair_sum = 0.0;
-        std::int64_t entry = self + 1;
-        for (std::int64_t k = pairs.offsets[i]; k < pairs.offsets[i + 1]; ++k, ++entry) {
+        std::int64_t entry = self;
+        for (std::int64_t k = pairs.offsets[i]; k < pairs.offsets[i + 1]; ++k) {
+            if (!in_range(k)) continue;
             const int j = pairs.neighbors[k];
-            jac.particle[entry] = j;
+            jac.particle[++entry] = j;
             const double r = pairs.distance[k];
-            if (r >= pair_range && r >= kernel_range) continue;
             double radial = 0.0;  // de_i / dr_ij
             if (r < pair_range) {
                 const PairTerms terms = potential.pair().terms(r);

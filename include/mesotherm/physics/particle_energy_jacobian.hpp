@@ -21,7 +21,7 @@ struct ParticleEnergyJacobian {
 
 /// Fast path: the same entries for an evaluation at the same state (@p work from
 /// ConservativePotential::evaluate on @p pairs) into @p out, allocation-free once sized.
-/// Particle i's entries are itself, then its neighbour-list row.
+/// Particle i's entries are itself, then its neighbour-list neighbours within the potential's range.
 void particle_energy_jacobian(const ConservativePotential& potential, const PairGeometry& pairs,
                               const ConservativeWorkspace& work, ParticleEnergyJacobian& out);
 

@@ -67,6 +67,8 @@ void DissipationTerm::add_friction(const TermState& state, JacobianSink& sink) {
     for (int i = 0; i < n; ++i) compact_weights_[i] = weights_[i] * stencil_.confidence[i];
     fill_gradient_stencil(state.pairs, params_, r0_, *members, compact_stencil_);
     add_friction_rows(params_, compact_stencil_, compact_weights_, sink);
+    // Needed again only at the next set-up: give its memory back before the factorisation's peak.
+    compact_stencil_ = GradientStencil{};
 }
 
 void DissipationTerm::add_weight_dependence(const TermState& state, JacobianSink& sink) {
