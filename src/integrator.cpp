@@ -152,9 +152,10 @@ LinearSolver resolve_linear_solver(LinearSolver requested, const OdeProblem& pro
     const std::int64_t size = problem.size();
     if (requested != LinearSolver::Automatic) return requested;
     // Dense LU is cheapest for tiny systems; then sparse LU, until its fill-in costs more than
-    // GMRES with the block preconditioner (equal at 1600 unknowns: docs/performance.md).
+    // GMRES with the block preconditioner (equal at about 300 unknowns with the scalar velocity
+    // block: docs/performance.md, "Crossovers of auto").
     if (size <= 100) return LinearSolver::Dense;
-    return size <= 1600 ? LinearSolver::Klu : LinearSolver::Gmres;
+    return size <= 300 ? LinearSolver::Klu : LinearSolver::Gmres;
 }
 
 std::unique_ptr<Integrator> Integrator::create(OdeProblem& problem, const IntegratorOptions& options,

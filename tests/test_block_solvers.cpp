@@ -164,11 +164,15 @@ TEST(BlockSolvers, AmgAndLuGiveTheSameTrajectory) {
 }
 
 TEST(BlockSolvers, AutomaticChoosesLuForSmallSystemsAndAmgAboveTheCrossover) {
-    EXPECT_EQ(resolve_block_solver(BlockSolver::Automatic, 100), BlockSolver::SparseLu);
-    EXPECT_EQ(resolve_block_solver(BlockSolver::Automatic, largest_sparse_lu_preconditioner), BlockSolver::SparseLu);
-    EXPECT_EQ(resolve_block_solver(BlockSolver::Automatic, largest_sparse_lu_preconditioner + 1), BlockSolver::Amg);
-    EXPECT_EQ(resolve_block_solver(BlockSolver::SparseLu, 1000000), BlockSolver::SparseLu);
-    EXPECT_EQ(resolve_block_solver(BlockSolver::Amg, 10), BlockSolver::Amg);
+    for (int dim : {2, 3}) {
+        const int largest = largest_sparse_lu_preconditioner(dim);
+        EXPECT_EQ(resolve_block_solver(BlockSolver::Automatic, 100, dim), BlockSolver::SparseLu);
+        EXPECT_EQ(resolve_block_solver(BlockSolver::Automatic, largest, dim), BlockSolver::SparseLu);
+        EXPECT_EQ(resolve_block_solver(BlockSolver::Automatic, largest + 1, dim), BlockSolver::Amg);
+        EXPECT_EQ(resolve_block_solver(BlockSolver::SparseLu, 1000000, dim), BlockSolver::SparseLu);
+        EXPECT_EQ(resolve_block_solver(BlockSolver::Amg, 10, dim), BlockSolver::Amg);
+    }
+    EXPECT_LT(largest_sparse_lu_preconditioner(3), largest_sparse_lu_preconditioner(2));
 }
 
 TEST(BlockSolvers, NamesRoundTripAndAnUnknownNameListsTheKnownOnes) {

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <cstdio>
 
 #include "mesotherm/lattice.hpp"
@@ -129,6 +130,67 @@ TEST(VelocityBlock, CompactAndScalarBlocksAreSpectrallyCloseToTheExactOne) {
         EXPECT_GT(s.smallest, 0.0);
         EXPECT_LT(s.condition(), bound.condition) << bound.dim << "D " << to_string(bound.block);
     }
+}
+
+/// x_j - x_i (minimum image), D entries.
+Eigen::VectorXd separation(const System& system, int i, int j) {
+    return system.box().displacement(system.positions().col(i).data(), system.positions().col(j).data()).head(system.dim());
+}
+
+/// The exact block with every coupling between particles farther apart than @p radius dropped.
+Eigen::MatrixXd cut_beyond(const Eigen::MatrixXd& exact, const System& system, double radius) {
+    const int dim = system.dim();
+    Eigen::MatrixXd cut = exact;
+    for (int i = 0; i < system.size(); ++i)
+        for (int j = 0; j < system.size(); ++j)
+            if (separation(system, i, j).norm() > radius)
+                cut.block(i * dim, j * dim, dim, dim).setZero();
+    return cut;
+}
+
+/// I + gamma K for the pairwise viscous operator K v_i = sum_j Phi(r_ij) e_ij e_ij^T (v_i - v_j) (a
+/// DPD-like dashpot on every pair within the dissipation radius), scaled so that it matches the
+/// exact block on the longest shear wave of the box.
+Eigen::MatrixXd pairwise_block(const Eigen::MatrixXd& exact, const System& system, double radius) {
+    const int dim = system.dim(), n = system.size();
+    Eigen::MatrixXd k = Eigen::MatrixXd::Zero(exact.rows(), exact.cols());
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const Eigen::VectorXd d = separation(system, i, j);
+            const double r = d.norm();
+            if (i == j || r >= radius) continue;
+            const double q = 1.0 - (r / radius) * (r / radius);
+            const Eigen::MatrixXd t = q * q * q * (d / r) * (d / r).transpose();
+            k.block(i * dim, i * dim, dim, dim) += t;
+            k.block(i * dim, j * dim, dim, dim) -= t;
+        }
+    Eigen::VectorXd wave = Eigen::VectorXd::Zero(exact.rows());
+    const double length = system.box().length(0);
+    for (int i = 0; i < n; ++i) wave[i * dim + 1] = std::sin(2.0 * M_PI * system.positions()(0, i) / length);
+    const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(exact.rows(), exact.cols());
+    const double scale = wave.dot((exact - identity) * wave) / wave.dot(k * wave);
+    return identity + scale * k;
+}
+
+TEST(VelocityBlock, OneHopOperatorsOfAnotherFormAreFarFromTheExactOne) {
+    // The zero-energy modes of the least-squares strain rate (docs/theory.md, "Preconditioner")
+    // make any one-hop operator that lacks them a poor preconditioner: the exact block cut at one
+    // neighbour-list hop is indefinite, a pairwise dashpot operator has condition numbers in the
+    // thousands (measured: this test prints them), against 4 to 10 for the compact forms.
+    const System system = crystal(2, 10, 0.03);
+    const double gamma = gamma_for(system, 1e4);
+    const Eigen::MatrixXd exact = velocity_block(system, VelocityBlock::Exact, gamma);
+    const ModelOptions options = viscous(VelocityBlock::Exact);
+    const double list_radius = (options.dissipation.radius + options.skin) * options.potential.r0;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> cut(cut_beyond(exact, system, list_radius));
+    std::printf("exact block cut at one list hop: smallest eigenvalue %.3g\n", cut.eigenvalues().minCoeff());
+    EXPECT_LT(cut.eigenvalues().minCoeff(), 0.0) << "the cut block should be indefinite";
+    const Spectrum pair = pencil(exact, pairwise_block(exact, system, options.dissipation.radius * options.potential.r0));
+    std::printf("pairwise operator: eigenvalues of P^-1 A in [%.3g, %.3g], condition %.3g\n", pair.smallest,
+                pair.largest, pair.condition());
+    EXPECT_GT(pair.condition(), 500.0);
+    const Spectrum scalar = pencil(exact, velocity_block(system, VelocityBlock::Scalar, gamma));
+    EXPECT_LT(scalar.condition(), 0.05 * pair.condition());
 }
 
 TEST(VelocityBlock, ThreadedAssemblyGivesTheSameBitsForAnyThreadCount) {

@@ -7,8 +7,8 @@
 /// only through OdeProblem. SUNDIALS is not visible from this header.
 ///
 /// Default linear solvers (LinearSolver::Automatic):
-/// - cvode-bdf, arkode-dirk, arkode-imex: Dense for up to 100 unknowns, Klu up to 1600
-///   (320 particles in 2D, 228 in 3D), Gmres above: the measured crossover (docs/performance.md).
+/// - cvode-bdf, arkode-dirk, arkode-imex: Dense for up to 100 unknowns, Klu up to 300
+///   (60 particles in 2D, 42 in 3D), Gmres above: the measured crossover (docs/performance.md).
 /// - cvode-adams: no linear solver; the Adams corrector uses fixed-point iteration. Any
 ///   explicit choice (dense, klu, gmres) switches it to Newton iteration with that solver.
 /// - arkode-erk, verlet: none (explicit); an explicit choice is rejected by validate().

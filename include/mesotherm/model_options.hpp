@@ -29,7 +29,7 @@ struct GroupCondition {
 
 /// How the block preconditioner (GMRES) solves its velocity and temperature blocks.
 enum class BlockSolver {
-    Automatic,  ///< SparseLu up to largest_sparse_lu_preconditioner particles, Amg above
+    Automatic,  ///< SparseLu up to largest_sparse_lu_preconditioner(D) particles, Amg above
     SparseLu,   ///< exact sparse LU (Eigen): few Krylov iterations, cost and memory superlinear in N
     Amg         ///< three BoomerAMG V-cycles (hypre): approximate, cost linear in N; needs MPI (see docs/library.md)
 };
@@ -55,8 +55,9 @@ std::string to_string(VelocityBlock block);
 /// Inverse of to_string(VelocityBlock); throws mesotherm::Error listing the valid names.
 VelocityBlock parse_velocity_block(const std::string& name);
 
-/// Particles up to which BlockSolver::Automatic picks SparseLu (measured, docs/performance.md).
-inline constexpr int largest_sparse_lu_preconditioner = 500;
+/// Particles up to which BlockSolver::Automatic picks SparseLu in @p dim dimensions: 1500 in 2D, 500
+/// in 3D (measured with the scalar velocity block, docs/performance.md).
+constexpr int largest_sparse_lu_preconditioner(int dim) { return dim == 2 ? 1500 : 500; }
 
 /// "auto", "lu" or "amg".
 std::string to_string(BlockSolver solver);

@@ -52,6 +52,8 @@ public:
     const std::vector<std::int64_t>& reverse_entries() const { return reverse_entries_; }
     /// How many times the list has been built; the sparsity pattern changes only then.
     std::int64_t build_count() const { return build_count_; }
+    /// The positions of the last build (D x N).
+    const Matrix& reference_positions() const { return reference_positions_; }
 
 private:
     double cutoff_;

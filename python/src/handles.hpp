@@ -66,10 +66,17 @@ public:
     void preconditioner_setup(double t, const double* y, double gamma, RhsPart part) override {
         model_.preconditioner_setup(t, y, gamma, part);
     }
+    bool preconditioner_rescale(double gamma, RhsPart part) override {
+        return model_.preconditioner_rescale(gamma, part);
+    }
     void preconditioner_solve(const double* r, double* z) override { model_.preconditioner_solve(r, z); }
     void step_accepted(double t, const double* y) override;
     double energy(double t, const double* y) override { return model_.energy(t, y); }
     std::int64_t neighbor_rebuilds() const override { return model_.neighbor_rebuilds(); }
+    std::int64_t refused_states() const override { return model_.refused_states(); }
+    std::int64_t trial_rebuilds() const override { return model_.trial_rebuilds(); }
+    std::int64_t model_evaluations() const override { return model_.model_evaluations(); }
+    bool conservative_dynamics() const override { return model_.conservative_dynamics(); }
 
 private:
     Model& model_;

@@ -53,7 +53,7 @@ std::vector<OptionSpec> integrator_options() {
                                                                         {"klu", LinearSolver::Klu},
                                                                         {"gmres", LinearSolver::Gmres}},
                       parse_linear_solver,
-                      "linear solver of implicit methods (auto: dense up to 100 unknowns, KLU up to 1600, GMRES above; docs/performance.md)", "\"klu\""),
+                      "linear solver of implicit methods (auto: dense up to 100 unknowns, KLU up to 300, GMRES above; docs/performance.md)", "\"klu\""),
         real_option(i, "rtol", MESOTHERM_CASE_FIELD(integrator.rtol), {0.0, 1.0, true, true}, "relative tolerance",
                     "1e-7"),
         custom_option(i, "atol", "number, or table `{position, velocity, temperature}`",

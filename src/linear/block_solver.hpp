@@ -45,7 +45,7 @@ void solve_by_component(BlockSolverBackend& scalar, int dim, int particles, cons
                         std::vector<double>& scratch);
 
 /// The solver @p choice names for a model of @p particles (Automatic resolved by size).
-BlockSolver resolve_block_solver(BlockSolver choice, int particles);
+BlockSolver resolve_block_solver(BlockSolver choice, int particles, int dim);
 std::unique_ptr<BlockSolverBackend> make_block_solver(BlockSolver resolved, int amg_cycles);
 
 }  // namespace mesotherm

@@ -3,9 +3,9 @@
 
 namespace mesotherm {
 
-BlockSolver resolve_block_solver(BlockSolver choice, int particles) {
+BlockSolver resolve_block_solver(BlockSolver choice, int particles, int dim) {
     if (choice != BlockSolver::Automatic) return choice;
-    return particles <= largest_sparse_lu_preconditioner ? BlockSolver::SparseLu : BlockSolver::Amg;
+    return particles <= largest_sparse_lu_preconditioner(dim) ? BlockSolver::SparseLu : BlockSolver::Amg;
 }
 
 std::unique_ptr<BlockSolverBackend> make_block_solver(BlockSolver resolved, int amg_cycles) {

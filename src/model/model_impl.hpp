@@ -175,8 +175,8 @@ struct Model::Impl {
     void update_row_scales();
     /// Builds the blocks' neighbourhoods (and compact members) for the current neighbour list and,
     /// where they changed, the blocks' patterns; true when the patterns stayed the same (the
-    /// blocks' values are then still those of their Jacobian data). Needs the pair geometry of
-    /// the current list (an evaluation since its build).
+    /// blocks' values are then still those of their Jacobian data). Compact members and the
+    /// temperature pairs are those within their radii at the list's build positions.
     bool rebuild_block_patterns();
     /// Unknowns per particle of the velocity block: D, or 1 for VelocityBlock::Scalar.
     int velocity_block_width() const;

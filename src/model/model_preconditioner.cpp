@@ -144,7 +144,7 @@ void Model::preconditioner_setup(double t, const double* y, double gamma, RhsPar
     m.assemble_blocks(t, y, gamma, part);
     m.throw_if_stop_requested();  // each factorisation is one uninterruptible library call
     if (!m.velocity_solver) {
-        const BlockSolver kind = resolve_block_solver(m.options.block_solver, m.layout.particles);
+        const BlockSolver kind = resolve_block_solver(m.options.block_solver, m.layout.particles, m.layout.dim);
         m.velocity_solver = make_block_solver(kind, m.options.amg_cycles);
         m.temperature_solver = make_block_solver(kind, m.options.amg_cycles);
     }
@@ -182,8 +182,11 @@ bool Model::Impl::rebuild_block_patterns() {
     const int n = layout.particles;
     Neighbourhoods velocity, temperature;
     if (options.velocity_block != VelocityBlock::Exact) {
-        // Members are fixed for the list's lifetime, so the patterns are too.
-        const PairGeometry& pairs = geometry.view();
+        // Members are chosen at the list's build positions and fixed for its lifetime, so the
+        // patterns are too, whatever states were evaluated since.
+        PairGeometryBuffer at_build;
+        at_build.build(system.box(), neighbors, neighbors.reference_positions(), range);
+        const PairGeometry& pairs = at_build.view();
         const double radius = options.compact_block_radius * options.potential.r0;
         compact_members.assign(std::size_t(pairs.entries()), 0);
         for (std::int64_t e = 0; e < pairs.entries(); ++e) compact_members[std::size_t(e)] = pairs.distance[e] < radius;
@@ -227,7 +230,7 @@ bool Model::preconditioner_rescale(double gamma, RhsPart part) {
     if (m.blocks_built_at != m.neighbors.build_count()) {
         // A rebuilt list leaves the blocks' Jacobian data as good as it was, and their values usable
         // when their patterns came out the same (a solid, or members that stayed members).
-        if (m.evaluated_build != m.neighbors.build_count() || !m.rebuild_block_patterns()) {
+        if (!m.rebuild_block_patterns()) {
             m.blocks_gamma = 0.0;
             return false;
         }

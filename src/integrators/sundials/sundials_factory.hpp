@@ -20,7 +20,7 @@ std::unique_ptr<Integrator> make_arkstep_integrator(OdeProblem& problem, const I
                                                     double t0, const double* y0);
 
 /// What LinearSolver::Automatic means for an implicit method on @p problem (Dense up to 100
-/// unknowns, Klu up to 1600, Gmres above; always Gmres for a problem distributed over several
+/// unknowns, Klu up to 300, Gmres above; always Gmres for a problem distributed over several
 /// processes, which refuses Dense and Klu); explicit choices are returned unchanged.
 LinearSolver resolve_linear_solver(LinearSolver requested, const OdeProblem& problem);
 
