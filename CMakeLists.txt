@@ -70,6 +70,7 @@ if(MESOTHERM_BUILD_TESTS)
   # ctest -j2 runs two tests at once on CI's two cores, so each test gets one OpenMP thread; the
   # thread tests (tests/test_threads.cpp) set their own counts.
   set(MESOTHERM_TEST_ENVIRONMENT OMP_NUM_THREADS=1)
+  include(cmake/MesothermTestTimeouts.cmake)
   add_subdirectory(tests)
   if(MESOTHERM_PYTHON)
     add_subdirectory(tests/python)
@@ -88,6 +89,7 @@ if(MESOTHERM_BUILD_TESTS)
       COMMAND ${CMAKE_COMMAND} -DWORK_DIR=${PROJECT_BINARY_DIR}/header-check-selftest
               -DCXX=${CMAKE_CXX_COMPILER} -P ${PROJECT_SOURCE_DIR}/cmake/HeaderCheckSelfTest.cmake)
   endif()
+  mesotherm_default_test_timeouts()
 endif()
 if(MESOTHERM_FUZZ)
   add_subdirectory(fuzz)

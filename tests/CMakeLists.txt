@@ -16,8 +16,13 @@ foreach(source ${MESOTHERM_TEST_SOURCES})
     target_compile_definitions(${name} PRIVATE MESOTHERM_CLI_PATH="$<TARGET_FILE:mesotherm_cli>")
     add_dependencies(${name} mesotherm_cli)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}" TIMEOUT ${MESOTHERM_TEST_TIMEOUT})
 endforeach()
+
+# Every ctest entry has a name of its own and a timeout (cmake/MesothermTestTimeouts.cmake).
+add_test(NAME ctest_entries_unique_and_timed
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_test_list.py ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})
 
 # Real tools read the output (tests/output/): ParaView's default reader (pvbatch), H5MD 1.1
 # conformance (h5py), MDAnalysis. They use Debian's /usr/bin/python3 with the packages
@@ -62,3 +67,5 @@ if(TARGET mesotherm_cli)
       ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT};OMPI_MCA_mpi_yield_when_idle=1")
   endforeach()
 endif()
+
+mesotherm_default_test_timeouts()

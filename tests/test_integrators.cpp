@@ -354,7 +354,7 @@ TEST(OscillatorChainProblem, JacobianMatchesFiniteDifferences) {
     for (std::size_t i = 0; i < n; ++i) EXPECT_NEAR(full[i], expl[i] + impl[i], 1e-14);
 }
 
-TEST(LinearSolvers, KluAndDenseGiveTheSameTrajectory) {
+TEST(ChainLinearSolvers, KluAndDenseGiveTheSameTrajectory) {
     for (Method m : {Method::CvodeBdf, Method::ArkodeImex}) {
         ChainParameters p = damped_chain();
         p.damping = 2.0;
@@ -384,7 +384,7 @@ TEST(LinearSolvers, KluAndDenseGiveTheSameTrajectory) {
     }
 }
 
-TEST(LinearSolvers, PreconditionedGmresNeedsFewerIterations) {
+TEST(ChainLinearSolvers, PreconditionedGmresNeedsFewerIterations) {
     for (Method m : {Method::CvodeBdf, Method::ArkodeImex}) {
         ChainParameters p = damped_chain();
         p.particles = 8;

@@ -199,7 +199,7 @@ TEST(ImplicitMethods, DissipationTurnsKineticEnergyIntoHeatWithEveryLinearSolver
         }
 }
 
-TEST(LinearSolvers, KluAndDenseGiveTheSameTrajectory) {
+TEST(CrystalLinearSolvers, KluAndDenseGiveTheSameTrajectory) {
     IntegratorOptions dense = method_options(Method::CvodeBdf, 1e-8);
     dense.linear_solver = LinearSolver::Dense;
     IntegratorOptions klu = dense;
@@ -213,7 +213,7 @@ TEST(LinearSolvers, KluAndDenseGiveTheSameTrajectory) {
     EXPECT_GT(b.stats().klu_symbolic_analyses, 0);
 }
 
-TEST(LinearSolvers, PreconditionedGmresNeedsFewerIterations) {
+TEST(CrystalLinearSolvers, PreconditionedGmresNeedsFewerIterations) {
     IntegratorOptions plain = method_options(Method::CvodeBdf, 1e-6);
     plain.linear_solver = LinearSolver::Gmres;
     plain.use_preconditioner = false;

@@ -27,3 +27,5 @@ add_test(NAME python_install
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DPYTHON=${Python_EXECUTABLE}
           -DSITE=${MESOTHERM_PYTHON_INSTALL_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check
           -P ${CMAKE_CURRENT_SOURCE_DIR}/InstallCheck.cmake)
+
+mesotherm_default_test_timeouts()
