@@ -16,8 +16,17 @@ foreach(source ${MESOTHERM_TEST_SOURCES})
     target_compile_definitions(${name} PRIVATE MESOTHERM_CLI_PATH="$<TARGET_FILE:mesotherm_cli>")
     add_dependencies(${name} mesotherm_cli)
   endif()
+  set(environment ${MESOTHERM_TEST_ENVIRONMENT})
+  if(name STREQUAL test_threads)
+    # It sets its own thread counts. Its teams share CI's two cores with another test: a member
+    # spinning at a barrier (libgomp's default) holds the core its descheduled partner needs
+    # (Verlet2D and GmresAmgBlocks2D took 6.4 s spinning, 2.5 s passive, at load 7). The wait
+    # policy decides how a thread waits, never what it computes. (One variable only: a list
+    # would not survive gtest_discover_tests' PROPERTIES as one value.)
+    set(environment OMP_WAIT_POLICY=passive)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}" TIMEOUT ${MESOTHERM_TEST_TIMEOUT})
+    PROPERTIES ENVIRONMENT "${environment}" TIMEOUT ${MESOTHERM_TEST_TIMEOUT})
 endforeach()
 
 # Every ctest entry has a name of its own and a timeout (cmake/MesothermTestTimeouts.cmake).
