@@ -29,6 +29,16 @@ foreach(source ${MESOTHERM_TEST_SOURCES})
     PROPERTIES ENVIRONMENT "${environment}" TIMEOUT ${MESOTHERM_TEST_TIMEOUT})
 endforeach()
 
+# StopWatchdogCli.* (test_stop_watchdog.cpp) preloads this into `mesotherm run`: KLU's
+# factorisation becomes a call that never returns, the case the stop watchdog is for. Built
+# plain (no sanitizer: it is preloaded ahead of everything, libasan included).
+add_library(stuck_factorisation MODULE shims/stuck_factorisation.c)
+set_target_properties(stuck_factorisation PROPERTIES COMPILE_OPTIONS "" LINK_OPTIONS "" PREFIX "")
+target_link_libraries(stuck_factorisation PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(test_stop_watchdog PRIVATE
+  MESOTHERM_STUCK_FACTORISATION_SHIM="$<TARGET_FILE:stuck_factorisation>")
+add_dependencies(test_stop_watchdog stuck_factorisation)
+
 # Every ctest entry has a name of its own and a timeout (cmake/MesothermTestTimeouts.cmake).
 add_test(NAME ctest_entries_unique_and_timed
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_test_list.py ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})

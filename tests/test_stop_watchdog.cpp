@@ -5,13 +5,24 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "mesotherm/io/case_file.hpp"
 #include "mesotherm/io/checkpoint.hpp"
@@ -59,8 +70,15 @@ TEST(StopWatchdog, LeavesAStopTheRunAnswersInTimeAlone) {
 TEST(StopWatchdog, NeverActsWithoutAStop) {
     std::atomic<bool> stop{false}, taken_over{false};
     StopArbiter arbiter;
-    { const StopWatchdog watchdog(stop, 0.0, arbiter, [&] { taken_over = true; }); }
+    {
+        // No grace at all, and alive for 0.5 s: 25 of its 20 ms looks at the flag, each of
+        // which would have been a take-over if it acted on anything but a raised flag.
+        const StopWatchdog watchdog(stop, 0.0, arbiter, [&] { taken_over = true; });
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        EXPECT_FALSE(taken_over.load()) << "the watchdog acted while it was running";
+    }
     EXPECT_FALSE(taken_over.load());
+    EXPECT_TRUE(arbiter.claim_for_run()) << "the ending is still the run's";
 }
 
 /// A host term standing for an uninterruptible library call: on its armed evaluation it raises
@@ -124,6 +142,119 @@ TEST(StopWatchdogDeathTest, AStuckRunIsCheckpointedAndFinishedWithoutWaitingForT
     EXPECT_TRUE(saved.x.allFinite() && saved.v.allFinite() && saved.T.allFinite());
     EXPECT_FALSE(fs::exists(output.string() + ".lock")) << "the lock file goes with the run";
 }
+
+#if defined(MESOTHERM_CLI_PATH) && defined(MESOTHERM_STUCK_FACTORISATION_SHIM)
+// ---- the `mesotherm` program end to end (src/cli/run_command.cpp) ---------------------------
+//
+// The real CLI runs a case with KLU; the preloaded tests/shims/stuck_factorisation.c makes its
+// 20th factorisation a call that never returns (the test's stand-in for the minute-long first
+// factorisation at 1e4 particles); measured, that is at t = 0.04, after 8 frames. The signal
+// handler, the hook the CLI installs, the watchdog, the checkpoint, the finished file, the
+// message and the exit status are all the program's own.
+
+struct SignalCase {
+    int signal;
+    int status;
+    const char* name;
+};
+
+class StopWatchdogCli : public ::testing::TestWithParam<SignalCase> {};
+
+TEST_P(StopWatchdogCli, AStopInsideAFactorisationIsAnsweredByTheWatchdogOfMesothermRun) {
+    const fs::path dir = testing::process_scratch("mesotherm_watchdog_") / (std::string("cli_") + GetParam().name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path case_path = dir / "c.toml", output = dir / "o.h5", marker = dir / "stuck";
+    std::ofstream(case_path) << "[system]\ncells = [4, 3]\nboundary = [\"free\", \"free\"]\ntemperature = 0.2\n"
+                                "thermal_velocity = {temperature = 0.05, seed = 3}\n\n"
+                                "[dissipation]\neta = 0.5\nzeta = 0.5\n\n[heat]\nconductivity = 0.5\n\n"
+                                "[integrator]\nlinear_solver = \"klu\"\nrtol = 1e-8\n\n"
+                                "[run]\nt_end = 1000\noutput_interval = 0.005\n";
+    std::vector<std::string> environment;
+    for (char** e = environ; *e != nullptr; ++e) {
+        const std::string entry = *e;
+        if (entry.rfind("ASAN_OPTIONS=", 0) != 0 && entry.rfind("LD_PRELOAD=", 0) != 0) environment.push_back(entry);
+    }
+    const char* asan = std::getenv("ASAN_OPTIONS");
+    // The preloaded shim comes before libasan in the sanitized build; ASan must accept that.
+    environment.push_back(std::string("ASAN_OPTIONS=") + (asan ? std::string(asan) + ":" : "") +
+                          "verify_asan_link_order=0");
+    environment.push_back(std::string("LD_PRELOAD=") + MESOTHERM_STUCK_FACTORISATION_SHIM);
+    environment.push_back("MESOTHERM_STUCK_AT_CALL=20");
+    environment.push_back("MESOTHERM_STUCK_MARKER=" + marker.string());
+    std::vector<std::string> words = {MESOTHERM_CLI_PATH, "run", case_path.string(), "--output", output.string(),
+                                      "--quiet"};
+
+    const std::string err_path = (dir / "stderr").string();
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const int err_fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const int null_fd = ::open("/dev/null", O_WRONLY);
+        ::dup2(null_fd, 1);
+        ::dup2(err_fd, 2);
+        std::vector<char*> argv, envp;
+        for (std::string& word : words) argv.push_back(word.data());
+        for (std::string& entry : environment) envp.push_back(entry.data());
+        argv.push_back(nullptr);
+        envp.push_back(nullptr);
+        ::execve(argv[0], argv.data(), envp.data());
+        ::_exit(127);
+    }
+    int raw = 0;
+    const auto wait_until = [&](double seconds, const auto& done) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+        while (!done() && std::chrono::steady_clock::now() < until)
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        return done();
+    };
+    bool ended = false;
+    const auto has_ended = [&] { return ended || (ended = ::waitpid(pid, &raw, WNOHANG) == pid); };
+    const bool stuck = wait_until(120.0, [&] { return has_ended() || fs::exists(marker); });
+    if (!stuck || ended) {
+        if (!ended) {
+            ::kill(pid, SIGKILL);
+            ::waitpid(pid, &raw, 0);
+        }
+        FAIL() << "the run never reached its 20th factorisation: " << testing::slurp(err_path);
+    }
+    ::kill(pid, GetParam().signal);
+    // The watchdog acts 0.5 s after the signal (stop_grace_seconds); a 60 s bound only keeps a
+    // broken hand-over (the run would wait inside the call forever) from hanging the suite.
+    if (!wait_until(60.0, has_ended)) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &raw, 0);
+        FAIL() << "mesotherm run was still inside the call 60 s after " << GetParam().name << ": "
+               << testing::slurp(err_path);
+    }
+    const std::string err = testing::slurp(err_path);
+    ASSERT_TRUE(WIFEXITED(raw)) << "ended by signal " << (WIFSIGNALED(raw) ? WTERMSIG(raw) : 0) << ": " << err;
+    EXPECT_EQ(WEXITSTATUS(raw), GetParam().status) << err;
+    const std::string checkpoint = fs::path(output).replace_extension(".checkpoint.h5").string();
+    EXPECT_EQ(err.rfind(std::string("mesotherm: stopped by ") + GetParam().name + " at t = ", 0), 0u) << err;
+    EXPECT_NE(err.find("(the last completed step; the solver was inside one long call); continue with: "
+                       "mesotherm restart " + checkpoint + "\n"),
+              std::string::npos)
+        << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << "one line: " << err;
+
+    const H5mdReader reader(output.string());
+    EXPECT_GE(reader.frame_count(), 2);
+    EXPECT_FALSE(reader.solver_statistics().empty()) << "the watchdog finishes the file";
+    const CheckpointData saved = read_checkpoint(checkpoint);
+    EXPECT_GE(saved.time, reader.times().back()) << "the checkpoint is the last completed step";
+    EXPECT_GT(saved.step, 0);
+    EXPECT_TRUE(saved.x.allFinite() && saved.v.allFinite() && saved.T.allFinite());
+    std::ostringstream time_text;  // as the CLI prints it (a stream's default format)
+    time_text << saved.time;
+    EXPECT_NE(err.find("at t = " + time_text.str() + " ("), std::string::npos)
+        << "the message names the checkpoint's time " << saved.time << ": " << err;
+    EXPECT_FALSE(fs::exists(output.string() + ".lock")) << "the lock file goes with the run";
+}
+
+INSTANTIATE_TEST_SUITE_P(TermAndInt, StopWatchdogCli,
+                         ::testing::Values(SignalCase{SIGTERM, 143, "SIGTERM"}, SignalCase{SIGINT, 130, "SIGINT"}),
+                         [](const auto& info) { return std::string(info.param.name); });
+#endif
 
 }  // namespace
 }  // namespace mesotherm
