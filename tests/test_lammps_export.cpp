@@ -356,11 +356,17 @@ TEST(Lammps, RunZeroAgreesWithMesothermOnADisorderedCrystal) {
         const LammpsRun run = run_lammps(params, system, scratch_dir(std::to_string(dim) + (periodic ? "p" : "f")));
         const Agreement a = compare(run.particle_energy, run.forces, ref);
         const double total = std::abs(run.energy - ref.energy) / std::abs(ref.energy);
-        std::printf("LAMMPS vs mesotherm, %dD %s, %d atoms: energy %.2e, per atom %.2e, forces %.2e (relative)\n", dim,
-                    periodic ? "periodic" : "free", system.size(), total, a.per_particle, a.forces);
-        EXPECT_LT(total, 1e-5);
-        EXPECT_LT(a.energy, 1e-5);
-        EXPECT_LT(a.forces, 1e-4);
+        std::printf("LAMMPS vs mesotherm, %dD %s, %d atoms: energy %.2e (sum of per-atom %.2e), per atom %.2e, "
+                    "forces %.2e (relative)\n",
+                    dim, periodic ? "periodic" : "free", system.size(), total, a.energy, a.per_particle, a.forces);
+        // Measured (Debian 12's lmp 20220106, default 20001-point tables; docs/lammps.md): energy
+        // 2.1e-15 to 6.1e-15, per atom 5.8e-15 to 1.2e-13, forces 2.9e-11 to 1.1e-9. Energies agree
+        // to round-off; the forces carry the tables' cubic interpolation error (EamTables.*).
+        // Each bound is within 10x of the largest measured figure.
+        EXPECT_LT(total, 5e-14) << dim << "D " << (periodic ? "periodic" : "free");
+        EXPECT_LT(a.energy, 5e-14) << dim << "D " << (periodic ? "periodic" : "free");
+        EXPECT_LT(a.per_particle, 1e-12) << dim << "D " << (periodic ? "periodic" : "free");
+        EXPECT_LT(a.forces, 1e-8) << dim << "D " << (periodic ? "periodic" : "free");
     }
 }
 
