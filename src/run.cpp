@@ -181,9 +181,11 @@ public:
         try {
             const std::lock_guard<std::mutex> io(io_mutex_);
             checkpoint_good_state(good);
-            message += fmt::format("; the last good state (t = {}) is checkpointed in {}", good.time, checkpoint);
+            message += fmt::format("; the last good state (t = {}, step {}) is checkpointed in {}", good.time, good.step,
+                                   checkpoint);
         } catch (const Error& error) {
-            message += std::string("; the checkpoint of the last good state failed too: ") + error.what();
+            message += fmt::format("; the checkpoint of the last good state (t = {}, step {}) failed too: {}", good.time,
+                                   good.step, error.what());
         }
         try {
             finish();

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -67,11 +68,12 @@ fs::path write_text(const fs::path& path, const std::string& text) {
     return path;
 }
 
-// Starts the CLI with @p args, stdout and stderr into @p dir; as user nobody when @p as_nobody.
+// Starts @p program (the CLI) with @p args, stdout and stderr into @p dir; as user nobody when
+// @p as_nobody.
 pid_t spawn_cli(const std::vector<std::string>& args, const fs::path& dir, bool as_nobody = false,
-                const std::string& tag = "") {
+                const std::string& tag = "", const std::string& program = MESOTHERM_CLI_PATH) {
     const std::string out = (dir / ("stdout" + tag)).string(), err = (dir / ("stderr" + tag)).string();
-    std::vector<std::string> words = {MESOTHERM_CLI_PATH};
+    std::vector<std::string> words = {program};
     words.insert(words.end(), args.begin(), args.end());
     const pid_t pid = ::fork();
     if (pid == 0) {
@@ -79,14 +81,37 @@ pid_t spawn_cli(const std::vector<std::string>& args, const fs::path& dir, bool 
         const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
         ::dup2(out_fd, 1);
         ::dup2(err_fd, 2);
-        if (as_nobody && (::setgroups(0, nullptr) != 0 || ::setgid(nobody) != 0 || ::setuid(nobody) != 0)) ::_exit(126);
+        if (as_nobody && (::setgroups(0, nullptr) != 0 || ::setgid(nobody) != 0 || ::setuid(nobody) != 0)) {
+            std::fprintf(stderr, "test_faults: cannot become user nobody: %s\n", std::strerror(errno));
+            ::_exit(126);
+        }
         std::vector<char*> argv;
         for (std::string& word : words) argv.push_back(word.data());
         argv.push_back(nullptr);
         ::execv(argv[0], argv.data());
+        std::fprintf(stderr, "test_faults: cannot execute %s%s: %s\n", argv[0], as_nobody ? " as user nobody" : "",
+                     std::strerror(errno));
         ::_exit(127);
     }
     return pid;
+}
+
+// True once @p pid has ended; the child is left unreaped for finish().
+bool has_ended(pid_t pid) {
+    siginfo_t info{};
+    return ::waitid(P_PID, pid, &info, WEXITED | WNOHANG | WNOWAIT) == 0 && info.si_pid == pid;
+}
+
+// Whether user nobody can run @p program: every directory above it searchable, the file executable.
+bool nobody_can_execute(const fs::path& program) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        if (::setgroups(0, nullptr) != 0 || ::setgid(nobody) != 0 || ::setuid(nobody) != 0) ::_exit(2);
+        ::_exit(::access(program.c_str(), X_OK) == 0 ? 0 : 1);
+    }
+    int raw = 0;
+    ::waitpid(pid, &raw, 0);
+    return WIFEXITED(raw) && WEXITSTATUS(raw) == 0;
 }
 
 // Kills a child still running when a test ends early, so no run outlives its test.
@@ -229,9 +254,30 @@ TEST(Faults, OutputDirectoryRemovedMidRunStopsWithOneLine) {
         << outcome.err;
 }
 
+// The CLI as user nobody can start it: the build's own executable when nobody can reach it,
+// otherwise a copy in this process's scratch directory (a checkout inside a directory of mode
+// 0700, such as root's home or a `mktemp -d` folder, is out of nobody's reach). The CLI needs
+// no file of the build tree at run time (system libraries only). Empty when neither works.
+std::string cli_nobody_can_run() {
+    if (nobody_can_execute(MESOTHERM_CLI_PATH)) return MESOTHERM_CLI_PATH;
+    const fs::path copy = scratch("nobody_bin") / "mesotherm";
+    std::error_code error;
+    fs::copy_file(MESOTHERM_CLI_PATH, copy, fs::copy_options::overwrite_existing, error);
+    if (error) return {};
+    fs::permissions(copy, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                              fs::perms::others_read | fs::perms::others_exec);
+    return nobody_can_execute(copy) ? copy.string() : std::string();
+}
+
 TEST(Faults, OutputDirectoryMadeReadOnlyMidRunKeepsTheFramesAndTheLastCheckpoint) {
     // Root ignores permissions, so as root the run itself is started as user nobody.
     const bool as_nobody = ::geteuid() == 0;
+    const std::string program = as_nobody ? cli_nobody_can_run() : std::string(MESOTHERM_CLI_PATH);
+    if (program.empty())
+        GTEST_SKIP() << "user nobody can reach neither " << MESOTHERM_CLI_PATH << " nor a copy of it in "
+                     << scratch_root() << " (the test's temporary directory, " << ::testing::TempDir()
+                     << ", lies where nobody cannot go: set TEST_TMPDIR to a directory such as /tmp); "
+                        "as root this test needs an unprivileged user to meet the read-only directory";
     const fs::path dir = scratch("read_only");
     const fs::path case_path = write_text(
         dir / "c.toml", crystal_case("[4, 3]", "rtol = 1e-6", "t_end = 1000\noutput_interval = 0.02\ncheckpoint_interval = 0.1"));
@@ -242,10 +288,14 @@ TEST(Faults, OutputDirectoryMadeReadOnlyMidRunKeepsTheFramesAndTheLastCheckpoint
         ASSERT_EQ(::chown(out_dir.c_str(), nobody, nobody), 0);
     }
     const fs::path output = out_dir / "o.h5";
-    const pid_t pid = spawn_cli({"run", case_path.string(), "--output", output.string(), "--quiet"}, dir, as_nobody);
+    const pid_t pid =
+        spawn_cli({"run", case_path.string(), "--output", output.string(), "--quiet"}, dir, as_nobody, "", program);
     const ChildGuard guard{pid};
-    ASSERT_TRUE(wait_for([&] { return fs::exists(out_dir / "o.checkpoint.h5") && frames_in(output) >= 3; }, 120.0))
-        << slurp(dir / "stderr");
+    ASSERT_TRUE(wait_for(
+        [&] { return has_ended(pid) || (fs::exists(out_dir / "o.checkpoint.h5") && frames_in(output) >= 3); }, 120.0))
+        << "no checkpoint and 3 frames within 120 s: " << slurp(dir / "stderr");
+    ASSERT_FALSE(has_ended(pid)) << "the run (" << program << (as_nobody ? ", as user nobody" : "")
+                                 << ") ended before the directory was made read-only: " << finish(pid, dir).err;
     fs::permissions(out_dir, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
                                  fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
     const Outcome outcome = finish(pid, dir, 60.0);
@@ -271,10 +321,12 @@ std::string fmt_time(double t) {
     return s;
 }
 
-// The step number a blow-up message names: "blow-up at t = ... (step N)".
-long blow_up_step(const std::string& message) {
+// The step of the last good state a failed run names: "the last good state (t = T0, step S0) is
+// checkpointed in ..." (src/run.cpp adds it to every failure); -1 when the message lacks it.
+long last_good_step(const std::string& message) {
     std::smatch match;
-    if (!std::regex_search(message, match, std::regex(R"(blow-up at t = \S+ \(step (\d+)\))"))) return -1;
+    if (!std::regex_search(message, match, std::regex(R"(the last good state \(t = \S+, step (\d+)\) is checkpointed)")))
+        return -1;
     return std::stol(match[1]);
 }
 
@@ -289,8 +341,11 @@ TEST(Faults, VerletAboveItsStabilityLimitIsABlowUpWithACheckpointOfTheLastGoodSt
     EXPECT_TRUE(outcome.err.find("blow-up") != std::string::npos || outcome.err.find("not finite") != std::string::npos)
         << outcome.err;
     EXPECT_NE(outcome.err.find("checkpointed in"), std::string::npos) << outcome.err;
-    const long step = blow_up_step(outcome.err);
-    if (step >= 0) EXPECT_LE(step, 50) << "detected within a few steps: " << outcome.err;
+    // Caught within a few steps. Measured: at the first step (the last good state is step 0), by
+    // the model's check that no particle moves more than half the neighbour skin within a step.
+    const long step = last_good_step(outcome.err);
+    ASSERT_GE(step, 0) << "the message names no step of the last good state: " << outcome.err;
+    EXPECT_LT(step, 5) << "the blow-up is caught at step " << step + 1 << ", expected within 5: " << outcome.err;
     expect_readable_frames(output, 1);
     const CheckpointData saved = read_checkpoint((dir / "o.checkpoint.h5").string());
     EXPECT_TRUE(saved.x.allFinite() && saved.v.allFinite() && saved.T.allFinite());
