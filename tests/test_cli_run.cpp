@@ -343,7 +343,11 @@ TEST(CliRun, SigkilledRunKeepsItsFramesAndRestartsToTheUninterruptedAnswer) {
     const pid_t pid = spawn_cli({"run", case_path.string(), "--output", output.string(), "--quiet"}, dir);
     const ChildGuard guard{pid};
     ASSERT_TRUE(wait_for(checkpoint, 60.0)) << "no checkpoint appeared";
-    std::mt19937 random(std::random_device{}());
+    // Killed some way into its writing (frames and checkpoints every 0.05). A fixed seed (the
+    // delay is 351 ms with libstdc++), so a failure reproduces with the same delay; where it
+    // lands in the writing still varies with the machine's speed (test_h5md_kill kills at many
+    // seeded points).
+    std::mt19937 random(25);
     std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(20, 400)(random)));
     ::kill(pid, SIGKILL);
     int raw = 0;

@@ -28,11 +28,21 @@ public:
     std::chrono::milliseconds evaluation_time{0};                ///< each rhs call sleeps this long
     bool entry_outside_pattern = false;  ///< later Jacobians move an entry without a new version
     bool pattern_without_diagonal = false;  ///< offers jacobian_pattern() (the direct path) lacking diagonals
+    /// When set: the first evaluation after raise_after_steps accepted steps raises this flag
+    /// (the stop arrives while that evaluation runs) and records its number in raised_by.
+    std::atomic<bool>* raise_during_evaluation = nullptr;
+    int raise_after_steps = 0;
     std::atomic<int> evaluations{0};
+    std::atomic<int> accepted_steps{0};
+    int raised_by = 0;  ///< the evaluation (1-based) that raised the flag, 0 before
 
     StateLayout layout() const override { return {2, 1}; }
     void rhs(double t, const double* y, double* ydot, RhsPart) override {
         ++evaluations;
+        if (raise_during_evaluation != nullptr && raised_by == 0 && accepted_steps >= raise_after_steps) {
+            raised_by = evaluations;
+            raise_during_evaluation->store(true);
+        }
         if (evaluation_time.count() > 0) std::this_thread::sleep_for(evaluation_time);
         ydot[0] = y[2];
         ydot[1] = y[3];
@@ -67,7 +77,7 @@ public:
     }
     void preconditioner_setup(double, const double*, double, RhsPart) override {}
     void preconditioner_solve(const double* r, double* z) override { std::copy(r, r + 5, z); }
-    void step_accepted(double, const double*) override {}
+    void step_accepted(double, const double*) override { ++accepted_steps; }
     double energy(double, const double* y) override {
         return 0.5 * (y[0] * y[0] + y[1] * y[1] + y[2] * y[2] + y[3] * y[3]);
     }
@@ -78,22 +88,6 @@ private:
 };
 
 const double start[5] = {1.0, 0.0, 0.0, 1.0, 0.5};
-
-/// Raises @p flag after @p delay on its own thread; joins it however the test ends.
-class DelayedRaise {
-public:
-    DelayedRaise(std::atomic<bool>& flag, std::chrono::milliseconds delay)
-        : thread_([&flag, delay] {
-              std::this_thread::sleep_for(delay);
-              flag.store(true);
-          }) {}
-    ~DelayedRaise() { thread_.join(); }
-    DelayedRaise(const DelayedRaise&) = delete;
-    DelayedRaise& operator=(const DelayedRaise&) = delete;
-
-private:
-    std::thread thread_;
-};
 
 IntegratorOptions options_for(Method method, LinearSolver solver = LinearSolver::Automatic) {
     IntegratorOptions o;
@@ -112,16 +106,18 @@ TEST_P(StopFlag, StopsWithinOneSlowEvaluationAtTheLastCompletedStep) {
     auto integrator = Integrator::create(problem, options_for(GetParam()), 0.0, start);
     std::atomic<bool> stop{false};
     integrator->set_stop_flag(&stop);
-    {
-        const DelayedRaise raise(stop, std::chrono::milliseconds(300));
-        try {
-            integrator->advance_to(50.0);  // many minutes of 20 ms evaluations
-            ADD_FAILURE() << "advance_to returned without the stop";
-        } catch (const StopRequested& stopped) {
-            EXPECT_NE(std::string(stopped.what()).find("stopped on request at t ="), std::string::npos)
-                << stopped.what();
-        }
+    // The stop arrives during the first evaluation after 3 accepted steps: no clock involved (a
+    // timer raising it after 300 ms needed the first steps done by then, a 100 ms margin).
+    problem.raise_during_evaluation = &stop;
+    problem.raise_after_steps = 3;
+    try {
+        integrator->advance_to(50.0);  // many minutes of 20 ms evaluations
+        ADD_FAILURE() << "advance_to returned without the stop";
+    } catch (const StopRequested& stopped) {
+        EXPECT_NE(std::string(stopped.what()).find("stopped on request at t ="), std::string::npos) << stopped.what();
     }
+    ASSERT_GT(problem.raised_by, 0);
+    EXPECT_EQ(problem.evaluations.load(), problem.raised_by) << "no evaluation starts after the stop";
     EXPECT_GT(integrator->time(), 0.0);
     EXPECT_TRUE(std::isfinite(integrator->state()[0]));
     // The state is a completed step: energy of the undamped oscillator is conserved to the
@@ -144,16 +140,17 @@ INSTANTIATE_TEST_SUITE_P(EveryBackEnd, StopFlag,
 
 TEST(StopFlag, RaisedMidEvaluationReturnsAfterThatEvaluation) {
     Oscillator problem;
-    problem.evaluation_time = std::chrono::milliseconds(200);
+    problem.evaluation_time = std::chrono::milliseconds(20);
     auto integrator = Integrator::create(problem, options_for(Method::CvodeBdf, LinearSolver::Dense), 0.0, start);
     std::atomic<bool> stop{false};
     integrator->set_stop_flag(&stop);
     const int before = problem.evaluations.load();
-    {
-        const DelayedRaise raise(stop, std::chrono::milliseconds(100));  // inside the first evaluation
-        EXPECT_THROW(integrator->advance_to(50.0), StopRequested);
-    }
+    // Raised by the first evaluation of the run itself, while it runs (a timer at 100 ms into a
+    // 200 ms evaluation could fire too early or, on a loaded machine, too late).
+    problem.raise_during_evaluation = &stop;
+    EXPECT_THROW(integrator->advance_to(50.0), StopRequested);
     // The evaluation under way finishes; no further one starts.
+    EXPECT_EQ(problem.raised_by, before + 1);
     EXPECT_EQ(problem.evaluations.load() - before, 1);
     EXPECT_EQ(integrator->time(), 0.0);
 }
