@@ -1,6 +1,8 @@
-"""A case run from Python (run_case) writes exactly what `mesotherm run` writes."""
+"""A case run from Python (run_case) writes exactly what `mesotherm run` writes: the same
+frames, observables and checkpoint, every dataset and attribute of both files equal."""
 import subprocess
 
+import h5py
 import numpy as np
 import pytest
 
@@ -17,6 +19,37 @@ def read_all(path):
     frames = [reader.frame(i) for i in range(reader.frame_count)]
     observables = {name: reader.observable(name) for name in reader.observable_names}
     return frames, observables
+
+
+def h5_contents(path, output):
+    """Every dataset (its value) and every attribute of HDF5 file @p path, by name. What may
+    differ between two runs of one case is left out or normalised: the wall-clock times among
+    the solver statistics (attributes named *_seconds), and the output path in the recorded
+    case (/parameters/case names the file it was written to)."""
+    contents = {}
+
+    def add(name, obj):
+        for key, value in obj.attrs.items():
+            if not key.endswith("_seconds"):
+                contents[name + "@" + key] = value
+        if isinstance(obj, h5py.Dataset):
+            value = obj[()]
+            if name == "parameters/case":
+                value = value.decode().replace(str(output), "OUTPUT")
+            contents[name] = value
+
+    with h5py.File(path, "r") as f:
+        f.visititems(add)
+    return contents
+
+
+def assert_same_contents(a, b, what):
+    assert sorted(a) == sorted(b), what + ": the files hold different datasets or attributes"
+    for name in a:
+        if isinstance(a[name], np.ndarray) or isinstance(b[name], np.ndarray):
+            np.testing.assert_array_equal(a[name], b[name], err_msg=what + ": " + name)
+        else:
+            assert a[name] == b[name], what + ": " + name
 
 
 @pytest.mark.parametrize("case_name", sorted(CASES))
@@ -48,6 +81,14 @@ def test_run_case_equals_cli_run(tmp_path, source_dir, cli, case_name):
     assert py_observables.keys() == cli_observables.keys()
     for name in cli_observables:
         np.testing.assert_array_equal(py_observables[name][2], cli_observables[name][2], err_msg=name)
+
+    # The whole files, and the checkpoints (the last state, accumulated flows, observables).
+    assert_same_contents(h5_contents(python_output, python_output), h5_contents(cli_output, cli_output), "output")
+    cli_checkpoint, py_checkpoint = (path.with_name("out.checkpoint.h5") for path in (cli_output, python_output))
+    assert result.checkpoint == str(py_checkpoint)
+    py_contents = h5_contents(py_checkpoint, python_output)
+    assert "checkpoint/extra@dissipated" in py_contents and "particles/all/position/value" in py_contents
+    assert_same_contents(py_contents, h5_contents(cli_checkpoint, cli_output), "checkpoint")
 
 
 def test_simulation_of_a_case_follows_the_run(tmp_path, source_dir):

@@ -22,14 +22,29 @@ def long_simulation():
 
 def test_keyboard_interrupt_stops_advance_to_between_steps():
     sim = long_simulation()
-    timer = threading.Timer(0.3, _thread.interrupt_main)
+    # The stop's latency in the advancing (main) thread's own CPU time, from the interrupt to the
+    # KeyboardInterrupt: a wall-clock figure would count whatever else a loaded machine runs.
+    # advance_to looks for signals at the first accepted step 50 ms (wall clock, so at most
+    # 50 ms of CPU) after its last look; a step here takes microseconds. Measured in five runs
+    # each: 0.7 to 32 ms with the test at nice -15 (a core of its own), 0.7 to 6.7 ms at nice 10
+    # beside a load average of 5 (a fraction of a core). The bound is the documented 50 ms
+    # (docs/python.md) plus 50 ms for the step under way, the exception's way out of advance_to
+    # and the clock reads. (Looking every 500 ms instead gave 125 to 135 ms at nice -15.)
+    main_cpu_clock = time.pthread_getcpuclockid(threading.main_thread().ident)
+    sent = {}
+
+    def interrupt():
+        sent["cpu"] = time.clock_gettime(main_cpu_clock)
+        _thread.interrupt_main()
+
+    timer = threading.Timer(0.3, interrupt)
     timer.start()
-    started = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
         sim.advance_to(1e6)
-    elapsed = time.monotonic() - started
+    latency = time.thread_time() - sent["cpu"]
     timer.join()
-    assert elapsed < 5.0
+    print("Ctrl-C answered after %.1f ms of the advancing thread's CPU time" % (1e3 * latency))
+    assert latency < 0.1
     stopped_at = sim.time
     assert 0.0 < stopped_at < 1e6
     assert np.all(np.isfinite(sim.state))
@@ -78,6 +93,10 @@ def test_keyboard_interrupt_with_every_kind_of_back_end(integrator):
 
 
 def test_advancing_releases_the_gil():
+    """Another Python thread (which needs the GIL for every tick) ticks during one advance_to
+    call. Holding the GIL would leave it a tick or two at the call's edges, so 10 ticks inside
+    one call prove the release. The call is lengthened (doubled) until it lasts long enough for
+    10 ticks however fast the machine; one that runs 2 s with fewer ticks fails."""
     sim = long_simulation()
     ticks = []
     done = threading.Event()
@@ -89,13 +108,21 @@ def test_advancing_releases_the_gil():
 
     counter = threading.Thread(target=count)
     counter.start()
+    span = 0.01
     try:
-        sim.advance_to(0.5)
+        while True:
+            before = len(ticks)
+            started = time.monotonic()
+            sim.advance_to(sim.time + span)
+            seconds = time.monotonic() - started
+            during = len(ticks) - before
+            if during >= 10:
+                break
+            assert seconds < 2.0, "another thread ticked %d times during %.2f s of advance_to" % (during, seconds)
+            span *= 2
     finally:
         done.set()
         counter.join()
-    assert sim.stats().total_seconds > 0.05, "the run is too short to show anything"
-    assert len(ticks) >= 10
 
 
 def test_two_simulations_in_two_threads_match_one_thread():
