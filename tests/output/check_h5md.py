@@ -6,10 +6,13 @@ time-dependent particle elements, their units and images, and /observables.
     check_h5md.py MESOTHERM_CLI WORK_DIR
 """
 import getpass
+import math
 import os
 import shutil
 import subprocess
 import sys
+
+import tomllib
 
 import h5py
 import numpy
@@ -55,7 +58,17 @@ def check_time_dependent(group, where, unit, integer=False):
     return step[:], time[:], value
 
 
-def check_particles(f, where, frames_expected):
+def expected_times(case):
+    """The frame times the case asks for, from its own [run] t_end and output_interval (not from
+    the file): t = 0, then every output_interval, the last one at t_end (src/run.cpp)."""
+    with open(os.path.join(HERE, case + ".toml"), "rb") as f:
+        run = tomllib.load(f)["run"]
+    t_end, interval = float(run["t_end"]), float(run["output_interval"])
+    frames = math.ceil(t_end / interval - 1e-9)
+    return numpy.array([0.0] + [min(t_end, k * interval) for k in range(1, frames + 1)])
+
+
+def check_particles(f, where, frames_expected, times_expected=None):
     particles = f["particles/all"]
     box = particles["box"]
     dimension = box.attrs.get("dimension")
@@ -83,6 +96,9 @@ def check_particles(f, where, frames_expected):
             where + ": box edges must have the steps and times of position")
     frames, n = position.shape[0], position.shape[1]
     require(frames == frames_expected, "%s: %d frames, expected %d" % (where, frames, frames_expected))
+    if times_expected is not None:
+        require(numpy.array_equal(time, times_expected),
+                "%s: frame times %s, expected %s" % (where, list(time), list(times_expected)))
     require(position.shape == (frames, n, dim), where + ": position/value must be [F][N][D]")
     for name, unit in (("velocity", "r0 tau-1"), ("temperature", "theta")):
         s, t, value = check_time_dependent(particles[name], where, unit)
@@ -128,12 +144,12 @@ def main():
     for case, author, extra in runs:
         h5 = os.path.join(work, case + ".h5")
         run(cli, case, h5, *extra)
+        times = expected_times(case)
+        require(len(times) >= 3, case + ".toml: the case should ask for several frames")
         with h5py.File(h5, "r") as f:
-            frames = len(f["particles/all/position/step"])
             check_metadata(f, h5, author)
-            check_particles(f, h5, frames)
+            check_particles(f, h5, len(times), times)
             check_observables(f, h5, 5)
-            require(frames >= 3, h5 + ": expected several frames")
         checkpoint = os.path.join(work, case + ".checkpoint.h5")
         with h5py.File(checkpoint, "r") as f:
             check_metadata(f, checkpoint, author)

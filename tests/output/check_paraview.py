@@ -54,6 +54,7 @@ def start_a_display():
     fail("could not start Xvfb")
 
 
+DOCUMENTED_READER = "Xdmf3ReaderS"  # ParaView's default reader for .xmf, as docs/output.md says
 OWN_ELEMENTS = ("box", "mass", "position", "image", "velocity", "temperature", "force")
 FIELDS = ["phase", "heating_power", "strain_rate", "potential_energy", "density"]  # [run] fields of the 2D run
 
@@ -70,8 +71,9 @@ def compare(h5_path, npz_path, field_names):
     if sorted(fields) != sorted(field_names):
         fail("%s: per-particle fields %s, expected %s" % (h5_path, sorted(fields), sorted(field_names)))
     frames, n, dim = positions.shape
-    if str(read["reader"]) != "Xdmf3ReaderS":
-        print("check_paraview: note: ParaView chose " + str(read["reader"]))
+    if str(read["reader"]) != DOCUMENTED_READER:
+        fail("%s: ParaView chose the reader %s, docs/output.md names its default %s"
+             % (h5_path, read["reader"], DOCUMENTED_READER))
     if len(read["times"]) != frames or (frames > 1 and not numpy.array_equal(read["times"], times)):
         fail("%s: ParaView's time steps %s, the file has %s" % (h5_path, list(read["times"]), list(times)))
     for k in range(frames):
