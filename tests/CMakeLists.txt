@@ -39,6 +39,10 @@ target_compile_definitions(test_stop_watchdog PRIVATE
   MESOTHERM_STUCK_FACTORISATION_SHIM="$<TARGET_FILE:stuck_factorisation>")
 add_dependencies(test_stop_watchdog stuck_factorisation)
 
+# The .h5 inputs the READMEs of kept inputs name are in the tree and tracked by git.
+add_test(NAME kept_inputs_exist_and_are_tracked
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kept_inputs.py ${PROJECT_SOURCE_DIR})
+
 # Every ctest entry has a name of its own and a timeout (cmake/MesothermTestTimeouts.cmake).
 add_test(NAME ctest_entries_unique_and_timed
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_test_list.py ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})
