@@ -127,6 +127,23 @@ TEST(CaseSchema, EveryOptionOfATableSectionRoundTripsFromSet) {
     }
 }
 
+// What README and docs/case-files.md say --set cannot do: reach an entry of [[group]].
+TEST(CaseSchema, GroupEntriesCannotBeSet) {
+    const std::string with_group = "[[group]]\nname = \"floor\"\nregion = {hi = [inf, 1.0]}\n";
+    for (const std::string& text : {std::string(), with_group}) {
+        SCOPED_TRACE(text.empty() ? "a case without groups" : "a case with a group");
+        try {
+            parse_case(text, case_name, {"group.name=other"});
+            FAIL() << "--set group.name was accepted";
+        } catch (const Error& error) {
+            const std::string what = error.what();
+            EXPECT_TRUE(what.find("'group' is not a [section] table") != std::string::npos ||
+                        what.find("group: expected [[group]] tables") != std::string::npos)
+                << what;
+        }
+    }
+}
+
 TEST(CaseSchema, StringOptionsTakeSetValuesWithoutQuotes) {
     const Case c = parse_case("", case_name, {"run.output=out/a b.h5", "run.author=Ada Lovelace", "potential.pair=ostermeyer"});
     EXPECT_EQ(c.run.output, "out/a b.h5");
