@@ -393,33 +393,50 @@ struct SignalCase {
 
 class StopSignal : public ::testing::TestWithParam<SignalCase> {};
 
-TEST_P(StopSignal, StopsWithinASecondWithItsStatusAFinishedFileAndACheckpoint) {
+TEST_P(StopSignal, AnsweredByTheRunAtItsLastCompletedStepWithItsStatusAFinishedFileAndACheckpoint) {
     const fs::path dir = scratch("signal_" + std::to_string(GetParam().signal));
-    // 640 particles at a tight tolerance: a frame takes minutes of steps, each of many
-    // evaluations, so the signal arrives in the middle of a step.
+    // 640 particles at a tight tolerance: steps of many evaluations, so the signal arrives in the
+    // middle of a step. The only frame before the end is the one at t = 0 (0.5 time units took
+    // 4.5 s at load 7, so the next frame, and the run's next look at the flag between its
+    // progress points, at t = 250, are hours away). The block preconditioner uses sparse LU: the
+    // AMG blocks would start MPI in the first preconditioner setup (MPI_Init_thread, one call of
+    // 0.3 s and more under load), and a signal landing there is answered by the stop watchdog.
     const std::string text = "[system]\ncells = [20, 16]\nboundary = [\"periodic\", \"free\"]\ntemperature = 0.3\n"
-                             "thermal_velocity = {temperature = 0.3}\n\n[integrator]\nrtol = 1e-8\n\n"
-                             "[run]\nt_end = 1000\noutput_interval = 0.5\n";
+                             "thermal_velocity = {temperature = 0.3}\n\n[integrator]\nrtol = 1e-8\n"
+                             "preconditioner = \"lu\"\n\n[run]\nt_end = 1000\noutput_interval = 1000\n";
     const fs::path case_path = write_text(dir / "c.toml", text);
     const fs::path output = dir / "o.h5";
     const pid_t pid = spawn_cli({"run", case_path.string(), "--output", output.string(), "--quiet"}, dir);
     const ChildGuard guard{pid};
-    ASSERT_TRUE(wait_for([&] { return frames_in(output) >= 1; }, 120.0)) << slurp(dir / "stderr");
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    ASSERT_TRUE(wait_for([&] { return has_ended(pid) || frames_in(output) >= 1; }, 120.0)) << slurp(dir / "stderr");
+    ASSERT_FALSE(has_ended(pid)) << "the run ended before the signal: " << finish(pid, dir).err;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into the first steps
     const auto sent = std::chrono::steady_clock::now();
     ::kill(pid, GetParam().signal);
     const Outcome outcome = finish(pid, dir, 60.0);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
     EXPECT_EQ(outcome.status, GetParam().status) << outcome.err;
-    // Not a benchmark: a frame here takes minutes, so a stop that waited for the next frame
-    // (the old behaviour) fails this by far. Measured on an idle machine: 0.2 to 1 s, the
-    // checkpoint and closing the file included (docs/hardening.md); the bound leaves room
-    // for a loaded machine and the sanitizers. The one-evaluation bound itself is tested
-    // without timing in test_faults_integrator (StopFlag.RaisedMidEvaluation...).
-    EXPECT_LT(seconds, 20.0) << "the stop took " << seconds << " s";
+    // Not a benchmark. Measured from kill to exit, the checkpoint (fsync'ed) and closing the file
+    // included: 0.06 to 0.09 s at load 4.5 (docs/hardening.md), 0.2 to 0.8 s at nice 10 beside a
+    // load of 3 to 7 (the fsync waits for a disk busy with builds), SANITIZED in the sanitizer
+    // tree. The bound, 5 s, is the worst of these with a margin for a loaded CI machine; "within
+    // a second" is not asserted, because a loaded disk does not keep it. That the stop does not
+    // wait for a step or frame to end is shown by who answered it (below): without the flag in
+    // the integrator and the model, only the watchdog would, after its 0.5 s grace. The
+    // one-evaluation bound itself is tested without timing in test_faults_integrator (StopFlag.*).
+    EXPECT_LT(seconds, 5.0) << "the stop took " << seconds << " s";
     RecordProperty("stop_seconds", std::to_string(seconds));
     std::cerr << "stop took " << seconds << " s\n";
-    EXPECT_NE(outcome.err.find("mesotherm restart"), std::string::npos) << outcome.err;
+    // Answered by the run's own thread between steps or evaluations (src/run.cpp), not by the
+    // stop watchdog's take-over after its 0.5 s grace (which would also exit with the status
+    // and a checkpoint, but says "the solver was inside one long call" and prints no summary).
+    const std::string name = GetParam().signal == SIGTERM ? "SIGTERM" : "SIGINT";
+    EXPECT_EQ(outcome.err.rfind("mesotherm: stopped by " + name + " at t = ", 0), 0u) << outcome.err;
+    EXPECT_NE(outcome.err.find("; continue with: mesotherm restart " + (dir / "o.checkpoint.h5").string() + "\n"),
+              std::string::npos)
+        << outcome.err;
+    EXPECT_EQ(outcome.err.find("inside one long call"), std::string::npos) << outcome.err;
+    EXPECT_NE(outcome.out.find("mesotherm run: stopped at t = "), std::string::npos) << outcome.out;
     const H5mdReader reader(output.string());
     EXPECT_GE(reader.frame_count(), 1);
     EXPECT_FALSE(reader.solver_statistics().empty()) << "a stop finishes the file";
