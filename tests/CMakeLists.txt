@@ -25,7 +25,10 @@ foreach(source ${MESOTHERM_TEST_SOURCES})
     # would not survive gtest_discover_tests' PROPERTIES as one value.)
     set(environment OMP_WAIT_POLICY=passive)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  # NO_PRETTY_VALUES: a parameterised case is named by GoogleTest's own name (Suite/Test/param
+  # name or index), without the " # GetParam() = ..." dump, which for a struct parameter prints
+  # its bytes, padding and pointers included, so the ctest name changed from build to build.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
     PROPERTIES ENVIRONMENT "${environment}" TIMEOUT ${MESOTHERM_TEST_TIMEOUT})
 endforeach()
 

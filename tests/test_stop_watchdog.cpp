@@ -60,6 +60,9 @@ TEST(StopWatchdog, LeavesAStopTheRunAnswersInTimeAlone) {
     {
         const StopWatchdog watchdog(stop, 1e6, arbiter, [&] { taken_over = true; });
         stop = true;
+        // 100 ms, five of its 20 ms polls, for the watchdog to see the flag and start its grace
+        // period. Not a margin that can fail the test: had it not looked yet, the test would
+        // check less (the grace of 1e6 s never ends either way).
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
         EXPECT_TRUE(arbiter.claim_for_run());
     }
