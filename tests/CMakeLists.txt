@@ -16,8 +16,39 @@ foreach(source ${MESOTHERM_TEST_SOURCES})
     target_compile_definitions(${name} PRIVATE MESOTHERM_CLI_PATH="$<TARGET_FILE:mesotherm_cli>")
     add_dependencies(${name} mesotherm_cli)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
+  set(environment ${MESOTHERM_TEST_ENVIRONMENT})
+  if(name STREQUAL test_threads)
+    # It sets its own thread counts. Its teams share CI's two cores with another test: a member
+    # spinning at a barrier (libgomp's default) holds the core its descheduled partner needs
+    # (Verlet2D and GmresAmgBlocks2D took 6.4 s spinning, 2.5 s passive, at load 7). The wait
+    # policy decides how a thread waits, never what it computes. (One variable only: a list
+    # would not survive gtest_discover_tests' PROPERTIES as one value.)
+    set(environment OMP_WAIT_POLICY=passive)
+  endif()
+  # NO_PRETTY_VALUES: a parameterised case is named by GoogleTest's own name (Suite/Test/param
+  # name or index), without the " # GetParam() = ..." dump, which for a struct parameter prints
+  # its bytes, padding and pointers included, so the ctest name changed from build to build.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+    PROPERTIES ENVIRONMENT "${environment}" TIMEOUT ${MESOTHERM_TEST_TIMEOUT})
 endforeach()
+
+# StopWatchdogCli.* (test_stop_watchdog.cpp) preloads this into `mesotherm run`: KLU's
+# factorisation becomes a call that never returns, the case the stop watchdog is for. Built
+# plain (no sanitizer: it is preloaded ahead of everything, libasan included).
+add_library(stuck_factorisation MODULE shims/stuck_factorisation.c)
+set_target_properties(stuck_factorisation PROPERTIES COMPILE_OPTIONS "" LINK_OPTIONS "" PREFIX "")
+target_link_libraries(stuck_factorisation PRIVATE ${CMAKE_DL_LIBS})
+target_compile_definitions(test_stop_watchdog PRIVATE
+  MESOTHERM_STUCK_FACTORISATION_SHIM="$<TARGET_FILE:stuck_factorisation>")
+add_dependencies(test_stop_watchdog stuck_factorisation)
+
+# The .h5 inputs the READMEs of kept inputs name are in the tree and tracked by git.
+add_test(NAME kept_inputs_exist_and_are_tracked
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_kept_inputs.py ${PROJECT_SOURCE_DIR})
+
+# Every ctest entry has a name of its own and a timeout (cmake/MesothermTestTimeouts.cmake).
+add_test(NAME ctest_entries_unique_and_timed
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_test_list.py ${CMAKE_CTEST_COMMAND} ${PROJECT_BINARY_DIR})
 
 # Real tools read the output (tests/output/): ParaView's default reader (pvbatch), H5MD 1.1
 # conformance (h5py), MDAnalysis. They use Debian's /usr/bin/python3 with the packages
@@ -62,3 +93,5 @@ if(TARGET mesotherm_cli)
       ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT};OMPI_MCA_mpi_yield_when_idle=1")
   endforeach()
 endif()
+
+mesotherm_default_test_timeouts()
