@@ -28,6 +28,12 @@ const std::vector<std::pair<LinearSolver, std::string>>& linear_solver_names() {
     return names;
 }
 
+const std::vector<std::pair<VerletScheme, std::string>>& verlet_scheme_names() {
+    static const std::vector<std::pair<VerletScheme, std::string>> names{
+        {VerletScheme::PredictorCorrector, "predictor-corrector"}, {VerletScheme::GrootWarren, "groot-warren"}};
+    return names;
+}
+
 template <class Enum>
 std::string name_of(const std::vector<std::pair<Enum, std::string>>& names, Enum value) {
     for (const auto& [v, name] : names)
@@ -67,6 +73,10 @@ Method parse_method(const std::string& name) { return parse_name(method_names(),
 LinearSolver parse_linear_solver(const std::string& name) {
     return parse_name(linear_solver_names(), name, "linear solver");
 }
+std::string to_string(VerletScheme scheme) { return name_of(verlet_scheme_names(), scheme); }
+VerletScheme parse_verlet_scheme(const std::string& name) {
+    return parse_name(verlet_scheme_names(), name, "verlet scheme");
+}
 
 void IntegratorOptions::validate() const {
     require_positive_finite(rtol, "rtol");
@@ -77,6 +87,8 @@ void IntegratorOptions::validate() const {
     require_non_negative_finite(initial_step, "initial_step");
     require_non_negative_finite(max_step, "max_step");
     require_non_negative_finite(dt, "dt");
+    require(std::isfinite(verlet_lambda) && verlet_lambda >= 0.0 && verlet_lambda <= 1.0,
+            fmt::format("integrator option verlet_lambda must be in [0, 1], got {}", verlet_lambda));
     require(max_steps > 0, fmt::format("integrator option max_steps must be > 0, got {}", max_steps));
     require(krylov_dimension >= 0,
             fmt::format("integrator option krylov_dimension must be >= 0, got {}", krylov_dimension));

@@ -32,7 +32,22 @@ enum class Method {
     ArkodeErk,   ///< ARKODE ERKStep, adaptive explicit Runge-Kutta (default order 4)
     ArkodeDirk,  ///< ARKODE ARKStep, diagonally implicit RK on the full f
     ArkodeImex,  ///< ARKODE ARKStep, explicit on RhsPart::Explicit, implicit on RhsPart::Implicit
-    Verlet       ///< fixed-step velocity Verlet with a second-order dissipative correction
+    Verlet       ///< fixed-step velocity Verlet (IntegratorOptions::verlet_scheme on dissipative dynamics)
+};
+
+/// How velocity Verlet treats velocity-dependent forces and temperatures (docs/theory.md,
+/// Part III, "Velocity Verlet"). On conservative dynamics both are classic velocity Verlet,
+/// bit for bit the same.
+enum class VerletScheme {
+    /// Two evaluations of f per step: f at a predicted state (Heun on v and T), then f at the
+    /// corrected state, which the next step starts from. Second order; damping stable for
+    /// h |lambda(J_vv)| < 2.
+    PredictorCorrector,
+    /// One evaluation per step, the scheme of explicit DPD codes (Groot & Warren 1997): f at
+    /// x_new and the predicted v~ = v + lambda h a, T~ = T + lambda h T'; trapezoidal
+    /// correctors; that f is reused by the next step. Second order only for lambda = 1;
+    /// damping stable for h |lambda(J_vv)| < min(1/lambda, 1/|lambda - 1/2|).
+    GrootWarren
 };
 
 /// Linear solver inside the Newton iteration of implicit methods.
@@ -51,6 +66,10 @@ std::string to_string(LinearSolver solver);
 Method parse_method(const std::string& name);
 /// Inverse of to_string(LinearSolver); throws mesotherm::Error listing the valid names.
 LinearSolver parse_linear_solver(const std::string& name);
+/// "predictor-corrector" or "groot-warren".
+std::string to_string(VerletScheme scheme);
+/// Inverse of to_string(VerletScheme); throws mesotherm::Error listing the valid names.
+VerletScheme parse_verlet_scheme(const std::string& name);
 
 /// Everything that configures an integrator; a plain struct a case file or a host fills.
 struct IntegratorOptions {
@@ -67,6 +86,11 @@ struct IntegratorOptions {
     /// Fixed step size. Required (> 0) for verlet; for arkode-* a value > 0 switches off
     /// adaptivity (fixed-step mode); not allowed for cvode-* (must be 0).
     double dt = 0.0;
+    /// Verlet only: the treatment of velocity-dependent forces and temperatures.
+    VerletScheme verlet_scheme = VerletScheme::PredictorCorrector;
+    /// Verlet with VerletScheme::GrootWarren only: the predictor weight lambda in [0, 1] of
+    /// v~ = v + lambda h a and T~ = T + lambda h T'.
+    double verlet_lambda = 0.5;
     /// ARKODE only: the implicit part (RhsPart::Implicit for arkode-imex, the full f for
     /// arkode-dirk) is linear in y, so one Newton iteration per stage suffices. The
     /// dissipative heating is quadratic in v: set this only when the model says so.

@@ -74,7 +74,10 @@ public:
     virtual void preconditioner_solve(const double* r, double* z) = 0;
 
     /// Called by a back end after every accepted internal step, with the state it will
-    /// continue from: the model may update neighbour lists here.
+    /// continue from: the model may update neighbour lists here. Exception: velocity Verlet's
+    /// one-evaluation scheme (VerletScheme::GrootWarren) passes the state it last evaluated f
+    /// at (the step's positions with the predicted velocities and temperatures), so that
+    /// bookkeeping at this state reuses that evaluation instead of making a second one.
     virtual void step_accepted(double t, const double* y) = 0;
 
     /// Total energy H(y) = kinetic + potential + thermal, for conservation checks.

@@ -221,6 +221,11 @@ void bind_integrator_options(py::module_& m) {
     MESOTHERM_NUMBER(c, IntegratorOptions, max_step, "Largest step; 0 (default) means unlimited.");
     MESOTHERM_VALUE(c, IntegratorOptions, max_steps, "Most internal steps per advance (default 100000).");
     MESOTHERM_NUMBER(c, IntegratorOptions, dt, "Fixed step: required for verlet, fixed-step arkode-*, 0 for cvode-*.");
+    MESOTHERM_NAMED(c, IntegratorOptions, verlet_scheme, parse_verlet_scheme,
+                    "Verlet on dissipative dynamics: 'predictor-corrector' (default; two evaluations per step) or "
+                    "'groot-warren' (one, the modified velocity Verlet of explicit DPD codes).");
+    MESOTHERM_NUMBER(c, IntegratorOptions, verlet_lambda,
+                     "groot-warren: predictor weight lambda in [0, 1] (default 0.5; 1 is second order).");
     MESOTHERM_VALUE(c, IntegratorOptions, implicit_is_linear, "ARKODE: the implicit part is linear (default False).");
     MESOTHERM_VALUE(c, IntegratorOptions, use_preconditioner, "GMRES: use the block preconditioner (default True).");
     MESOTHERM_VALUE(c, IntegratorOptions, krylov_dimension, "GMRES: Krylov dimension (0: SUNDIALS default).");

@@ -1,6 +1,8 @@
-// Fixed-step velocity Verlet on y = [x, v, T], the explicit baseline.
+// Fixed-step velocity Verlet on y = [x, v, T], the explicit baseline. Two schemes for
+// velocity-dependent forces and temperatures (IntegratorOptions::verlet_scheme; derivation,
+// stability and measured accuracy in docs/theory.md, Part III, "Velocity Verlet").
 //
-// One step of size h from (x, v, T) with f_n = f(t, y) known:
+// predictor-corrector: one step of size h from (x, v, T) with f_n = f(t, y) known:
 //   v_half = v + h/2 a_n                        (half kick, a = f_v)
 //   x_new  = x + h v_half                       (drift; uses the seam's x' = v)
 //   predictor  v* = v + h a_n,  T* = T + h Tdot_n
@@ -8,11 +10,24 @@
 //   v_new  = v_half + h/2 f*_v                  (second half kick at the predicted velocity)
 //   T_new  = T + h/2 (Tdot_n + f*_T)            (trapezoidal rule, explicit via the predictor)
 //   f_new  = f(t + h, y_new)                    (reused as f_n of the next step)
-// Without velocity-dependent forces f*_v equals a(x_new) and this is exactly velocity Verlet
-// (symplectic, energy error O(h^2) without drift). The dissipative force enters at second
-// order through the predictor (Heun on the v-v block), so the method stays second order
-// with damping; its stability needs h * lambda_max(M^-1 C) <= 2 and h * omega_max < 2.
-// Two evaluations of f per step.
+// The dissipative force enters at second order through the predictor (Heun on the v-v
+// block), so the method stays second order with damping; its stability needs
+// h * lambda_max(M^-1 C) <= 2 and h * omega_max < 2. Two evaluations of f per step.
+//
+// groot-warren (Groot & Warren 1997, the modified velocity Verlet of explicit DPD codes):
+//   x_new  = x + h v_half                       (as above)
+//   v~     = v + lambda h a_n,  T~ = T + lambda h Tdot_n
+//   f~     = f(t + h, [x_new, v~, T~])          (the only evaluation of the step)
+//   v_new  = v + h/2 (a_n + f~_v),  T_new = T + h/2 (Tdot_n + f~_T)
+//   f~ is kept as f_n of the next step: it was evaluated at the predicted v~ and T~, not at
+//   the corrected state. Second order for lambda = 1 only (first order otherwise); damping
+//   stable for h * lambda_max < min(1/lambda, 1/|lambda - 1/2|). The problem's bookkeeping
+//   (step_accepted: energy flows) is handed the evaluated state, so that it reuses f~
+//   instead of evaluating the corrected state: one evaluation of f per step.
+//
+// Without velocity-dependent forces (conservative_dynamics()) both schemes are the same
+// classic velocity Verlet, bit for bit: one force call per step, symplectic, energy error
+// O(h^2) without drift.
 
 #include "integrators/verlet.hpp"
 
@@ -34,6 +49,7 @@ public:
     VerletIntegrator(OdeProblem& problem, const IntegratorOptions& options, double t0, const double* y0)
         : problem_(problem), options_(options), layout_(problem.layout()), t_(t0),
           y_(y0, y0 + layout_.size()), f_(y_.size()), trial_(y_.size()), f_trial_(y_.size()) {
+        if (one_evaluation_) corrected_.resize(y_.size());
         evaluate(t_, y_, f_);
     }
 
@@ -87,7 +103,11 @@ public:
         f_.swap(f);
     }
 
-    std::string description() const override { return fmt::format("verlet (dt = {})", options_.dt); }
+    std::string description() const override {
+        if (options_.verlet_scheme == VerletScheme::GrootWarren)
+            return fmt::format("verlet, groot-warren lambda = {} (dt = {})", options_.verlet_lambda, options_.dt);
+        return fmt::format("verlet (dt = {})", options_.dt);
+    }
 
 private:
     /// f(t, y) into @p out; failures become an Error naming the time and the cause.
@@ -116,6 +136,11 @@ private:
     /// Advances by @p h to @p t_new (passed separately so the last step lands exactly).
     void take_step(double h, double t_new) {
         throw_if_stop_requested();
+        if (one_evaluation_) take_groot_warren_step(h, t_new);
+        else take_predictor_corrector_step(h, t_new);
+    }
+
+    void take_predictor_corrector_step(double h, double t_new) {
         const std::size_t v0 = layout_.offset(Block::Velocity);
         const std::size_t T0 = layout_.offset(Block::Temperature);
         const std::size_t n = y_.size();
@@ -148,6 +173,36 @@ private:
         check_step(t_, y_.data());
     }
 
+    void take_groot_warren_step(double h, double t_new) {
+        const std::size_t v0 = layout_.offset(Block::Velocity);
+        const std::size_t T0 = layout_.offset(Block::Temperature);
+        const std::size_t n = y_.size();
+        const std::size_t dof = v0;
+        const double lambda = options_.verlet_lambda;
+        // Evaluated state: x_new (the same expression as predictor-corrector), v~, T~.
+        for (std::size_t i = 0; i < dof; ++i) {
+            const double v_half = y_[v0 + i] + 0.5 * h * f_[v0 + i];
+            trial_[i] = y_[i] + h * v_half;
+            trial_[v0 + i] = y_[v0 + i] + lambda * h * f_[v0 + i];
+        }
+        for (std::size_t i = T0; i < n; ++i) trial_[i] = y_[i] + lambda * h * f_[i];
+        evaluate(t_new, trial_, f_trial_);
+        // Corrected state: trapezoidal kicks with the old and the new (predicted-state) rates.
+        for (std::size_t i = 0; i < dof; ++i) {
+            corrected_[i] = trial_[i];
+            corrected_[v0 + i] = y_[v0 + i] + 0.5 * h * (f_[v0 + i] + f_trial_[v0 + i]);
+        }
+        for (std::size_t i = T0; i < n; ++i) corrected_[i] = y_[i] + 0.5 * h * (f_[i] + f_trial_[i]);
+        y_.swap(corrected_);
+        f_.swap(f_trial_);  // f~ is the next step's f_n (its x rows, v~, are not read)
+        t_ = t_new;
+        ++steps_;
+        // The bookkeeping sees the evaluated state (same x, v~, T~): its energy-flow rates are
+        // then f~'s, with no second evaluation (docs/theory.md, "Velocity Verlet").
+        problem_.step_accepted(t_, trial_.data());
+        check_step(t_, y_.data());
+    }
+
     void throw_if_stop_requested() const {
         if (stop_requested()) throw StopRequested(fmt::format("verlet: stopped on request at t = {}", t_));
     }
@@ -155,10 +210,13 @@ private:
     OdeProblem& problem_;
     bool conservative_ = problem_.conservative_dynamics();
     IntegratorOptions options_;
+    /// groot-warren on dissipative dynamics (on conservative dynamics both schemes are classic Verlet).
+    bool one_evaluation_ = options_.verlet_scheme == VerletScheme::GrootWarren && !conservative_;
     StateLayout layout_;
     double t_;
     std::vector<double> y_, f_;           ///< state and f at (t_, y_)
     std::vector<double> trial_, f_trial_; ///< scratch: the state being built and its f
+    std::vector<double> corrected_;       ///< groot-warren: the corrected state being built
     std::int64_t steps_ = 0;
     std::int64_t rhs_evaluations_ = 0;
     double rhs_seconds_ = 0.0;

@@ -64,6 +64,24 @@ std::vector<OptionSpec> integrator_options() {
                     "fixed step: required for `verlet`, fixed-step mode for `arkode-*`, must be 0 for `cvode-*`",
                     "0.01")
             .with_context({"integrator.method=\"arkode-erk\""}),
+        choice_option(i, "verlet_scheme", MESOTHERM_CASE_FIELD(integrator.verlet_scheme),
+                      std::vector<std::pair<std::string, VerletScheme>>{
+                          {"predictor-corrector", VerletScheme::PredictorCorrector},
+                          {"groot-warren", VerletScheme::GrootWarren}},
+                      parse_verlet_scheme,
+                      "`verlet` only, with velocity-dependent forces or heat: `predictor-corrector` evaluates f "
+                      "twice per step (second order, damping stable for dt |eig J_vv| < 2); `groot-warren` once, "
+                      "the modified velocity Verlet of explicit DPD codes (docs/theory.md, \"Velocity Verlet\"). "
+                      "Conservative runs are classic velocity Verlet either way",
+                      "\"groot-warren\""),
+        real_option(i, "verlet_lambda", MESOTHERM_CASE_FIELD(integrator.verlet_lambda), Range::between(0.0, 1.0),
+                    "`groot-warren` only: predictor weight of v~ = v + lambda dt a (and of T~). 1 is second order, "
+                    "damping stable for dt |eig J_vv| < 1; any other value is first order, stable below "
+                    "min(1/lambda, 1/|lambda - 1/2|): 2 at 0.5 (the DPD codes' velocity Verlet), 4 at 0.25 (the "
+                    "largest)",
+                    "0.65")
+            .with_context({"integrator.method=\"verlet\"", "integrator.dt=0.01",
+                           "integrator.verlet_scheme=\"groot-warren\""}),
         integer_option(i, "max_steps", MESOTHERM_CASE_FIELD(integrator.max_steps), Range::at_least(1),
                        "most internal steps between two progress points", "5000"),
         real_option(i, "initial_step", MESOTHERM_CASE_FIELD(integrator.initial_step), Range::non_negative(),
