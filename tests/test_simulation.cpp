@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <thread>
 #include <vector>
@@ -92,6 +93,108 @@ INSTANTIATE_TEST_SUITE_P(Methods, EveryMethod,
                              for (char& c : s) if (c == '-') c = '_';
                              return s;
                          });
+
+double stiffest_rate(Model& model, const Vector& y);
+
+IntegratorOptions verlet_options(double dt, VerletScheme scheme, double lambda = 0.5) {
+    IntegratorOptions o = method_options(Method::Verlet, 1e-6);
+    o.dt = dt;
+    o.verlet_scheme = scheme;
+    o.verlet_lambda = lambda;
+    return o;
+}
+
+TEST(VerletSchemes, ConservativeRunsAreTheSameClassicVerletBitForBit) {
+    Simulation a(small_crystal(0.3), conservative_options(), verlet_options(2e-3, VerletScheme::PredictorCorrector));
+    Simulation b(small_crystal(0.3), conservative_options(), verlet_options(2e-3, VerletScheme::GrootWarren, 0.65));
+    a.advance_to(1.0);
+    b.advance_to(1.0);
+    ASSERT_EQ(a.layout().size(), b.layout().size());
+    EXPECT_EQ(std::memcmp(a.state(), b.state(), sizeof(double) * std::size_t(a.layout().size())), 0);
+    EXPECT_EQ(a.stats().rhs_evaluations, 1 + a.stats().steps);
+    EXPECT_EQ(b.stats().rhs_evaluations, a.stats().rhs_evaluations);
+    EXPECT_EQ(b.stats().model_evaluations, a.stats().model_evaluations);
+}
+
+/// A crystal with every kind of boundary flow: a held wall (moving, at a held temperature) and
+/// an external force on the top rows.
+System bounded_crystal() {
+    System s = small_crystal(0.3);
+    Region bottom;
+    bottom.hi[1] = s.box().lo[1] + 1.0;
+    Region top;
+    top.lo[1] = s.box().hi[1] - 1.2;
+    s.add_group("bottom", bottom);
+    s.add_group("top", top);
+    return s;
+}
+
+ModelOptions bounded_options(double eta) {
+    ModelOptions o = dissipative_options(eta);
+    GroupCondition wall;
+    wall.group = "bottom";
+    wall.hold_velocity = true;
+    wall.velocity = Vec3(0.2, 0.0, 0.0);
+    wall.hold_temperature = true;
+    wall.temperature = 0.3;
+    GroupCondition push;
+    push.group = "top";
+    push.force = Vec3(0.1, -0.05, 0.0);
+    o.conditions = {wall, push};
+    return o;
+}
+
+/// |H(t) - H(0) - supplied|, the defect of the model's energy budget (docs/theory.md), over
+/// the dissipated energy, after a run to @p t_end; and the evaluations per step.
+struct Budget {
+    double defect = 0.0;
+    double dissipated = 0.0;
+    double evaluations_per_step = 0.0;
+};
+
+Budget budget_of(const IntegratorOptions& o, double eta, double t_end) {
+    Simulation sim(bounded_crystal(), bounded_options(eta), o);
+    const double h0 = sim.energy().total();
+    sim.advance_to(t_end);
+    Budget b;
+    b.dissipated = sim.flows().dissipated;
+    b.defect = std::abs(sim.energy().total() - h0 - sim.flows().supplied());
+    const IntegratorStats s = sim.stats();
+    b.evaluations_per_step = double(s.rhs_evaluations + s.model_evaluations) / double(s.steps);
+    return b;
+}
+
+TEST(VerletSchemes, EnergyBudgetClosesAtEachSchemesOrderWithOneEvaluationPerStep) {
+    // Held wall (prescribed work), held temperature (reservoir heat), external force: the
+    // budget H(t) - H(0) = supplied closes to the truncation error of each scheme. groot-warren
+    // hands the model's bookkeeping its evaluated state, so it costs one evaluation per step.
+    const double eta = 20.0, t_end = 0.5;
+    Model probe(bounded_crystal(), bounded_options(eta));
+    std::printf("stiffest rate of the velocity block %.4g\n", stiffest_rate(probe, probe.initial_state()));
+    struct Case {
+        VerletScheme scheme;
+        double lambda;
+        double order;
+        double evaluations;
+    };
+    for (const Case& c : {Case{VerletScheme::PredictorCorrector, 0.5, 2.0, 2.0}, Case{VerletScheme::GrootWarren, 1.0, 2.0, 1.0},
+                          Case{VerletScheme::GrootWarren, 0.5, 1.0, 1.0}}) {
+        const std::string name = to_string(c.scheme) + " lambda " + std::to_string(c.lambda);
+        const Budget coarse = budget_of(verlet_options(2e-3, c.scheme, c.lambda), eta, t_end);
+        const Budget fine = budget_of(verlet_options(1e-3, c.scheme, c.lambda), eta, t_end);
+        const double order = std::log2(coarse.defect / fine.defect);
+        std::printf("%s: budget defect / dissipated %.3e (dt 2e-3) %.3e (dt 1e-3), order %.2f; %.3f evaluations "
+                    "per step\n",
+                    name.c_str(), coarse.defect / coarse.dissipated, fine.defect / fine.dissipated, order,
+                    fine.evaluations_per_step);
+        EXPECT_GT(fine.dissipated, 0.0) << name;
+        // dt |eig J_vv| = 0.14 here: the defect stays below 5e-4 of the dissipated energy at second
+        // order, below 2e-2 at first order.
+        EXPECT_LT(fine.defect, (c.order == 2.0 ? 5e-4 : 2e-2) * fine.dissipated) << name;
+        EXPECT_NEAR(order, c.order, 0.3 * c.order) << name;
+        EXPECT_LT(fine.evaluations_per_step, c.evaluations + 0.02) << name;
+    }
+}
 
 /// Largest |eigenvalue| of the velocity-velocity block of the Jacobian at @p y.
 double stiffest_rate(Model& model, const Vector& y) {

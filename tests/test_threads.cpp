@@ -93,5 +93,16 @@ TEST(Threads, VerletRunIsBitwiseTheSameForAnyThreadCount) {
     expect_identical_for_thread_counts({2, 3}, model, o, 0.5);
 }
 
+TEST(Threads, OneEvaluationVerletRunIsBitwiseTheSameForAnyThreadCount) {
+    ModelOptions model = viscous_conducting();
+    model.dissipation.eta = model.dissipation.zeta = 0.1;
+    IntegratorOptions o;
+    o.method = Method::Verlet;
+    o.dt = 0.005;
+    o.verlet_scheme = VerletScheme::GrootWarren;
+    o.verlet_lambda = 0.65;
+    expect_identical_for_thread_counts({2, 3}, model, o, 0.5);
+}
+
 }  // namespace
 }  // namespace mesotherm

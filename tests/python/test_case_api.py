@@ -37,6 +37,9 @@ def test_options_keywords_and_defaults_follow_the_case_file():
     assert integrator.atol == {"position": 1e-8, "velocity": 1e-8, "temperature": 1e-8}
     integrator = mesotherm.IntegratorOptions(atol=1e-7, method="arkode-imex", rtol=1e-5)
     assert integrator.atol_velocity == 1e-7 and integrator.method == "arkode-imex"
+    assert (integrator.verlet_scheme, integrator.verlet_lambda) == ("predictor-corrector", 0.5)
+    integrator = mesotherm.IntegratorOptions(method="verlet", dt=0.01, verlet_scheme="groot-warren", verlet_lambda=1.0)
+    assert (integrator.verlet_scheme, integrator.verlet_lambda) == ("groot-warren", 1.0)
     model = mesotherm.ModelOptions(dissipation=mesotherm.Dissipation(eta=3.0))
     assert model.dissipation_enabled and model.dissipation.eta == 3.0
     assert not mesotherm.ModelOptions().dissipation_enabled

@@ -25,6 +25,8 @@ def test_error_is_an_exception_subclass():
     (lambda: mesotherm.IntegratorOptions(method="rk45"), ValueError, "rk45"),
     (lambda: mesotherm.IntegratorOptions(rtol=0.0), ValueError, "rtol"),
     (lambda: mesotherm.IntegratorOptions(method="verlet"), ValueError, "dt"),
+    (lambda: mesotherm.IntegratorOptions(verlet_scheme="gw"), ValueError, "gw"),
+    (lambda: mesotherm.IntegratorOptions(verlet_lambda=2.0), ValueError, "verlet_lambda"),
     (lambda: mesotherm.IntegratorOptions(atol={"pos": 1e-8}), ValueError, "pos"),
     (lambda: mesotherm.ModelOptions(skin=math.inf), ValueError, "skin"),
     (lambda: mesotherm.ModelOptions(potential=3), TypeError, "potential"),
