@@ -255,6 +255,30 @@ TEST_P(DistributedMethod, ShortRunAgreesWithTheSerialRun) {
         << to_string(GetParam());
 }
 
+TEST(DistributedVerlet, OneEvaluationSchemeAgreesWithTheSerialRun) {
+    // groot-warren hands step_accepted its evaluated state (predicted v and T): the distributed
+    // model's ghost rebuilds and flows take it as the serial model does.
+    StirredCase s;
+    IntegratorOptions options = s.c.integrator;
+    options.method = Method::Verlet;
+    options.linear_solver = LinearSolver::Automatic;
+    options.dt = 1e-4;
+    options.verlet_scheme = VerletScheme::GrootWarren;
+    options.verlet_lambda = 0.65;
+    const Communicator comm = world();
+    Simulation serial(s.system, s.c.model, options);
+    Simulation parallel(s.system, s.c.model, options, 0.0, &comm);
+    serial.advance_to(0.02);
+    parallel.advance_to(0.02);
+    const Vector whole = parallel.gathered_state();
+    const EnergyFlows flows = parallel.flows();
+    if (!parallel.is_root()) return;
+    const Vector reference = Eigen::Map<const Vector>(serial.state(), serial.layout().size());
+    EXPECT_LT((whole - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_NEAR(flows.dissipated, serial.flows().dissipated, 1e-10 * std::abs(serial.flows().dissipated));
+    EXPECT_EQ(serial.stats().rhs_evaluations, 1 + serial.stats().steps);
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, DistributedMethod,
                          ::testing::Values(Method::CvodeAdams, Method::ArkodeErk, Method::ArkodeDirk,
                                            Method::ArkodeImex, Method::Verlet),
