@@ -1,7 +1,7 @@
 // Owner-computes loops give the same bits for any thread count: whole trajectories with 1, 2 and
 // 3 OpenMP threads are identical on every path of a run, in 2D and in 3D: the implicit runs
 // with KLU, with GMRES and the sparse-LU block preconditioner, with GMRES and the AMG block
-// preconditioner, and velocity Verlet (explicit). The crystals are just large enough that the
+// preconditioner, and velocity Verlet (explicit) with either scheme. The crystals are just large enough that the
 // per-particle loops really run on a team (threading.hpp: min_particles_for_threads).
 
 #include <gtest/gtest.h>
@@ -53,7 +53,7 @@ ModelOptions viscous_conducting(int dim) {
     return o;
 }
 
-enum class Path { Klu, GmresLu, GmresAmg, Verlet };
+enum class Path { Klu, GmresLu, GmresAmg, Verlet, VerletOneEvaluation };
 
 struct ThreadCase {
     int dim;
@@ -64,7 +64,8 @@ std::string name_of(const ThreadCase& c) {
     const char* path = c.path == Path::Klu       ? "Klu"
                        : c.path == Path::GmresLu ? "GmresLuBlocks"
                        : c.path == Path::GmresAmg ? "GmresAmgBlocks"
-                                                  : "Verlet";
+                       : c.path == Path::Verlet   ? "Verlet"
+                                                  : "VerletOneEvaluation";
     return std::string(path) + std::to_string(c.dim) + "D";
 }
 
@@ -77,10 +78,14 @@ struct Run {
 Run run_of(const ThreadCase& c) {
     Run run;
     run.model = viscous_conducting(c.dim);
-    if (c.path == Path::Verlet) {
+    if (c.path == Path::Verlet || c.path == Path::VerletOneEvaluation) {
         run.model.dissipation.eta = run.model.dissipation.zeta = 0.1;  // Verlet's step stays stable at dt = 0.005
         run.integrator.method = Method::Verlet;
         run.integrator.dt = 0.005;
+        if (c.path == Path::VerletOneEvaluation) {
+            run.integrator.verlet_scheme = VerletScheme::GrootWarren;
+            run.integrator.verlet_lambda = 0.65;
+        }
         run.end_time = 0.5;  // 100 steps
         return run;
     }
@@ -135,7 +140,7 @@ TEST_P(Threads, OneTwoAndThreeThreadsGiveTheSameBits) {
 std::vector<ThreadCase> every_path_in_2d_and_3d() {
     std::vector<ThreadCase> cases;
     for (int dim : {2, 3})
-        for (Path path : {Path::Klu, Path::GmresLu, Path::GmresAmg, Path::Verlet}) cases.push_back({dim, path});
+        for (Path path : {Path::Klu, Path::GmresLu, Path::GmresAmg, Path::Verlet, Path::VerletOneEvaluation}) cases.push_back({dim, path});
     return cases;
 }
 
