@@ -1,7 +1,8 @@
 // Scaling of the stiff solve with the particle count (docs/performance.md "Scaling"): the viscous
 // liquid layers of bench/cases/scaling-{2d,3d}.toml at 1e3 .. 1e6 particles in 2D and 3D under
 // cvode-bdf + GMRES + AMG with the default (scalar) velocity block, and with the exact block where
-// it fits in memory (2D to 1e5, 3D to 1e4): `steps` internal steps timed after `warm_up` untimed
+// it fits in memory (2D to 1e5, 3D to 1e4; 3D at 1e6 only with MESOTHERM_BENCH_3D_MILLION=1):
+// `steps` internal steps timed after `warm_up` untimed
 // ones (the first step starts MPI for hypre, about 0.5 s, and sets the neighbour list up).
 //
 // Peak memory is per process, so scripts/bench runs every size in a process of its own
@@ -14,6 +15,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -155,14 +157,18 @@ const bool registered = [] {
         {"scaling-3d.toml", {6, 6, 7}, 3},        // 1,008
         {"scaling-3d.toml", {14, 14, 13}, 3},     // 10,192
         {"scaling-3d.toml", {29, 29, 30}, 3},     // 100,920
-        {"scaling-3d.toml", {63, 63, 63}, 3},     // 1,000,188
         {"scaling-2d.toml", {32, 16, 1}, 2, VelocityBlock::Exact},
         {"scaling-2d.toml", {100, 50, 1}, 2, VelocityBlock::Exact},
         {"scaling-2d.toml", {316, 158, 1}, 2, VelocityBlock::Exact},
         {"scaling-3d.toml", {6, 6, 7}, 3, VelocityBlock::Exact},
         {"scaling-3d.toml", {14, 14, 13}, 3, VelocityBlock::Exact},
     };
-    for (const ScalingRun& run : runs) {
+    std::vector<ScalingRun> chosen = runs;
+    // 3D at 1e6 needs about 22 GB with the scalar block (21.5 kB per particle measured at 1e5), the
+    // whole of a 24 GB machine: only on request.
+    if (const char* million = std::getenv("MESOTHERM_BENCH_3D_MILLION"); million && std::string(million) == "1")
+        chosen.push_back({"scaling-3d.toml", {63, 63, 63}, 3});  // 1,000,188
+    for (const ScalingRun& run : chosen) {
         const int lattice_sites = run.dimension == 2 ? 2 : 4;
         const long n = long(lattice_sites) * run.cells[0] * run.cells[1] * (run.dimension == 3 ? run.cells[2] : 1);
         std::string name = "scaling/" + std::to_string(run.dimension) + "d/" + std::to_string(n);
