@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include <cmath>
+#include <cstring>
 
 #include "mesotherm/error.hpp"
 #include "mesotherm/jacobian_check.hpp"
@@ -234,6 +235,41 @@ TEST(Model, NonFiniteStateIsAnError) {
     y[y.size() - 1] = std::nan("");
     Vector f(y.size());
     EXPECT_THROW(model.rhs(0.0, y.data(), f.data(), RhsPart::Full), Error);
+}
+
+// A trial state that moved a particle beyond half the skin gets a list rebuilt there (the step
+// is not cut), and its RHS is the one a model built at that state gives, bit for bit (evaluation
+// is pure); only a particle moved beyond an interaction range is refused, recoverably.
+TEST(Model, TrialStateBeyondHalfTheSkinRebuildsTheListAndGivesTheSameRhs) {
+    const ModelCase c{2, true, MixingMode::Linear, PairForm::LennardJones, HeatClosure::Paper, HeatingMode::Local, false};
+    const ModelOptions o = options_for(c);
+    Model model(system_for(c), o);
+    Vector y = model.initial_state();
+    Vector f(y.size());
+    model.rhs(0.0, y.data(), f.data(), RhsPart::Full);
+    const StateLayout L = model.layout();
+    const std::int64_t builds = model.neighbor_rebuilds();
+    L.positions(y.data())(0, 5) += 0.75 * o.skin * o.potential.r0;  // beyond skin / 2, well within the range
+    model.rhs(0.0, y.data(), f.data(), RhsPart::Full);
+    EXPECT_EQ(model.trial_rebuilds(), 1);
+    EXPECT_EQ(model.refused_states(), 0);
+    EXPECT_EQ(model.neighbor_rebuilds(), builds + 1);
+    System moved = system_for(c);
+    moved.positions() = L.positions(y.data());
+    Model fresh(moved, o);
+    Vector g(y.size());
+    fresh.rhs(0.0, y.data(), g.data(), RhsPart::Full);
+    EXPECT_EQ(std::memcmp(f.data(), g.data(), sizeof(double) * std::size_t(f.size())), 0)
+        << "the RHS depends on which list served it";
+
+    Vector far = y;
+    const double range = std::max({o.potential.kernel_radius, o.potential.pair_cutoff, o.dissipation.radius,
+                                   o.heat.radius}) * o.potential.r0;
+    ASSERT_LT(1.2 * range, 0.5 * model.system().box().length(1)) << "the periodic image would be nearer";
+    L.positions(far.data())(1, 7) += 1.2 * range;  // beyond every interaction range
+    EXPECT_THROW(model.rhs(0.0, far.data(), f.data(), RhsPart::Full), StepTooLarge);
+    EXPECT_EQ(model.refused_states(), 1);
+    EXPECT_EQ(model.trial_rebuilds(), 1);
 }
 
 TEST(Model, ParticleFieldsAddUpToTheModelsTotals) {

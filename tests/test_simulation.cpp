@@ -339,6 +339,44 @@ TEST(CrystalLinearSolvers, PreconditionedGmresNeedsFewerIterations) {
     EXPECT_LT(rms_difference(a.positions(), b.positions()), 1e-4);
 }
 
+// Either side of preconditioning solves the same ODE; a tighter linear tolerance costs Krylov
+// iterations per Newton iteration; right preconditioning (the default) tests the true residual,
+// so a loose one costs it fewer steps than left; the failed steps are the sum of their causes.
+TEST(CrystalLinearSolvers, LeftAndRightPreconditioningGiveTheSameTrajectory) {
+    const ModelOptions model = dissipative_options(500.0);
+    IntegratorOptions reference_options = method_options(Method::CvodeBdf, 1e-10);
+    reference_options.linear_solver = LinearSolver::Klu;
+    Simulation reference(small_crystal(0.3), model, reference_options);
+    reference.advance_to(0.5);
+    std::vector<IntegratorStats> stats;
+    for (PreconditionerSide side : {PreconditionerSide::Right, PreconditionerSide::Left}) {
+        for (double linear_tolerance : {0.005, 0.05, 0.5}) {
+            IntegratorOptions o = method_options(Method::CvodeBdf, 1e-6);
+            o.linear_solver = LinearSolver::Gmres;
+            o.preconditioner_side = side;
+            o.linear_tolerance = linear_tolerance;
+            Simulation sim(small_crystal(0.3), model, o);
+            sim.advance_to(0.5);
+            const std::string name = to_string(side) + ", linear tolerance " + std::to_string(linear_tolerance);
+            const IntegratorStats s = sim.stats();
+            std::printf("%s: %lld steps, %lld Newton, %lld Krylov\n", name.c_str(), static_cast<long long>(s.steps),
+                        static_cast<long long>(s.newton_iterations), static_cast<long long>(s.linear_iterations));
+            EXPECT_LT(rms_difference(sim.positions(), reference.positions()), 1e-4) << name;
+            EXPECT_LT(rms_difference(sim.temperatures(), reference.temperatures()), 1e-4) << name;
+            EXPECT_EQ(s.failed_steps, s.error_test_failures + s.convergence_failures) << name;
+            stats.push_back(s);
+        }
+    }
+    const auto krylov_per_newton = [](const IntegratorStats& s) {
+        return double(s.linear_iterations) / double(s.newton_iterations);
+    };
+    EXPECT_GT(krylov_per_newton(stats[0]), krylov_per_newton(stats[1])) << "right: 0.005 against 0.05";
+    EXPECT_GT(krylov_per_newton(stats[1]), krylov_per_newton(stats[2])) << "right: 0.05 against 0.5";
+    // An inexact linear solve costs the left-preconditioned run steps: it tests the preconditioned
+    // residual, so its Newton corrections are worse than they look (measured: 791 against 361).
+    EXPECT_GT(stats[5].steps, 3 * stats[2].steps / 2) << "left against right at linear tolerance 0.5";
+}
+
 TEST(Concurrency, TwoSimulationsOnTwoThreadsGetWhatTheyGetAlone) {
     auto run = [](double eta, Method method) {
         Simulation sim(small_crystal(0.3), dissipative_options(eta), method_options(method, 1e-7));
