@@ -71,3 +71,18 @@ def test_lattice_systems():
     assert len(hexagonal) == 12 and np.all(hexagonal.masses == 2.0) and np.all(hexagonal.temperatures == 0.3)
     d = np.linalg.norm(hexagonal.positions[:, None, :] - hexagonal.positions[None, :, :], axis=-1)
     assert np.min(d[d > 0]) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in (__import__("pathlib").Path(__file__).resolve()
+                                                          .parents[2] / "examples").glob("*.toml")))
+def test_every_example_case_loads_and_says_its_size(source_dir, name):
+    """Each example is a valid case, and a size its header comment states ("N particles") is its own."""
+    path = source_dir / "examples" / name
+    case = mesotherm.load_case(path)
+    system = case.system()
+    text = path.read_text()
+    import re
+    stated = re.search(r"cells = \[[^\]]*\]\s*#\s*([\d,]+) particles", text)
+    if stated:
+        assert len(system) == int(stated.group(1).replace(",", "")), name
+    assert case.run.output.startswith("results/"), f"{name} writes outside results/"
