@@ -34,6 +34,7 @@
 
 #include "support/test_files.hpp"
 
+#include "blow_up_detector.hpp"  // runaway_box_lengths
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_reader.hpp"
@@ -367,6 +368,12 @@ TEST(Faults, ParticleFlyingFarOutOfTheBoxIsANamedBlowUp) {
     const CheckpointData saved = read_checkpoint((dir / "o.checkpoint.h5").string());
     EXPECT_LT(saved.time, 0.1);
     EXPECT_TRUE(saved.x.allFinite());
+    // The checkpoint holds the last state the detector passed, so it lies within the detector's
+    // margin: a detector that looked late (or not at every step) would have passed, and
+    // checkpointed, states of the bullet already beyond it.
+    const double margin = BlowUpDetector::runaway_box_lengths * saved.box.length(1);
+    EXPECT_LE(saved.x.row(1).maxCoeff(), saved.box.hi[1] + margin)
+        << "the last good state already has a particle beyond the margin: the runaway was noticed late";
 }
 
 TEST(Faults, SolverFailingRepeatedlyNamesTheCauseAndCheckpointsTheLastGoodStep) {
