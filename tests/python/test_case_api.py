@@ -1,4 +1,7 @@
 """Case files from Python: load_case with overrides, the Case's live options, help texts."""
+import pathlib
+import re
+
 import numpy as np
 import pytest
 
@@ -73,15 +76,16 @@ def test_lattice_systems():
     assert np.min(d[d > 0]) == pytest.approx(1.0)
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in (__import__("pathlib").Path(__file__).resolve()
-                                                          .parents[2] / "examples").glob("*.toml")))
+EXAMPLES = pathlib.Path(__file__).resolve().parents[2] / "examples"
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in EXAMPLES.glob("*.toml")))
 def test_every_example_case_loads_and_says_its_size(source_dir, name):
     """Each example is a valid case, and a size its header comment states ("N particles") is its own."""
     path = source_dir / "examples" / name
     case = mesotherm.load_case(path)
     system = case.system()
     text = path.read_text()
-    import re
     stated = re.search(r"cells = \[[^\]]*\]\s*#\s*([\d,]+) particles", text)
     if stated:
         assert len(system) == int(stated.group(1).replace(",", "")), name
