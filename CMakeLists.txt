@@ -46,7 +46,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(HYPRE REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C)
-# std::thread: the run's stop watchdog (src/stop_watchdog.hpp).
+# std::thread: the run's stop watchdog (src/run/stop_watchdog.hpp).
 find_package(Threads REQUIRED)
 
 add_subdirectory(src)

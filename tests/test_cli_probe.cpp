@@ -186,7 +186,7 @@ TEST(CliProbe, DoublingV0DoublesEnergiesAndModuli) {
 
 namespace {
 
-// THEORY.md section 2: with the calibrated kernel and a nearest-neighbour pair range (the
+// docs/theory.md, Part I section 2: with the calibrated kernel and a nearest-neighbour pair range (the
 // example's cutoff) the many-body "liquid" has the bulk modulus of the pair solid and no shear.
 // The example's [potential] section in a periodic fcc case (the example itself is 2D and its
 // groups have 2D vectors, so it cannot simply be switched to 3D with --set).

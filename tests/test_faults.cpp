@@ -34,7 +34,7 @@
 
 #include "support/test_files.hpp"
 
-#include "blow_up_detector.hpp"  // runaway_box_lengths
+#include "run/blow_up_detector.hpp"  // runaway_box_lengths
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_reader.hpp"
@@ -323,7 +323,7 @@ std::string fmt_time(double t) {
 }
 
 // The step of the last good state a failed run names: "the last good state (t = T0, step S0) is
-// checkpointed in ..." (src/run.cpp adds it to every failure); -1 when the message lacks it.
+// checkpointed in ..." (src/run/run.cpp adds it to every failure); -1 when the message lacks it.
 long last_good_step(const std::string& message) {
     std::smatch match;
     if (!std::regex_search(message, match, std::regex(R"(the last good state \(t = \S+, step (\d+)\) is checkpointed)")))
@@ -434,7 +434,7 @@ TEST_P(StopSignal, AnsweredByTheRunAtItsLastCompletedStepWithItsStatusAFinishedF
     EXPECT_LT(seconds, 5.0) << "the stop took " << seconds << " s";
     RecordProperty("stop_seconds", std::to_string(seconds));
     std::cerr << "stop took " << seconds << " s\n";
-    // Answered by the run's own thread between steps or evaluations (src/run.cpp), not by the
+    // Answered by the run's own thread between steps or evaluations (src/run/run.cpp), not by the
     // stop watchdog's take-over after its 0.5 s grace (which would also exit with the status
     // and a checkpoint, but says "the solver was inside one long call" and prints no summary).
     const std::string name = GetParam().signal == SIGTERM ? "SIGTERM" : "SIGINT";

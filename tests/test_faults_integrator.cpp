@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "blow_up_detector.hpp"
+#include "run/blow_up_detector.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/integrator.hpp"
 #include "mesotherm/lattice.hpp"

@@ -60,7 +60,7 @@ INSTANTIATE_TEST_SUITE_P(HexAndFcc, KernelOnLattice, ::testing::Values(2, 3));
 
 TEST(DensityKernel, LucyOnHexAtTwoR0HasTheTheoryExponent) {
     const DensityKernel kernel(PotentialParams{}, 2);
-    EXPECT_NEAR(kernel.exponent(), 2.84, 0.005);  // THEORY.md section 2
+    EXPECT_NEAR(kernel.exponent(), 2.84, 0.005);  // docs/theory.md, Part I section 2
 }
 
 TEST(DensityKernel, IsC2AtItsSupportAndDerivativesMatchFiniteDifferences) {

@@ -1,5 +1,5 @@
 // probe_potential: zero-pressure spacing and affine moduli on the reference lattice, checked
-// against the analytic limits of THEORY.md sections 1-3 and against ConservativePotential.
+// against the analytic limits of docs/theory.md, Part I sections 1-3, and against ConservativePotential.
 #include <gtest/gtest.h>
 
 #include <cmath>

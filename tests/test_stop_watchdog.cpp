@@ -28,7 +28,7 @@
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_reader.hpp"
 #include "mesotherm/run.hpp"
-#include "stop_watchdog.hpp"
+#include "run/stop_watchdog.hpp"
 #include "support/test_files.hpp"
 
 namespace mesotherm {

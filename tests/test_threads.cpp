@@ -15,7 +15,7 @@
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
 #include "linear/open_mpi_leak_hooks.hpp"  // the AMG block solver starts MPI
-#include "threading.hpp"
+#include "core/threading.hpp"
 
 namespace mesotherm {
 namespace {

@@ -13,7 +13,7 @@
 #include "mesotherm/lattice.hpp"
 #include "mesotherm/model.hpp"
 #include "support/configurations.hpp"
-#include "threading.hpp"
+#include "core/threading.hpp"
 
 namespace mesotherm {
 namespace {

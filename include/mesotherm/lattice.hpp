@@ -21,7 +21,7 @@ std::string to_string(LatticeKind kind);
 int lattice_dimension(LatticeKind kind);
 /// Number of nearest neighbours: hex 6, square 4, fcc 12, simple cubic 6.
 int coordination_number(LatticeKind kind);
-/// The reference lattice of THEORY.md for dimension @p dim: hex in 2D, fcc in 3D.
+/// The reference lattice of docs/theory.md (Part I) for dimension @p dim: hex in 2D, fcc in 3D.
 LatticeKind reference_lattice(int dim);
 
 /// A lattice request: kind, conventional cells per axis and nearest-neighbour spacing.

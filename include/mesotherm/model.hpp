@@ -33,7 +33,7 @@ struct EnergyFlows {
     double prescribed_work = 0.0;    ///< work done by the holders of held-velocity groups
     double external_work = 0.0;      ///< work of external forces on free particles
     /// Energy the paper closure creates with a temperature-dependent potential: the integral of
-    /// sum_i (dE/dT_i) dT_i/dt (zero with the consistent closure; THEORY.md 5).
+    /// sum_i (dE/dT_i) dT_i/dt (zero with the consistent closure; docs/theory.md, Part II section 7).
     double closure_defect = 0.0;
     /// Energy put in through the boundaries: reservoir heat + prescribed work + external work
     /// (H(t) - H(0) should equal it).
@@ -74,7 +74,7 @@ const std::vector<ParticleFieldInfo>& particle_field_catalog();
 /// The catalog entry named @p name, or nullptr when there is none.
 const ParticleFieldInfo* find_particle_field(const std::string& name);
 
-/// The model of THEORY.md: a sum of Terms (conservative forces, dissipation with its heating,
+/// The model of docs/theory.md: a sum of Terms (conservative forces, dissipation with its heating,
 /// conduction, loads, kinematics, and any a host adds) over one System, with group conditions.
 ///
 /// Split (each term states its own, see TermParts): explicit = the conservative and external

@@ -6,7 +6,7 @@
 #include "mesotherm/error.hpp"
 #include "mesotherm/pair_geometry.hpp"
 #include "mesotherm/physics/velocity_gradient.hpp"
-#include "threading.hpp"
+#include "core/threading.hpp"
 
 namespace mesotherm {
 

@@ -5,7 +5,7 @@
 
 #include "mesotherm/error.hpp"
 #include "mesotherm/pair_geometry.hpp"
-#include "threading.hpp"
+#include "core/threading.hpp"
 
 namespace mesotherm {
 namespace {

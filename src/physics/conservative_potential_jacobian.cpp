@@ -8,7 +8,7 @@
 
 #include "mesotherm/error.hpp"
 #include "mesotherm/physics/conservative_potential.hpp"
-#include "threading.hpp"
+#include "core/threading.hpp"
 
 namespace mesotherm {
 namespace {

@@ -8,7 +8,7 @@
 
 #include "mesotherm/error.hpp"
 #include "physics/rheology.hpp"
-#include "threading.hpp"
+#include "core/threading.hpp"
 
 namespace mesotherm {
 namespace {

@@ -6,7 +6,7 @@
 #include "mesotherm/error.hpp"
 #include "mesotherm/physics/dissipation.hpp"
 #include "physics/rheology.hpp"
-#include "threading.hpp"
+#include "core/threading.hpp"
 
 namespace mesotherm {
 namespace {

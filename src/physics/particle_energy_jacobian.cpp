@@ -3,7 +3,7 @@
 #include "mesotherm/error.hpp"
 #include "mesotherm/physics/mixing.hpp"
 #include "mesotherm/physics/pair_potential.hpp"
-#include "threading.hpp"
+#include "core/threading.hpp"
 
 namespace mesotherm {
 

@@ -60,7 +60,7 @@ def check_time_dependent(group, where, unit, integer=False):
 
 def expected_times(case):
     """The frame times the case asks for, from its own [run] t_end and output_interval (not from
-    the file): t = 0, then every output_interval, the last one at t_end (src/run.cpp)."""
+    the file): t = 0, then every output_interval, the last one at t_end (src/run/run.cpp)."""
     with open(os.path.join(HERE, case + ".toml"), "rb") as f:
         run = tomllib.load(f)["run"]
     t_end, interval = float(run["t_end"]), float(run["output_interval"])

@@ -17,7 +17,7 @@
 #include "mesotherm/lattice.hpp"
 #include "mesotherm/model_options.hpp"
 #include "mesotherm/physics/potential_params.hpp"
-#include "mesotherm/run.hpp"
+#include "mesotherm/run_options.hpp"
 #include "mesotherm/system.hpp"
 
 namespace mesotherm {

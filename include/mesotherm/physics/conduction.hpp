@@ -1,6 +1,6 @@
 #pragma once
 /// @file conduction.hpp
-/// @brief Heat conduction Q_i = sum_j kappa Psi(r_ij) (T_j - T_i) and the temperature closures (THEORY.md 5).
+/// @brief Heat conduction Q_i = sum_j kappa Psi(r_ij) (T_j - T_i) and the temperature closures (docs/theory.md, Part II sections 6-7).
 ///
 /// Psi is the compact bump of velocity_gradient.hpp normalised to Psi(r0) = 1, so kappa is the
 /// conductance of a bond of the reference length. Every pair exchanges equal and opposite

@@ -1,6 +1,6 @@
 #pragma once
 /// @file conservative_potential.hpp
-/// @brief The mixed potential E(x, T) of THEORY.md sections 1-3 (corrected eq. 12):
+/// @brief The mixed potential E(x, T) of docs/theory.md, Part I sections 1-3 (corrected eq. 12):
 /// E = sum_i [ alpha(T_i) (1/2) sum_j phi_ij + beta(T_i) V*(n_i) ], beta = 1 - alpha.
 
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file dissipation.hpp
-/// @brief The dissipation function D(x, v), its forces, heating and exact derivatives (THEORY.md 4-5).
+/// @brief The dissipation function D(x, v), its forces, heating and exact derivatives (docs/theory.md, Part II sections 2-5).
 ///
 /// D = sum_i D_i with D_i = w_i chi_i Q(S_i), Q(S) = eta |dev S|^2 + (zeta/2) (tr S)^2,
 /// dev in D dimensions, S_i = sym L_i and chi_i the fit confidence of the GradientStencil.

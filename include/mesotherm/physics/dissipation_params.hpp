@@ -1,6 +1,6 @@
 #pragma once
 /// @file dissipation_params.hpp
-/// @brief Parameters of the dissipation function (THEORY.md section 4), a plain struct.
+/// @brief Parameters of the dissipation function (docs/theory.md, Part II section 2), a plain struct.
 
 #include <string>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file heat_params.hpp
-/// @brief Parameters of heating, heat conduction and the temperature closure (THEORY.md section 5).
+/// @brief Parameters of heating, heat conduction and the temperature closure (docs/theory.md, Part II sections 4, 6 and 7).
 
 #include <string>
 

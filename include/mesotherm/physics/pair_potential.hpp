@@ -1,6 +1,6 @@
 #pragma once
 /// @file pair_potential.hpp
-/// @brief Pair potentials of THEORY.md section 1: Lennard-Jones (eq. 2) and Ostermeyer (eq. 1).
+/// @brief Pair potentials of docs/theory.md, Part I section 1 (equation numbers are the paper's): Lennard-Jones (eq. 2) and Ostermeyer (eq. 1).
 ///
 /// Both are written phi(r) = R(r) - s A(r), with repulsion R = V0 (r0/r)^12 S(r) and
 /// attraction A = 2 V0 (r0/r)^6 S(r), S the C2 switching polynomial over the last 20% of the

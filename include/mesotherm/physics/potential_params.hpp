@@ -1,6 +1,6 @@
 #pragma once
 /// @file potential_params.hpp
-/// @brief Parameters of the conservative potential (THEORY.md sections 1-3), a plain struct.
+/// @brief Parameters of the conservative potential (docs/theory.md, Part I sections 1-3), a plain struct.
 
 #include <string>
 

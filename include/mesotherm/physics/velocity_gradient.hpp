@@ -1,6 +1,6 @@
 #pragma once
 /// @file velocity_gradient.hpp
-/// @brief Per-particle velocity gradient L_i = B_i A_i^-1 by weighted least squares (THEORY.md 4).
+/// @brief Per-particle velocity gradient L_i = B_i A_i^-1 by weighted least squares (docs/theory.md, Part II section 1).
 ///
 /// With d_ij = x_j - x_i (minimum image), u_ij = v_j - v_i and Phi_ij = Phi(r_ij), L_i minimises
 /// sum_j Phi_ij |u_ij - L d_ij|^2, so L_i = B_i A_i^-1 with A_i = sum_j Phi_ij d_ij d_ij^T and

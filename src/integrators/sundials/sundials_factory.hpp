@@ -1,7 +1,7 @@
 #pragma once
 /// @file sundials_factory.hpp
 /// @brief Constructors of the SUNDIALS back ends, declared without SUNDIALS headers so that
-///        src/integrator.cpp stays free of them.
+///        src/integrators/integrator.cpp stays free of them.
 
 #include <memory>
 

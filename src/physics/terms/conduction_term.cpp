@@ -2,7 +2,7 @@
 
 #include "mesotherm/physics/conduction.hpp"
 #include "mesotherm/physics/velocity_gradient.hpp"
-#include "threading.hpp"
+#include "core/threading.hpp"
 
 namespace mesotherm {
 namespace {

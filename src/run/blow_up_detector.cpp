@@ -1,4 +1,4 @@
-#include "blow_up_detector.hpp"
+#include "run/blow_up_detector.hpp"
 
 #include <cmath>
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "compare_reference.hpp"
+#include "compare/compare_reference.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/simulation.hpp"
 

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "compare_reference.hpp"
+#include "compare/compare_reference.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/simulation.hpp"

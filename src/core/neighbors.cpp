@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "mesotherm/error.hpp"
-#include "threading.hpp"
+#include "core/threading.hpp"
 
 namespace mesotherm {
 namespace {

@@ -1,4 +1,4 @@
-#include "stop_watchdog.hpp"
+#include "run/stop_watchdog.hpp"
 
 #include <chrono>
 #include <utility>
