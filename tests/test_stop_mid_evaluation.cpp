@@ -122,9 +122,9 @@ TEST_P(StopMidStep, StopsAtTheLastCompletedStepWhoseEnergyNeedsNoEvaluation) {
     EXPECT_GE(t, 0.02);
     EXPECT_LT(t, 1.0);
     const Vector y = Eigen::Map<const Vector>(sim.state(), sim.model().layout().size());
-    const std::int64_t evaluations = sim.model().counters().evaluations;
+    const std::int64_t evaluations = dynamic_cast<const Model&>(sim.model()).counters().evaluations;
     const EnergyParts energy = sim.energy();
-    EXPECT_EQ(sim.model().counters().evaluations, evaluations) << "the stopped step's energy was evaluated again";
+    EXPECT_EQ(dynamic_cast<const Model&>(sim.model()).counters().evaluations, evaluations) << "the stopped step's energy was evaluated again";
     const EnergyParts expected = fresh_energy(system, y.data(), t);
     EXPECT_NEAR(energy.potential, expected.potential, 1e-12 * std::abs(expected.potential));
     EXPECT_NEAR(energy.dissipation_rate, expected.dissipation_rate, 1e-12 * std::abs(expected.dissipation_rate));

@@ -9,36 +9,11 @@
 #include <vector>
 
 #include "mesotherm/model_options.hpp"
-#include "mesotherm/ode_problem.hpp"
+#include "mesotherm/particle_model.hpp"
 #include "mesotherm/system.hpp"
 #include "mesotherm/term.hpp"
 
 namespace mesotherm {
-
-/// The parts of the total energy H = kinetic + potential + thermal at one state.
-struct EnergyParts {
-    double kinetic = 0.0;            ///< sum_i m_i |v_i|^2 / 2
-    double potential = 0.0;          ///< conservative energy E(x, T): pair plus many-body, mixed
-    double thermal = 0.0;            ///< sum_i c_i T_i
-    double dissipation_rate = 0.0;   ///< D (the mechanical power lost is 2 D)
-    /// H = kinetic + potential + thermal.
-    double total() const { return kinetic + potential + thermal; }
-};
-
-/// Energy that entered or left through the boundaries since the start, integrated over the
-/// accepted steps with the trapezoidal rule (see docs/theory.md, "Energy budget").
-struct EnergyFlows {
-    double dissipated = 0.0;         ///< integral of 2 D: mechanical energy turned into heat
-    double reservoir_heat = 0.0;     ///< heat put in by held-temperature groups (negative: removed)
-    double prescribed_work = 0.0;    ///< work done by the holders of held-velocity groups
-    double external_work = 0.0;      ///< work of external forces on free particles
-    /// Energy the paper closure creates with a temperature-dependent potential: the integral of
-    /// sum_i (dE/dT_i) dT_i/dt (zero with the consistent closure; docs/theory.md, Part II section 7).
-    double closure_defect = 0.0;
-    /// Energy put in through the boundaries: reservoir heat + prescribed work + external work
-    /// (H(t) - H(0) should equal it).
-    double supplied() const { return reservoir_heat + prescribed_work + external_work; }
-};
 
 /// Work the model did, counted over its lifetime (every evaluation, the model's own included).
 struct ModelCounters {
@@ -50,29 +25,6 @@ struct ModelCounters {
     std::int64_t skin_violations = 0;  ///< trial states refused for moving a particle beyond an interaction range
     std::int64_t trial_rebuilds = 0;   ///< neighbour lists rebuilt at a trial state beyond half the skin
 };
-
-/// Per-particle fields at one state, for output and analysis (each of length N).
-struct ParticleFields {
-    Vector pair_weight;        ///< alpha(T_i): 1 solid-like, 0 liquid-like (the phase)
-    Vector potential_energy;   ///< e_i, particle i's share of E (sums to the potential energy)
-    Vector density;            ///< n_i, the many-body local density
-    Vector heating_power;      ///< heat into particle i: dissipative heating q_i plus conduction Q_i
-    Vector strain_rate;        ///< |S_i| (Frobenius norm of the local strain-rate tensor; 0 without dissipation)
-};
-
-/// One field of ParticleFields as outputs name it (`[run] fields`, H5MD, ParaView).
-struct ParticleFieldInfo {
-    const char* name;                     ///< "phase", "potential_energy", ...
-    const char* unit;                     ///< H5MD unit string in reduced units ("" when dimensionless)
-    Vector ParticleFields::*member;       ///< where the values are
-};
-
-/// Every output field of ParticleFields: phase (the pair weight alpha), potential_energy,
-/// density, heating_power, strain_rate.
-const std::vector<ParticleFieldInfo>& particle_field_catalog();
-
-/// The catalog entry named @p name, or nullptr when there is none.
-const ParticleFieldInfo* find_particle_field(const std::string& name);
 
 /// The model of docs/theory.md: a sum of Terms (conservative forces, dissipation with its heating,
 /// conduction, loads, kinematics, and any a host adds) over one System, with group conditions.
@@ -87,24 +39,35 @@ const ParticleFieldInfo* find_particle_field(const std::string& name);
 /// between steps, in step_accepted(); a trial state that moved a particle more than half the
 /// skin since the list was built is refused with a recoverable Error, so adaptive integrators
 /// retry a smaller step (docs/theory.md, "Neighbour lists and pure evaluation").
-class Model final : public OdeProblem {
+class Model final : public ParticleModel {
 public:
     /// Takes a copy of @p system; validates everything (groups named in conditions must exist).
-    Model(const System& system, const ModelOptions& options);
+    /// @p host_terms are built after the built-in terms; @p particle_ids (one per particle,
+    /// default 0 .. N-1) are the ids messages name and term factories see.
+    Model(const System& system, const ModelOptions& options, const std::vector<TermFactory>& host_terms = {},
+          std::vector<int> particle_ids = {});
     ~Model() override;
     Model(const Model&) = delete;
     Model& operator=(const Model&) = delete;
 
     /// Adds a host's own term after the built-in ones (before the first step; the neighbour
     /// list grows to the term's range). Its results enter rhs, Jacobian, products and energy.
-    void add_term(std::unique_ptr<Term> term);
+    void add_term(std::unique_ptr<Term> term) override;
+    /// Adds the term @p factory builds for this model's particles (nothing when it returns null).
+    void add_term(const TermFactory& factory) override;
 
     /// The starting state built from the system, with held velocities and temperatures applied.
-    Vector initial_state() const;
+    Vector initial_state() const override;
     /// The system this model was built from (positions etc. as given, not as integrated).
-    const System& system() const;
+    const System& system() const override;
     /// The options this model was built with.
-    const ModelOptions& options() const;
+    const ModelOptions& options() const override;
+    /// 0 .. N-1, or the ids given at construction.
+    const std::vector<int>& particle_ids() const override;
+    /// A copy of @p whole: one process holds the whole state.
+    Vector local_part(const double* whole) const override;
+    /// A copy of @p y.
+    Vector gather(const double* y) const override;
 
     StateLayout layout() const override;
     void rhs(double t, const double* y, double* ydot, RhsPart part) override;
@@ -130,15 +93,21 @@ public:
     /// when a particle moved more than half the skin since the last build. Integrators do this
     /// in step_accepted(); call it before evaluating far from the last accepted state (a
     /// restart, a perturbed configuration, a host integrator that has no accepted-step hook).
-    void prepare_state(const double* y);
+    void prepare_state(const double* y) override;
     /// Watches @p flag (null: none; it must outlive its use here). Once it is true, the
     /// evaluations integrators ask for (rhs, Jacobian, products, preconditioner) throw
     /// StopRequested between terms, so a stop need not wait for a long evaluation to end;
     /// energy_parts(), particle_fields() and total_forces() always complete.
-    void set_stop_flag(const std::atomic<bool>* flag);
+    void set_stop_flag(const std::atomic<bool>* flag) override;
+    /// True: one process holds every particle.
+    bool stops_within_steps() const override { return true; }
+    bool any_process(bool value) const override { return value; }
+    int largest_on_any_process(int value) const override { return value; }
+    void on_root(const std::function<void()>& body) const override { body(); }
+    void agree_on_failure(const std::function<void()>& body) const override { body(); }
     /// Kinetic, potential and thermal energy and the dissipation rate at (t, y); reuses the
     /// last evaluation when that was at the same point.
-    EnergyParts energy_parts(const double* y, double t = 0.0);
+    EnergyParts energy_parts(const double* y, double t = 0.0) override;
     /// Declares particles [@p owned, N) ghost copies of particles another process owns (a
     /// DistributedModel's local model): they are evaluated, since the owned particles'
     /// neighbours need them, but left out of the energies, flows and dissipation rate, which
@@ -167,15 +136,15 @@ public:
     /// The neighbour list's skin (options().skin times r0).
     double neighbor_skin() const;
     /// Boundary flows accumulated over the accepted steps so far.
-    const EnergyFlows& flows() const;
+    EnergyFlows flows() const override;
     /// Restarts the flow accumulators (e.g. after resetting an integrator), starting at (t, y).
-    void reset_flows(double t, const double* y);
+    void reset_flows(double t, const double* y) override;
     /// Continues the accounting of an earlier run (restart from a checkpoint).
-    void restore_flows(const EnergyFlows& flows);
+    void restore_flows(const EnergyFlows& flows) override;
     /// Phase, potential energy, density, heating power and strain-rate magnitude of every particle at @p y.
-    ParticleFields particle_fields(const double* y, double t = 0.0);
+    ParticleFields particle_fields(const double* y, double t = 0.0) override;
     /// Forces (conservative + dissipative + external) on every particle at (t, y), D x N.
-    Matrix total_forces(const double* y, double t = 0.0);
+    Matrix total_forces(const double* y, double t = 0.0) override;
 
 private:
     struct Impl;

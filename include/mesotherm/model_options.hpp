@@ -84,6 +84,10 @@ struct ModelOptions {
     VelocityBlock velocity_block = VelocityBlock::Scalar;
     /// Scalar and Compact blocks: stencil members closer than this (units of r0) enter the block.
     double compact_block_radius = 1.5;
+    /// MPI runs: particles are cut afresh among the processes (and migrate) once the ghosts over
+    /// all processes exceed this factor times their count just after the last cut (flowing
+    /// matter spreads each domain); 0: never (costs, not results; docs/scaling.md).
+    double rebalance_ghost_growth = 1.5;
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.
     void validate() const;

@@ -14,21 +14,25 @@
 
 #include "mesotherm/integrator.hpp"
 #include "mesotherm/model.hpp"
+#include "mesotherm/particle_model.hpp"
 
 namespace mesotherm {
 
 class Communicator;
-class DistributedModel;
 
-/// A running simulation. Owns its Model and Integrator (and through it its SUNDIALS context):
+/// A running simulation. Owns its model and integrator (and through it its SUNDIALS context):
 /// two Simulations in one process, on one thread or two, never share state.
 ///
-/// Given a communicator of P > 1 processes, the simulation is distributed (DistributedModel):
-/// every process constructs it with the same whole system and calls every method below in the
-/// same order (they are collective). state(), positions(), velocities() and temperatures() are
-/// then this process's part (particle_ids() says which particles); gathered_state(),
-/// gathered_fields() and gathered_forces() give the whole, in particle-id order, on rank 0.
-/// With no communicator, or one of one process, it runs serially as always.
+/// It runs on the processes of a communicator (none, or one of one process: this process
+/// alone). Every process constructs it with the same whole system and calls every method below
+/// in the same order (they are collective). state(), positions(), velocities() and
+/// temperatures() are this process's part (particle_ids() says which particles; on one
+/// process, all of them in id order); gathered_state(), gathered_fields() and
+/// gathered_forces() give the whole, in particle-id order, on the root (rank 0).
+///
+/// On several processes the particles migrate as they move: when the model says a new cut
+/// pays (ParticleModel::rebalance_due), advance_to() re-cuts at the time it reached and
+/// starts the integrator afresh from the same state (stats() keep counting across).
 class Simulation {
 public:
     /// Builds the model from @p system and @p model, and an integrator starting at @p t0, on
@@ -70,10 +74,10 @@ public:
     /// @p flows continues the energy accounting of an earlier run (its totals, on every process).
     void restart(double t, const double* y, const EnergyFlows& flows = {});
 
-    /// True when the state is spread over several processes.
-    bool distributed() const;
-    /// The communicator when distributed(), else null.
+    /// The communicator the state is spread over, or null for a simulation on one process.
     const Communicator* communicator() const;
+    /// Processes the state is spread over (1: this process alone).
+    int processes() const;
     /// True on the process that writes files and prints: rank 0, or the only process.
     bool is_root() const;
     /// The whole system the simulation was built from (box, masses, groups; initial state).
@@ -88,13 +92,23 @@ public:
     /// The total forces now (D x N), on the root (empty elsewhere). Collective.
     Matrix gathered_forces();
 
-    /// The physics (owned). Serial simulations only: throws mesotherm::Error when distributed().
-    Model& model();
-    /// The physics (owned). Serial simulations only: throws mesotherm::Error when distributed().
-    const Model& model() const;
-    /// The problem the integrator advances (the Model, or the DistributedModel).
+    /// The physics (owned), on one process or many; add a host's terms here (add_term).
+    ParticleModel& model();
+    /// The physics (owned).
+    const ParticleModel& model() const;
+    /// The problem the integrator advances (the model).
     OdeProblem& problem();
-    Integrator& integrator();                            ///< the time integrator (owned)
+    /// The time integrator (owned). Replaced when particles migrate: do not keep the reference
+    /// across advance_to(); set stop flags and step checks through the Simulation.
+    Integrator& integrator();
+    /// Watches @p flag (null: none): once raised, advance_to() and step() end with
+    /// StopRequested, within the step under way where the model can stop alone, else at the
+    /// next step. Kept across migrations.
+    void set_stop_flag(const std::atomic<bool>* flag);
+    /// Called after every accepted internal step (see Integrator::set_step_check); kept across migrations.
+    void set_step_check(StepCheck check);
+    /// Re-cuts so far (particles migrated between processes); 0 on one process.
+    std::int64_t rebalances() const;
     const IntegratorOptions& integrator_options() const; ///< the options the integrator was built with
 
 private:

@@ -17,6 +17,7 @@
 #include "mesotherm/neighbors.hpp"
 #include "mesotherm/ode_problem.hpp"
 #include "mesotherm/pair_geometry.hpp"
+#include "mesotherm/particle_fields.hpp"
 #include "mesotherm/physics/jacobian_sink.hpp"
 #include "mesotherm/types.hpp"
 
@@ -97,6 +98,13 @@ public:
     virtual bool reads(const Term& /*other*/) const { return false; }
     /// True when the term's outputs depend on the velocities.
     virtual bool depends_on_velocity() const { return false; }
+    /// The power its forces put into the owned particles at @p state when they come from
+    /// outside the system (external loads: the energy budget's external work); 0 for forces
+    /// that are part of the system's own energy or dissipation. Called after evaluate().
+    virtual double external_power(const TermState& /*state*/) const { return 0.0; }
+    /// Fills the per-particle output fields the term knows (each of length N) at @p state, the
+    /// state of its last evaluate(); the model fills heating_power itself.
+    virtual void fill_fields(const TermState& /*state*/, ParticleFields& /*fields*/) const {}
 
     /// Adds the term's outputs at @p state to @p out.
     virtual void evaluate(const TermState& state, TermOutputs& out) = 0;

@@ -199,8 +199,7 @@ namespace {
 
 std::string description_of(Simulation& simulation) {
     std::string text = simulation.integrator().description();
-    if (simulation.distributed())
-        text += fmt::format(", {} MPI processes", simulation.communicator()->size());
+    if (simulation.processes() > 1) text += fmt::format(", {} MPI processes", simulation.processes());
     return text;
 }
 
@@ -254,8 +253,9 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
     if (!quiet && terminal) std::cerr << '\n';
     if (prints) std::cout << summary(result, start, description_of(simulation));
     if (result.interrupted) {
-        if (!prints) return exit_status_after_signal(stop.signal.load());
-        const int signal = stop.signal.load();
+        // The signal any process received (mpirun passes it to some processes before others).
+        const int signal = simulation.model().largest_on_any_process(stop.signal.load());
+        if (!prints) return exit_status_after_signal(signal);
         std::cerr << "mesotherm: stopped by " << (signal == SIGTERM ? "SIGTERM" : "SIGINT") << " at t = " << result.time
                   << "; continue with: mesotherm restart " << result.checkpoint << "\n";
         return exit_status_after_signal(signal);

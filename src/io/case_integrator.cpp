@@ -144,6 +144,13 @@ std::vector<OptionSpec> integrator_options() {
                     "rebuilt once a particle moved half of it (costs, not results)",
                     "0.5")
             .with_range("> 0 (units of r0)"),
+        real_option(i, "rebalance_ghost_growth", MESOTHERM_CASE_FIELD(model.rebalance_ghost_growth),
+                    Range::non_negative(),
+                    "MPI runs: the particles are cut afresh among the processes, and migrate to their new owners, "
+                    "once the ghost copies over all processes exceed this factor times their count after the last "
+                    "cut; 0: never (costs, not results)",
+                    "2.0")
+            .with_range("0 or > 1"),
         boolean_option(i, "implicit_kinematics", MESOTHERM_CASE_FIELD(model.implicit_kinematics),
                        "`arkode-imex` split: true puts x' = v into the implicit part with the dissipation, false "
                        "keeps it explicit with the conservative forces (docs/theory.md, \"IMEX split\")"),

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numeric>
 
 #include <fmt/format.h>
 
@@ -10,8 +11,6 @@
 #include "mesotherm/physics/mixing.hpp"
 #include "mesotherm/physics/velocity_gradient.hpp"
 #include "model/model_impl.hpp"
-#include "physics/terms/conduction_term.hpp"
-#include "physics/terms/kinematics_term.hpp"
 
 namespace mesotherm {
 namespace {
@@ -49,6 +48,8 @@ void ModelOptions::validate() const {
     heat.validate();
     require(skin > 0.0 && std::isfinite(skin), "model: skin must be positive, got " + std::to_string(skin));
     require(amg_cycles >= 1, "model: amg_cycles must be >= 1, got " + std::to_string(amg_cycles));
+    require(rebalance_ghost_growth == 0.0 || (std::isfinite(rebalance_ghost_growth) && rebalance_ghost_growth > 1.0),
+            "model: rebalance_ghost_growth must be 0 (never) or above 1, got " + std::to_string(rebalance_ghost_growth));
     require(std::isfinite(compact_block_radius) && compact_block_radius >= 1.0,
             "model: compact_block_radius must be >= 1 (units of r0), got " + std::to_string(compact_block_radius));
     for (const GroupCondition& c : conditions) {
@@ -60,19 +61,25 @@ void ModelOptions::validate() const {
     }
 }
 
-Model::Impl::Impl(const System& sys, const ModelOptions& opts)
+Model::Impl::Impl(const System& sys, const ModelOptions& opts, const std::vector<TermFactory>& host_terms,
+                  std::vector<int> ids)
     : system(sys),
       options((opts.validate(), opts)),
       layout{sys.dim(), sys.size()},
+      particle_ids(std::move(ids)),
       neighbors(builtin_range(opts), opts.skin * opts.potential.r0) {
     system.validate(0.5 * options.potential.r0);
     const int n = system.size(), dim = system.dim();
+    if (particle_ids.empty()) {
+        particle_ids.resize(std::size_t(n));
+        std::iota(particle_ids.begin(), particle_ids.end(), 0);
+    }
+    require(particle_ids.size() == std::size_t(n), "model: one particle id per particle");
     owned = n;
     held_velocity.assign(n, 0);
     held_temperature.assign(n, 0);
     held_velocity_value = Matrix::Zero(dim, n);
     held_temperature_value = Vector::Zero(n);
-    Matrix external_force = Matrix::Zero(dim, n);
     capacity = Vector::Constant(n, options.heat.capacity);
     for (const GroupCondition& c : options.conditions) {
         for (int i : system.group(c.group).members) {
@@ -84,34 +91,21 @@ Model::Impl::Impl(const System& sys, const ModelOptions& opts)
                 held_temperature[i] = 1;
                 held_temperature_value[i] = c.temperature;
             }
-            external_force.col(i) += c.force.head(dim);
         }
     }
-    for (int i = 0; i < n; ++i) {
-        if (held_velocity[i]) external_force.col(i).setZero();
-    }
-
-    // The built-in terms, one registration line each; evaluation follows this order.
-    auto conservative_term = std::make_unique<ConservativeTerm>(options.potential, dim);
-    conservative = conservative_term.get();
-    register_term(std::move(conservative_term));
-    const bool dissipative = options.dissipation_enabled && (options.dissipation.eta > 0.0 || options.dissipation.zeta > 0.0);
-    if (dissipative) {
-        auto term = std::make_unique<DissipationTerm>(options.dissipation, options.heat.heating, options.potential.r0,
-                                                      options.potential.V0, *conservative);
-        dissipation = term.get();
-        register_term(std::move(term));
-    }
-    if (options.heat.conductivity > 0.0)
-        register_term(std::make_unique<ConductionTerm>(options.heat, options.potential.r0));
-    if (!external_force.isZero(0.0)) {
-        auto term = std::make_unique<LoadTerm>(std::move(external_force));
-        loads = term.get();
-        register_term(std::move(term));
-    }
-    register_term(std::make_unique<KinematicsTerm>(options.implicit_kinematics ? SplitPart::Implicit : SplitPart::Explicit));
+    // The built-in terms, then the host's; evaluation follows this order.
+    for (const TermFactory& factory : builtin_term_factories())
+        if (std::unique_ptr<Term> term = build_term(factory)) register_term(std::move(term));
+    for (const TermFactory& factory : host_terms)
+        if (std::unique_ptr<Term> term = build_term(factory)) register_term(std::move(term));
+    if (range > neighbors.cutoff()) neighbors = NeighborList(range, options.skin * options.potential.r0);
     neighbors.build(system.box(), system.positions());
     plan_evaluation();
+}
+
+std::unique_ptr<Term> Model::Impl::build_term(const TermFactory& factory) const {
+    require(static_cast<bool>(factory), "model: add_term needs a term factory");
+    return factory(TermContext{system, options, particle_ids, terms});
 }
 
 void Model::Impl::register_term(std::unique_ptr<Term> term) {
@@ -287,7 +281,9 @@ void Model::Impl::update_capacities() {
     }
 }
 
-Model::Model(const System& system, const ModelOptions& options) : impl_(std::make_unique<Impl>(system, options)) {
+Model::Model(const System& system, const ModelOptions& options, const std::vector<TermFactory>& host_terms,
+             std::vector<int> particle_ids)
+    : impl_(std::make_unique<Impl>(system, options, host_terms, std::move(particle_ids))) {
     Vector y = initial_state();
     reset_flows(0.0, y.data());
 }
@@ -298,6 +294,11 @@ void Model::add_term(std::unique_ptr<Term> term) {
     impl_->add_term(std::move(term));
     Vector y = initial_state();
     reset_flows(0.0, y.data());
+}
+
+void Model::add_term(const TermFactory& factory) {
+    std::unique_ptr<Term> term = impl_->build_term(factory);
+    if (term) add_term(std::move(term));
 }
 
 Vector Model::initial_state() const {
@@ -389,40 +390,15 @@ Matrix Model::total_forces(const double* y, double t) {
     return m.outputs.force;
 }
 
-const std::vector<ParticleFieldInfo>& particle_field_catalog() {
-    static const std::vector<ParticleFieldInfo> catalog = {
-        {"phase", "", &ParticleFields::pair_weight},
-        {"potential_energy", "V0", &ParticleFields::potential_energy},
-        {"density", "", &ParticleFields::density},
-        {"heating_power", "V0 tau-1", &ParticleFields::heating_power},
-        {"strain_rate", "tau-1", &ParticleFields::strain_rate},
-    };
-    return catalog;
-}
-
-const ParticleFieldInfo* find_particle_field(const std::string& name) {
-    for (const ParticleFieldInfo& info : particle_field_catalog())
-        if (name == info.name) return &info;
-    return nullptr;
-}
-
 ParticleFields Model::particle_fields(const double* y, double t) {
     Impl& m = *impl_;
     m.evaluate(t, y, RhsPart::Full);
     const int n = m.layout.particles;
-    const ConservativeWorkspace& work = m.conservative->workspace();
     ParticleFields fields;
-    fields.pair_weight.resize(n);
-    for (int i = 0; i < n; ++i) fields.pair_weight[i] = work.alpha[i].value;
-    fields.potential_energy = Eigen::Map<const Vector>(work.particle_energy.data(), n);
-    fields.density = Eigen::Map<const Vector>(work.density.data(), n);
+    for (const ParticleFieldInfo& info : particle_field_catalog()) fields.*info.member = Vector::Zero(n);
+    const TermState state = m.state_at(t, y);
+    for (const std::unique_ptr<Term>& term : m.terms) term->fill_fields(state, fields);
     fields.heating_power = m.outputs.heat;
-    fields.strain_rate = Vector::Zero(n);
-    if (m.dissipation) {
-        const Matrix S =
-            strain_rates(velocity_gradients(m.dissipation->stencil(), m.layout.velocities(y)), m.layout.dim);
-        fields.strain_rate = S.colwise().norm().transpose();
-    }
     return fields;
 }
 
@@ -440,10 +416,11 @@ FlowRates Model::Impl::flow_rates(double t, const double* y) {
     const ConstMatrixMap v = layout.velocities(y);
     FlowRates rates;
     rates.dissipated = 2.0 * outputs.dissipation_rate;
+    const TermState state = state_at(t, y);
+    for (const std::unique_ptr<Term>& term : terms) rates.external += term->external_power(state);
     const bool paper = options.heat.closure == HeatClosure::Paper;
     for (int i = 0; i < owned; ++i) {
         if (held_velocity[i]) rates.prescribed -= outputs.force.col(i).dot(v.col(i));
-        else if (loads) rates.external += loads->forces().col(i).dot(v.col(i));
         if (held_temperature[i]) rates.reservoir -= outputs.heat[i];
         else if (paper) rates.closure += outputs.gradient[i] * outputs.heat[i] / effective_capacity[i];
     }
@@ -480,7 +457,13 @@ void Model::step_accepted(double t, const double* y) {
     m.last_flow_time = t;
 }
 
-const EnergyFlows& Model::flows() const { return impl_->flows; }
+EnergyFlows Model::flows() const { return impl_->flows; }
+
+const std::vector<int>& Model::particle_ids() const { return impl_->particle_ids; }
+
+Vector Model::local_part(const double* whole) const { return Eigen::Map<const Vector>(whole, impl_->layout.size()); }
+
+Vector Model::gather(const double* y) const { return Eigen::Map<const Vector>(y, impl_->layout.size()); }
 
 void Model::set_owned_particles(int owned, std::vector<int> ids) {
     Impl& m = *impl_;
@@ -490,7 +473,7 @@ void Model::set_owned_particles(int owned, std::vector<int> ids) {
     require(ids.empty() || static_cast<int>(ids.size()) == m.layout.particles,
             "Model::set_owned_particles: one id per particle, or none");
     m.owned = owned;
-    m.particle_ids = std::move(ids);
+    if (!ids.empty()) m.particle_ids = std::move(ids);
     // Cached scalars summed over the old set.
     m.evaluated_part = -1;
     m.last_full.valid = false;

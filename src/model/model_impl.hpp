@@ -13,9 +13,7 @@
 #include "mesotherm/neighbors.hpp"
 #include "mesotherm/pair_geometry.hpp"
 #include "mesotherm/term.hpp"
-#include "physics/terms/conservative_term.hpp"
-#include "physics/terms/dissipation_term.hpp"
-#include "physics/terms/load_term.hpp"
+#include "mesotherm/term_factory.hpp"
 
 namespace mesotherm {
 
@@ -44,19 +42,17 @@ struct DerivativeChannels {
 
 
 struct Model::Impl {
-    Impl(const System& system, const ModelOptions& options);
+    Impl(const System& system, const ModelOptions& options, const std::vector<TermFactory>& host_terms,
+         std::vector<int> ids);
 
     System system;
     ModelOptions options;
     StateLayout layout;
     int owned = 0;                        // particles [0, owned) count in sums (Model::set_owned_particles)
-    std::vector<int> particle_ids;        // the ids messages name (empty: the indices)
+    std::vector<int> particle_ids;        // the ids messages name and term factories see
 
     // Terms, in evaluation order, and which of them each part evaluates.
     std::vector<std::unique_ptr<Term>> terms;
-    ConservativeTerm* conservative = nullptr;
-    DissipationTerm* dissipation = nullptr;
-    LoadTerm* loads = nullptr;
     std::array<std::vector<char>, 3> evaluated_for;   // indexed by RhsPart
     std::array<bool, 3> heat_in_part{};               // some term's heat belongs to the part
     bool velocity_feeds_only_kinematics = true;       // velocities reach no output but x'
@@ -132,6 +128,8 @@ struct Model::Impl {
     void register_term(std::unique_ptr<Term> term);
     /// Appends a host's @p term: grows the neighbour range, rebuilds the list and the plan.
     void add_term(std::unique_ptr<Term> term);
+    /// The term @p factory builds for this model's particles (null: none).
+    std::unique_ptr<Term> build_term(const TermFactory& factory) const;
     /// Which terms each part evaluates (after adding terms).
     void plan_evaluation();
     /// The terms' view of state @p y (after evaluate() at y).

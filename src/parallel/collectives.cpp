@@ -1,5 +1,6 @@
 #include "parallel/collectives.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "mesotherm/error.hpp"
@@ -108,6 +109,13 @@ std::vector<double> gather_to_root(MPI_Comm comm, const std::vector<double>& loc
 
 std::vector<int> gather_to_root(MPI_Comm comm, const std::vector<int>& local) {
     return gather_values(comm, local, MPI_INT);
+}
+
+void broadcast_from_root(MPI_Comm comm, double* values, std::int64_t count) {
+    // In pieces of at most 2^30 values: MPI counts are int.
+    constexpr std::int64_t piece = std::int64_t(1) << 30;
+    for (std::int64_t start = 0; start < count; start += piece)
+        MPI_Bcast(values + start, static_cast<int>(std::min(piece, count - start)), MPI_DOUBLE, 0, comm);
 }
 
 }  // namespace mesotherm

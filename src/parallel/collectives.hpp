@@ -26,6 +26,9 @@ bool all_ranks(MPI_Comm comm, bool value);
 /// (a SUNDIALS callback returns the same code everywhere) and none waits for the others forever.
 void agree_on_failure(MPI_Comm comm, const std::function<void()>& body);
 
+/// Every rank receives rank 0's @p count values of @p values (in place).
+void broadcast_from_root(MPI_Comm comm, double* values, std::int64_t count);
+
 /// Rank 0 receives every rank's @p local values, concatenated in rank order (empty elsewhere).
 std::vector<double> gather_to_root(MPI_Comm comm, const std::vector<double>& local);
 /// The same for integers.

@@ -108,6 +108,16 @@ struct DistributedModel::Impl {
     int setup_part = -1;  // -1: none yet
 
     std::int64_t exchanges = 0;
+    std::vector<TermFactory> host_terms;   // built into every local model after the built-in terms
+    std::int64_t rebalance_count = 0;
+    std::int64_t ghosts_after_cut = 0;     // over every rank, just after the last cut
+    Vector owned_at_rebuild;               // the owned state the ghost set was made for
+    double rebuilt_at = 0.0;               // and its time
+
+    /// Assigns every particle an owner by a count-balanced bisection of @p positions (D x N).
+    void cut(const Matrix& positions);
+    /// The interaction range and skin as the serial model sees them (built-in and host terms).
+    void measure_range();
 
     void fill(const double* owned_state, Vector& target) {
         halo->fill(owned_layout, owned_state, local_layout, target.data());
@@ -134,22 +144,38 @@ DistributedModel::Impl::Impl(const System& sys, const ModelOptions& opts, const 
     MPI_Comm_size(comm, &size);
     options.validate();
     system.validate(0.5 * options.potential.r0);
-    const std::vector<int> owner = bisect_by_count(system.box(), system.positions(), size);
-    for (int i = 0; i < system.size(); ++i)
-        if (owner[i] == rank) owned_ids.push_back(i);
-    owned_layout = StateLayout{system.dim(), static_cast<int>(owned_ids.size())};
-    owner_of = owner;
-    index_at_owner.resize(system.size());
-    first_particle.assign(std::size_t(size) + 1, 0);
-    {
-        std::vector<int> next(size, 0);
-        for (int i = 0; i < system.size(); ++i) index_at_owner[i] = next[owner[i]]++;
-        for (int r = 0; r < size; ++r) first_particle[r + 1] = first_particle[r] + next[r];
-    }
+    cut(system.positions());
     global_amg = options.block_solver != BlockSolver::SparseLu;
     group_members_of.resize(system.size());
     for (std::size_t g = 0; g < system.groups().size(); ++g)
         for (int i : system.groups()[g].members) group_members_of[i].push_back(static_cast<int>(g));
+}
+
+void DistributedModel::Impl::cut(const Matrix& positions) {
+    const std::vector<int> owner = bisect_by_count(system.box(), positions, size);
+    owned_ids.clear();
+    for (int i = 0; i < system.size(); ++i)
+        if (owner[i] == rank) owned_ids.push_back(i);
+    owned_layout = StateLayout{system.dim(), static_cast<int>(owned_ids.size())};
+    owner_of = owner;
+    index_at_owner.assign(std::size_t(system.size()), 0);
+    first_particle.assign(std::size_t(size) + 1, 0);
+    std::vector<int> next(size, 0);
+    for (int i = 0; i < system.size(); ++i) index_at_owner[i] = next[owner[i]]++;
+    for (int r = 0; r < size; ++r) first_particle[r + 1] = first_particle[r] + next[r];
+    // The global numbering moved: the distributed AMG solvers start afresh at the next setup.
+    velocity_amg.reset();
+    temperature_amg.reset();
+    setup_part = -1;
+}
+
+void DistributedModel::Impl::measure_range() {
+    // From a model of one particle: the terms' ranges do not depend on the particles.
+    System probe(system.box(), Matrix(system.positions().col(0)));
+    for (const Group& g : system.groups()) probe.add_group(g.name, std::vector<int>{});
+    const Model sample(probe, options, host_terms, {0});
+    range = sample.interaction_range();
+    skin = sample.neighbor_skin();
 }
 
 DistributedModel::Impl::~Impl() {
@@ -175,6 +201,8 @@ System DistributedModel::Impl::local_system(const double* local_state) const {
 
 void DistributedModel::Impl::rebuild(double t, const double* y_owned, bool keep_flows) {
     const Matrix x = owned_layout.positions(y_owned);
+    owned_at_rebuild = Eigen::Map<const Vector>(y_owned, owned_layout.size());
+    rebuilt_at = t;
     halo = std::make_unique<Halo>(comm, system.box(), x, owned_ids, 2.0 * range + skin);
     local_layout = StateLayout{system.dim(), owned_layout.particles + halo->ghosts()};
     for (Vector* w : {&y, &ydot, &v, &jv, &r, &z}) w->setZero(local_layout.size());
@@ -187,9 +215,9 @@ void DistributedModel::Impl::rebuild(double t, const double* y_owned, bool keep_
         earlier_rebuilds += local->neighbor_rebuilds();
         earlier_evaluations += local->model_evaluations();
     }
-    agree_on_failure(comm, [&] {
-        auto fresh = std::make_unique<Model>(local_system(y.data()), options);
-        fresh->set_owned_particles(owned_layout.particles, local_ids);
+    mesotherm::agree_on_failure(comm, [&] {
+        auto fresh = std::make_unique<Model>(local_system(y.data()), options, host_terms, local_ids);
+        fresh->set_owned_particles(owned_layout.particles);
         fresh->reset_flows(t, y.data());
         if (keep_flows) fresh->restore_flows(flows);
         // The integrator may go on with the preconditioner it set up (its jok): the new local
@@ -236,12 +264,7 @@ void DistributedModel::Impl::require_within_skin(const double* y_owned) const {
 DistributedModel::DistributedModel(const System& system, const ModelOptions& options, const Communicator& communicator)
     : impl_(std::make_unique<Impl>(system, options, communicator)) {
     Impl& m = *impl_;
-    // Range and skin as the serial model sees them, from a model of one particle.
-    System probe(system.box(), Matrix(system.positions().col(0)));
-    for (const Group& g : system.groups()) probe.add_group(g.name, std::vector<int>{});
-    const Model sample(probe, m.options);
-    m.range = sample.interaction_range();
-    m.skin = sample.neighbor_skin();
+    m.measure_range();
     // The owned part of the whole system's state; the local model then applies the held values.
     const StateLayout whole{system.dim(), system.size()};
     Vector given(whole.size());
@@ -253,6 +276,7 @@ DistributedModel::DistributedModel(const System& system, const ModelOptions& opt
     m.initial.resize(m.owned_layout.size());
     const Vector held = m.local->initial_state();
     copy_owned(m.local_layout, held.data(), m.owned_layout, m.initial.data());
+    m.ghosts_after_cut = sum_over_ranks(m.comm, std::int64_t(m.halo->ghosts()));
 }
 
 DistributedModel::~DistributedModel() = default;
@@ -266,7 +290,7 @@ const Communicator* DistributedModel::communicator() const { return impl_->handl
 void DistributedModel::rhs(double t, const double* y, double* ydot, RhsPart part) {
     Impl& m = *impl_;
     m.fill(y, m.y);
-    agree_on_failure(m.comm, [&] {
+    mesotherm::agree_on_failure(m.comm, [&] {
         m.require_within_skin(y);
         m.local->rhs(t, m.y.data(), m.ydot.data(), part);
         copy_owned(m.local_layout, m.ydot.data(), m.owned_layout, ydot);
@@ -283,7 +307,7 @@ void DistributedModel::jacobian_times_vector(double t, const double* y, const do
     Impl& m = *impl_;
     m.fill(y, m.y);
     m.fill(v, m.v);
-    agree_on_failure(m.comm, [&] {
+    mesotherm::agree_on_failure(m.comm, [&] {
         m.local->jacobian_times_vector(t, m.y.data(), m.v.data(), m.jv.data(), part);
         copy_owned(m.local_layout, m.jv.data(), m.owned_layout, jv);
         require_finite(m.owned_layout, jv, m.owned_ids, "the Jacobian-vector product");
@@ -308,7 +332,7 @@ void DistributedModel::preconditioner_setup(double t, const double* y, double ga
     Impl& m = *impl_;
     m.fill(y, m.y);
     if (m.global_amg) {
-        agree_on_failure(m.comm, [&] {
+        mesotherm::agree_on_failure(m.comm, [&] {
             m.setup_part = -1;
             const Model::PreconditionerBlocks blocks = m.local->assemble_preconditioner_blocks(t, m.y.data(), gamma, part);
             const std::int64_t n = m.system.size();
@@ -320,12 +344,12 @@ void DistributedModel::preconditioner_setup(double t, const double* y, double ga
             m.position_coupling = blocks.position_coupling;
             m.local->release_preconditioner_blocks();  // the owned rows are copied: one copy, not two
         });
-        agree_on_failure(m.comm, [&] { m.factor_global(); });
+        mesotherm::agree_on_failure(m.comm, [&] { m.factor_global(); });
         m.setup_gamma = gamma;
         m.setup_part = static_cast<int>(part);
         return;
     }
-    agree_on_failure(m.comm, [&] {
+    mesotherm::agree_on_failure(m.comm, [&] {
         m.setup_part = -1;
         m.local->preconditioner_setup(t, m.y.data(), gamma, part);
         m.setup_state = m.y;
@@ -348,13 +372,13 @@ bool DistributedModel::preconditioner_rescale(double gamma, RhsPart part) {
             for (std::int64_t slot : *diagonal) rows->values[std::size_t(slot)] += 1.0 - ratio;
         }
         m.setup_part = -1;
-        agree_on_failure(m.comm, [&] { m.factor_global(); });
+        mesotherm::agree_on_failure(m.comm, [&] { m.factor_global(); });
         m.position_coupling = m.position_coupling != 0.0 ? gamma : 0.0;
         m.setup_gamma = gamma;
         m.setup_part = static_cast<int>(part);
         return true;
     }
-    agree_on_failure(m.comm, [&] {
+    mesotherm::agree_on_failure(m.comm, [&] {
         // A local neighbour rebuild since the setup: set up afresh from the same data (jok allows it).
         if (!m.local->preconditioner_rescale(gamma, part))
             m.local->preconditioner_setup(m.setup_time, m.setup_state.data(), gamma, part);
@@ -369,7 +393,7 @@ void DistributedModel::preconditioner_solve(const double* r, double* z) {
         // Owned rows only: the blocks span the processes, so no ghosts are needed.
         const StateLayout& L = m.owned_layout;
         require_invariant(m.setup_part >= 0, "distributed model: preconditioner_solve before any setup");
-        agree_on_failure(m.comm, [&] {
+        mesotherm::agree_on_failure(m.comm, [&] {
             if (m.velocity_width == 1)
                 solve_by_component(*m.velocity_amg, L.dim, L.particles, r + L.offset(Block::Velocity),
                                    z + L.offset(Block::Velocity), m.component_scratch);
@@ -384,7 +408,7 @@ void DistributedModel::preconditioner_solve(const double* r, double* z) {
         return;
     }
     m.fill(r, m.r);
-    agree_on_failure(m.comm, [&] {
+    mesotherm::agree_on_failure(m.comm, [&] {
         require_invariant(m.setup_part >= 0, "distributed model: preconditioner_solve before any setup");
         m.local->preconditioner_solve(m.r.data(), m.z.data());
         copy_owned(m.local_layout, m.z.data(), m.owned_layout, z);
@@ -395,7 +419,7 @@ void DistributedModel::preconditioner_solve(const double* r, double* z) {
 void DistributedModel::step_accepted(double t, const double* y) {
     Impl& m = *impl_;
     m.fill(y, m.y);
-    agree_on_failure(m.comm, [&] { m.local->step_accepted(t, m.y.data()); });  // flows through t
+    mesotherm::agree_on_failure(m.comm, [&] { m.local->step_accepted(t, m.y.data()); });  // flows through t
     // The ghost set follows the rule of the neighbour list: renew it when the next step, moving
     // as far as the last one did (twice, for margin), could carry a particle past half the skin.
     const double moved = m.global_displacement(y);
@@ -482,7 +506,7 @@ EnergyParts DistributedModel::energy_parts(const double* y, double t) {
     Impl& m = *impl_;
     m.fill(y, m.y);
     EnergyParts parts;
-    agree_on_failure(m.comm, [&] { parts = m.local->energy_parts(m.y.data(), t); });
+    mesotherm::agree_on_failure(m.comm, [&] { parts = m.local->energy_parts(m.y.data(), t); });
     double sums[4] = {parts.kinetic, parts.potential, parts.thermal, parts.dissipation_rate};
     sum_over_ranks(m.comm, sums, 4);
     return {sums[0], sums[1], sums[2], sums[3]};
@@ -515,7 +539,7 @@ ParticleFields DistributedModel::particle_fields(const double* y, double t) {
     Impl& m = *impl_;
     m.fill(y, m.y);
     ParticleFields local;
-    agree_on_failure(m.comm, [&] { local = m.local->particle_fields(m.y.data(), t); });
+    mesotherm::agree_on_failure(m.comm, [&] { local = m.local->particle_fields(m.y.data(), t); });
     const int n = m.owned_layout.particles;
     ParticleFields whole;
     for (const ParticleFieldInfo& info : particle_field_catalog()) {
@@ -530,8 +554,71 @@ Matrix DistributedModel::total_forces(const double* y, double t) {
     Impl& m = *impl_;
     m.fill(y, m.y);
     Matrix local;
-    agree_on_failure(m.comm, [&] { local = m.local->total_forces(m.y.data(), t); });
+    mesotherm::agree_on_failure(m.comm, [&] { local = m.local->total_forces(m.y.data(), t); });
     return gather_columns(local.leftCols(m.owned_layout.particles));
+}
+
+const ModelOptions& DistributedModel::options() const { return impl_->options; }
+const std::vector<int>& DistributedModel::particle_ids() const { return impl_->owned_ids; }
+
+void DistributedModel::add_term(const TermFactory& factory) {
+    Impl& m = *impl_;
+    require(static_cast<bool>(factory), "add_term needs a term factory");
+    m.host_terms.push_back(factory);
+    m.measure_range();
+    // The local model again, with the term and ghosts for its range, at the state it serves.
+    const Vector owned = m.owned_at_rebuild;
+    m.rebuild(m.rebuilt_at, owned.data(), true);
+}
+
+void DistributedModel::add_term(std::unique_ptr<Term>) {
+    throw Error("add_term: a distributed model rebuilds its local models as ghosts change and particles migrate, "
+                "so a term object cannot serve them; give a TermFactory (a function of TermContext) instead");
+}
+
+void DistributedModel::set_stop_flag(const std::atomic<bool>*) {}
+
+bool DistributedModel::any_process(bool value) const { return !all_ranks(impl_->comm, !value); }
+
+int DistributedModel::largest_on_any_process(int value) const {
+    MPI_Allreduce(MPI_IN_PLACE, &value, 1, MPI_INT, MPI_MAX, impl_->comm);
+    return value;
+}
+
+void DistributedModel::on_root(const std::function<void()>& body) const {
+    mesotherm::agree_on_failure(impl_->comm, [&] {
+        if (impl_->rank == 0) body();
+    });
+}
+
+void DistributedModel::agree_on_failure(const std::function<void()>& body) const {
+    mesotherm::agree_on_failure(impl_->comm, body);
+}
+
+std::int64_t DistributedModel::ghosts_at_cut() const { return impl_->ghosts_after_cut; }
+std::int64_t DistributedModel::rebalances() const { return impl_->rebalance_count; }
+
+bool DistributedModel::rebalance_due(const double*) {
+    const Impl& m = *impl_;
+    if (m.options.rebalance_ghost_growth <= 0.0) return false;
+    const std::int64_t ghosts_now = sum_over_ranks(m.comm, std::int64_t(m.halo->ghosts()));
+    return double(ghosts_now) > m.options.rebalance_ghost_growth * double(std::max<std::int64_t>(m.ghosts_after_cut, 1));
+}
+
+Vector DistributedModel::rebalance(double t, const double* y) {
+    Impl& m = *impl_;
+    const EnergyFlows carried = flows();
+    Vector whole = gather(y);
+    whole.resize(std::int64_t(2 * m.system.dim() + 1) * m.system.size());
+    broadcast_from_root(m.comm, whole.data(), whole.size());
+    const StateLayout layout{m.system.dim(), m.system.size()};
+    m.cut(layout.positions(whole.data()));
+    const Vector part = local_part(whole.data());
+    m.rebuild(t, part.data(), false);
+    m.local->restore_flows(m.rank == 0 ? carried : EnergyFlows{});
+    m.ghosts_after_cut = sum_over_ranks(m.comm, std::int64_t(m.halo->ghosts()));
+    ++m.rebalance_count;
+    return part;
 }
 
 }  // namespace mesotherm

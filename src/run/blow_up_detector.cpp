@@ -5,8 +5,6 @@
 #include <fmt/format.h>
 
 #include "mesotherm/error.hpp"
-#include "mesotherm/parallel/communicator.hpp"
-#include "parallel/collectives.hpp"
 
 namespace mesotherm {
 namespace {
@@ -22,6 +20,19 @@ BlowUpDetector::BlowUpDetector(const Simulation& simulation, std::int64_t first_
     good_.step = first_step;
     good_.y = Eigen::Map<const Vector>(simulation.state(), layout_.size());
     good_.flows = simulation.flows();
+    rebalances_ = simulation.rebalances();
+}
+
+void BlowUpDetector::follow_migration(const Simulation& simulation) {
+    if (simulation.rebalances() == rebalances_) return;
+    // The particles moved between processes at the state the simulation stands at, which
+    // passed the last check: it is the last good state, in the new layout.
+    rebalances_ = simulation.rebalances();
+    const std::lock_guard<std::mutex> lock(mutex_);
+    layout_ = simulation.layout();
+    ids_ = simulation.particle_ids();
+    good_.time = simulation.time();
+    good_.y = Eigen::Map<const Vector>(simulation.state(), layout_.size());
 }
 
 std::string BlowUpDetector::find_blow_up(const double* y) const {
@@ -55,9 +66,8 @@ void BlowUpDetector::check(double t, const double* y) {
             throw Error(fmt::format("blow-up at t = {} (step {}): {}; the last good state is at t = {} (step {})", t,
                                     step, cause, good_.time, good_.step));
     };
-    // Distributed: every process keeps the same last good step, so all fail together.
-    if (simulation_.distributed()) agree_on_failure(simulation_.communicator()->handle(), fail_on_blow_up);
-    else fail_on_blow_up();
+    // Every process keeps the same last good step, so all fail together.
+    simulation_.model().agree_on_failure(fail_on_blow_up);
     const EnergyFlows flows = simulation_.flows();
     const std::lock_guard<std::mutex> lock(mutex_);
     good_.time = t;

@@ -33,6 +33,10 @@ public:
     /// when it has blown up, else records it as the last good state.
     void check(double t, const double* y);
 
+    /// Takes the new layout after particles migrated between processes (Simulation::rebalances
+    /// changed); call after every advance.
+    void follow_migration(const Simulation& simulation);
+
     /// The last state that passed (for the thread that calls check()).
     const GoodState& last_good() const { return good_; }
     /// A copy of the last state that passed, safe from any thread.
@@ -49,6 +53,7 @@ private:
     Box box_;
     std::vector<int> ids_;  // particle id of each particle in the state (this process's, when distributed)
     GoodState good_;
+    std::int64_t rebalances_ = 0;  // the simulation's re-cuts the layout belongs to
     mutable std::mutex mutex_;  // good_ is read by the stop watchdog's thread
 };
 

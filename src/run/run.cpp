@@ -18,8 +18,6 @@
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_writer.hpp"
 #include "run/output_lock.hpp"
-#include "mesotherm/parallel/communicator.hpp"
-#include "parallel/collectives.hpp"
 #include "run/stop_watchdog.hpp"
 
 namespace mesotherm {
@@ -61,12 +59,7 @@ SolverStatistics statistics_of(const IntegratorStats& s, const std::string& back
 
 /// Runs @p body on the process that writes files (the only one, or rank 0); in a distributed
 /// run every process then fails with the root's error, if any, so that all end the same way.
-void on_root(const Simulation& sim, const std::function<void()>& body) {
-    if (!sim.distributed()) return body();
-    agree_on_failure(sim.communicator()->handle(), [&] {
-        if (sim.is_root()) body();
-    });
-}
+void on_root(const Simulation& sim, const std::function<void()>& body) { sim.model().on_root(body); }
 
 /// The checkpoint of state @p y (layout of sim.state()) at time @p time of @p sim's system:
 /// the whole state on the root, empty elsewhere. Collective.
@@ -96,30 +89,24 @@ struct FileIdentity {
     ino_t inode = 0;
 };
 
-/// Installs the run's stop flag and blow-up check on the integrator, and removes them again.
-/// A distributed run watches no flag inside a step: its processes agree on a stop between
-/// advances (a stop seen by one process mid-step would leave the others waiting for it).
+/// Installs the run's stop flag and blow-up check on the simulation, and removes them again.
+/// A model whose processes cannot stop alone watches no flag inside a step; they agree on a
+/// stop between advances (Simulation::set_stop_flag).
 class IntegratorWatch {
 public:
-    IntegratorWatch(Simulation& sim, const std::atomic<bool>* stop, BlowUpDetector& detector)
-        : integrator_(sim.integrator()), model_(sim.distributed() ? nullptr : &sim.model()) {
-        if (model_ != nullptr) {
-            integrator_.set_stop_flag(stop);
-            model_->set_stop_flag(stop);  // a stop abandons a long evaluation instead of waiting for it
-        }
-        integrator_.set_step_check([&detector](double t, const double* y) { detector.check(t, y); });
+    IntegratorWatch(Simulation& sim, const std::atomic<bool>* stop, BlowUpDetector& detector) : sim_(sim) {
+        sim_.set_stop_flag(stop);
+        sim_.set_step_check([&detector](double t, const double* y) { detector.check(t, y); });
     }
     ~IntegratorWatch() {
-        integrator_.set_stop_flag(nullptr);
-        if (model_ != nullptr) model_->set_stop_flag(nullptr);
-        integrator_.set_step_check({});
+        sim_.set_stop_flag(nullptr);
+        sim_.set_step_check({});
     }
     IntegratorWatch(const IntegratorWatch&) = delete;
     IntegratorWatch& operator=(const IntegratorWatch&) = delete;
 
 private:
-    Integrator& integrator_;
-    Model* model_;
+    Simulation& sim_;
 };
 
 /// Writes frames and checkpoints for one run.
@@ -324,7 +311,8 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
     StopArbiter arbiter;
     // Declared after what it uses, so it stops before they go.
     std::unique_ptr<StopWatchdog> watchdog;
-    if (hooks.stop_requested && hooks.on_unanswered_stop && !sim.distributed()) {
+    // Only where one process can end the run alone: a collective cannot run from a second thread.
+    if (hooks.stop_requested && hooks.on_unanswered_stop && sim.model().stops_within_steps()) {
         watchdog = std::make_unique<StopWatchdog>(*hooks.stop_requested, hooks.stop_grace_seconds, arbiter, [&] {
             const GoodState good = detector.last_good_copy();
             const std::string error = recorder.take_over(good);
@@ -371,8 +359,7 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
     double next_checkpoint = options.checkpoint_interval > 0.0 ? start + options.checkpoint_interval : INFINITY;
     auto stop_requested = [&] {
         const bool here = hooks.stop_requested && hooks.stop_requested->load();
-        if (!sim.distributed()) return here;
-        return !all_ranks(sim.communicator()->handle(), !here);  // a stop on any process stops all
+        return sim.model().any_process(here);  // a stop on any process stops all
     };
 
     for (std::int64_t k = 1; k <= frame_count && !result.interrupted; ++k) {
@@ -388,6 +375,7 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
                                       : from + (frame_time - from) * part / options.progress_reports_per_frame;
             try {
                 sim.advance_to(target);
+                detector.follow_migration(sim);
             } catch (const StopRequested&) {
                 result.interrupted = true;  // sim stands at its last completed step
                 break;

@@ -1,36 +1,66 @@
 #include "mesotherm/simulation.hpp"
 
-#include <numeric>
-
 #include "mesotherm/error.hpp"
 #include "mesotherm/parallel/communicator.hpp"
-#include "mesotherm/parallel/distributed_model.hpp"
 
 namespace mesotherm {
+namespace {
+
+/// @p earlier (the integrators replaced since the last restart) plus @p current. The problem's
+/// counters (rebuilds, refusals, its own evaluations) count over the model's life already.
+IntegratorStats add_integrations(const IntegratorStats& earlier, IntegratorStats current) {
+    current.steps += earlier.steps;
+    current.failed_steps += earlier.failed_steps;
+    current.error_test_failures += earlier.error_test_failures;
+    current.convergence_failures += earlier.convergence_failures;
+    current.rhs_evaluations += earlier.rhs_evaluations;
+    current.jacobian_setups += earlier.jacobian_setups;
+    current.preconditioner_setups += earlier.preconditioner_setups;
+    current.preconditioner_rescales += earlier.preconditioner_rescales;
+    current.preconditioner_solves += earlier.preconditioner_solves;
+    current.newton_iterations += earlier.newton_iterations;
+    current.linear_iterations += earlier.linear_iterations;
+    current.jacobian_products += earlier.jacobian_products;
+    current.klu_symbolic_analyses += earlier.klu_symbolic_analyses;
+    current.rhs_seconds += earlier.rhs_seconds;
+    current.jacobian_seconds += earlier.jacobian_seconds;
+    current.linear_solve_seconds += earlier.linear_solve_seconds;
+    current.jacobian_product_seconds += earlier.jacobian_product_seconds;
+    current.preconditioner_solve_seconds += earlier.preconditioner_solve_seconds;
+    current.total_seconds += earlier.total_seconds;
+    return current;
+}
+
+}  // namespace
 
 struct Simulation::Impl {
     Impl(const System& system, const ModelOptions& model_options, const IntegratorOptions& options, double t0,
          const Communicator* communicator)
-        : options(options) {
-        Vector y0;
-        if (communicator != nullptr && communicator->size() > 1) {
-            distributed = std::make_unique<DistributedModel>(system, model_options, *communicator);
-            y0 = distributed->initial_state();
-            distributed->reset_flows(t0, y0.data());
-            problem = distributed.get();
-        } else {
-            model = std::make_unique<Model>(system, model_options);
-            y0 = model->initial_state();
-            model->reset_flows(t0, y0.data());
-            problem = model.get();
-        }
-        integrator = Integrator::create(*problem, options, t0, y0.data());
+        : options(options), model(make_particle_model(system, model_options, communicator)) {
+        const Vector y0 = model->initial_state();
+        model->reset_flows(t0, y0.data());
+        integrator = Integrator::create(*model, options, t0, y0.data());
     }
-    std::unique_ptr<Model> model;
-    std::unique_ptr<DistributedModel> distributed;
-    OdeProblem* problem = nullptr;
+
+    /// A fresh integrator at (t, y), with the watches of the one it replaces.
+    void start_integrator(double t, const double* y) {
+        earlier = add_integrations(earlier, integrator->stats());
+        integrator = Integrator::create(*model, options, t, y);
+        integrator->set_stop_flag(integrator_stop_flag());
+        integrator->set_step_check(step_check);
+    }
+    /// The flag the integrator watches within steps: none when the model cannot stop alone
+    /// (its processes agree on a stop between advances instead).
+    const std::atomic<bool>* integrator_stop_flag() const {
+        return model->stops_within_steps() ? stop_flag : nullptr;
+    }
+
     IntegratorOptions options;
+    std::unique_ptr<ParticleModel> model;
     std::unique_ptr<Integrator> integrator;
+    IntegratorStats earlier;  // of the integrators replaced by migrations since the last restart
+    const std::atomic<bool>* stop_flag = nullptr;
+    StepCheck step_check;
 };
 
 Simulation::Simulation(const System& system, const ModelOptions& model, const IntegratorOptions& integrator, double t0,
@@ -41,82 +71,65 @@ Simulation::Simulation(Simulation&&) noexcept = default;
 Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 void Simulation::advance_to(double t) {
-    require(t >= impl_->integrator->time(), "simulation: cannot advance backwards to t = " + std::to_string(t) +
-                                                " from t = " + std::to_string(impl_->integrator->time()));
-    impl_->integrator->advance_to(t);
+    Impl& m = *impl_;
+    require(t >= m.integrator->time(), "simulation: cannot advance backwards to t = " + std::to_string(t) +
+                                           " from t = " + std::to_string(m.integrator->time()));
+    if (m.stop_flag != nullptr && m.model->any_process(m.stop_flag->load()))
+        throw StopRequested("simulation: stopped on request at t = " + std::to_string(time()));
+    m.integrator->advance_to(t);
+    if (m.model->rebalance_due(state())) {
+        const double now = time();
+        const Vector y = m.model->rebalance(now, state());
+        m.start_integrator(now, y.data());
+    }
 }
 
 void Simulation::step() { impl_->integrator->step(); }
 double Simulation::time() const { return impl_->integrator->time(); }
 const double* Simulation::state() const { return impl_->integrator->state(); }
-StateLayout Simulation::layout() const { return impl_->problem->layout(); }
+StateLayout Simulation::layout() const { return impl_->model->layout(); }
 Matrix Simulation::positions() const { return layout().positions(state()); }
 Matrix Simulation::velocities() const { return layout().velocities(state()); }
 Vector Simulation::temperatures() const { return layout().temperatures(state()); }
 
-EnergyParts Simulation::energy() {
-    if (impl_->distributed) return impl_->distributed->energy_parts(state(), time());
-    return impl_->model->energy_parts(state(), time());
-}
+EnergyParts Simulation::energy() { return impl_->model->energy_parts(state(), time()); }
+EnergyFlows Simulation::flows() const { return impl_->model->flows(); }
+IntegratorStats Simulation::stats() const { return add_integrations(impl_->earlier, impl_->integrator->stats()); }
 
-EnergyFlows Simulation::flows() const {
-    if (impl_->distributed) return impl_->distributed->flows();
-    return impl_->model->flows();
-}
-
-IntegratorStats Simulation::stats() const { return impl_->integrator->stats(); }
-
-Model& Simulation::model() {
-    require(impl_->model != nullptr, "Simulation::model(): a distributed simulation has no one model; each process "
-                                     "holds its part (use problem(), gathered_state(), gathered_fields())");
-    return *impl_->model;
-}
-
-const Model& Simulation::model() const { return const_cast<Simulation&>(*this).model(); }
-OdeProblem& Simulation::problem() { return *impl_->problem; }
+ParticleModel& Simulation::model() { return *impl_->model; }
+const ParticleModel& Simulation::model() const { return *impl_->model; }
+OdeProblem& Simulation::problem() { return *impl_->model; }
 Integrator& Simulation::integrator() { return *impl_->integrator; }
 const IntegratorOptions& Simulation::integrator_options() const { return impl_->options; }
 
-bool Simulation::distributed() const { return impl_->distributed != nullptr; }
-const Communicator* Simulation::communicator() const { return impl_->problem->communicator(); }
-bool Simulation::is_root() const { return !distributed() || communicator()->is_root(); }
-
-const System& Simulation::system() const {
-    return impl_->distributed ? impl_->distributed->system() : impl_->model->system();
+void Simulation::set_stop_flag(const std::atomic<bool>* flag) {
+    impl_->stop_flag = flag;
+    impl_->model->set_stop_flag(flag);  // a stop abandons a long evaluation instead of waiting for it
+    impl_->integrator->set_stop_flag(impl_->integrator_stop_flag());
 }
 
-std::vector<int> Simulation::particle_ids() const {
-    if (impl_->distributed) return impl_->distributed->owned_ids();
-    std::vector<int> ids(impl_->model->system().size());
-    std::iota(ids.begin(), ids.end(), 0);
-    return ids;
+void Simulation::set_step_check(StepCheck check) {
+    impl_->step_check = std::move(check);
+    impl_->integrator->set_step_check(impl_->step_check);
 }
 
-Vector Simulation::gathered_state(const double* y) const {
-    if (y == nullptr) y = state();
-    if (impl_->distributed) return impl_->distributed->gather(y);
-    return Eigen::Map<const Vector>(y, layout().size());
-}
+std::int64_t Simulation::rebalances() const { return impl_->model->rebalances(); }
 
-ParticleFields Simulation::gathered_fields() {
-    if (impl_->distributed) return impl_->distributed->particle_fields(state(), time());
-    return impl_->model->particle_fields(state(), time());
-}
+const Communicator* Simulation::communicator() const { return impl_->model->communicator(); }
+int Simulation::processes() const { return communicator() != nullptr ? communicator()->size() : 1; }
+bool Simulation::is_root() const { return impl_->model->is_root(); }
+const System& Simulation::system() const { return impl_->model->system(); }
+std::vector<int> Simulation::particle_ids() const { return impl_->model->particle_ids(); }
 
-Matrix Simulation::gathered_forces() {
-    if (impl_->distributed) return impl_->distributed->total_forces(state(), time());
-    return impl_->model->total_forces(state(), time());
-}
+Vector Simulation::gathered_state(const double* y) const { return impl_->model->gather(y != nullptr ? y : state()); }
+ParticleFields Simulation::gathered_fields() { return impl_->model->particle_fields(state(), time()); }
+Matrix Simulation::gathered_forces() { return impl_->model->total_forces(state(), time()); }
 
 void Simulation::restart(double t, const double* y, const EnergyFlows& flows) {
-    if (impl_->distributed) {
-        impl_->distributed->reset_flows(t, y);
-        impl_->distributed->restore_flows(flows);
-    } else {
-        impl_->model->reset_flows(t, y);
-        impl_->model->restore_flows(flows);
-    }
+    impl_->model->reset_flows(t, y);
+    impl_->model->restore_flows(flows);
     impl_->integrator->reset(t, y);
+    impl_->earlier = {};
 }
 
 }  // namespace mesotherm

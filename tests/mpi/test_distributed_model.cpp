@@ -205,7 +205,7 @@ TEST_P(DistributedPreconditioner, RunAgreesWithTheSerialRunToTheSolverTolerance)
     IntegratorOptions gmres = s.c.integrator;
     gmres.linear_solver = LinearSolver::Gmres;
     Simulation parallel(s.system, options, gmres, 0.0, &comm);
-    EXPECT_TRUE(parallel.distributed());
+    EXPECT_GT(parallel.processes(), 1);
     serial.advance_to(0.1);
     parallel.advance_to(0.1);
     const Vector whole = parallel.gathered_state();

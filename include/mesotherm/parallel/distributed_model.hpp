@@ -16,10 +16,10 @@ namespace mesotherm {
 /// An OdeProblem whose state is distributed: this process's part is [x, v, T] of the
 /// particles it owns (owned_ids(), ascending), in the layout of StateLayout{D, owned()}.
 ///
-/// - Ownership comes from a recursive coordinate bisection of the positions at construction
-///   (balanced by particle count) and stays fixed for the life of the object: SUNDIALS keeps
-///   the length of its vectors for the life of an integrator, so particles do not migrate
-///   during a run; a restart decomposes afresh (docs/scaling.md).
+/// - Ownership comes from a recursive coordinate bisection of the positions (balanced by
+///   particle count), at construction and again at each rebalance(): SUNDIALS keeps the length
+///   of its vectors for the life of an integrator, so particles migrate between integrations
+///   (Simulation re-cuts when rebalance_due() and starts its integrator afresh; docs/scaling.md).
 /// - Each process evaluates a local Model over its own particles followed by ghosts: every
 ///   particle of another process within two interaction ranges plus the skin of its own
 ///   particles' bounding box (two hops: a force needs its neighbours' densities and strain
@@ -36,7 +36,7 @@ namespace mesotherm {
 ///   (each process factorises its local blocks, ghosts included, and keeps its owned rows).
 ///   The Jacobian matrix is not assembled across processes: direct linear solvers (dense,
 ///   klu) are refused.
-class DistributedModel final : public OdeProblem {
+class DistributedModel final : public ParticleModel {
 public:
     /// Every process passes the same whole @p system and @p options (collective). Throws
     /// mesotherm::Error on invalid input or when a process would own no particle.
@@ -65,9 +65,32 @@ public:
     bool conservative_dynamics() const override;
 
     /// The whole system this model was built from (the same on every process).
-    const System& system() const;
+    const System& system() const override;
+    const ModelOptions& options() const override;
     /// Global ids (columns of system()) of the particles this process owns, ascending.
     const std::vector<int>& owned_ids() const;
+    /// The same as owned_ids().
+    const std::vector<int>& particle_ids() const override;
+    /// Keeps @p factory for every local model (now and after each ghost rebuild or
+    /// migration), widening the ghost layer to its range. Collective.
+    void add_term(const TermFactory& factory) override;
+    /// Refused (mesotherm::Error): a term object serves one local model; give a TermFactory.
+    void add_term(std::unique_ptr<Term> term) override;
+    /// Ignored: a stop is agreed between advances (stops_within_steps() is false).
+    void set_stop_flag(const std::atomic<bool>* flag) override;
+    bool stops_within_steps() const override { return false; }
+    bool any_process(bool value) const override;
+    int largest_on_any_process(int value) const override;
+    void on_root(const std::function<void()>& body) const override;
+    void agree_on_failure(const std::function<void()>& body) const override;
+    /// True when the ghosts over every process have grown beyond
+    /// ModelOptions::rebalance_ghost_growth times their count just after the last cut.
+    bool rebalance_due(const double* y) override;
+    /// Gathers the state, cuts it afresh, and returns this process's new part (flows kept).
+    Vector rebalance(double t, const double* y) override;
+    std::int64_t rebalances() const override;
+    /// Ghosts over every process just after the last cut. Collective.
+    std::int64_t ghosts_at_cut() const;
     /// Number of particles this process owns.
     int owned() const;
     /// Ghost particles this process holds now.
@@ -80,31 +103,31 @@ public:
     std::int64_t halo_values_sent() const;
 
     /// This process's part of the starting state (held velocities and temperatures applied).
-    Vector initial_state() const;
+    Vector initial_state() const override;
     /// This process's part of the whole state @p global (N (2 D + 1) values, particle-id order).
-    Vector local_part(const double* global) const;
+    Vector local_part(const double* global) const override;
     /// The whole state, in particle-id order, on rank 0 (empty elsewhere), from every
     /// process's part @p y. Collective.
-    Vector gather(const double* y) const;
+    Vector gather(const double* y) const override;
     /// Columns of @p local (one per owned particle) as one matrix in particle-id order on
     /// rank 0 (empty elsewhere). Collective.
     Matrix gather_columns(const Matrix& local) const;
 
     /// Makes @p y (this process's part) the state the ghosts and neighbour lists serve,
     /// recomputing the ghost set. Collective.
-    void prepare_state(const double* y);
+    void prepare_state(const double* y) override;
     /// Energies summed over every process at (t, y). Collective.
-    EnergyParts energy_parts(const double* y, double t = 0.0);
+    EnergyParts energy_parts(const double* y, double t = 0.0) override;
     /// Boundary flows summed over every process. Collective.
-    EnergyFlows flows() const;
+    EnergyFlows flows() const override;
     /// Restarts the flow accounting at (t, y). Collective.
-    void reset_flows(double t, const double* y);
+    void reset_flows(double t, const double* y) override;
     /// Continues the accounting of an earlier run (the same totals on every process). Collective.
-    void restore_flows(const EnergyFlows& flows);
+    void restore_flows(const EnergyFlows& flows) override;
     /// Per-particle fields of every particle in id order on rank 0 (empty elsewhere). Collective.
-    ParticleFields particle_fields(const double* y, double t = 0.0);
+    ParticleFields particle_fields(const double* y, double t = 0.0) override;
     /// Total forces on every particle (D x N, id order) on rank 0 (empty elsewhere). Collective.
-    Matrix total_forces(const double* y, double t = 0.0);
+    Matrix total_forces(const double* y, double t = 0.0) override;
 
 private:
     struct Impl;

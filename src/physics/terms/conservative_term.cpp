@@ -16,6 +16,14 @@ void ConservativeTerm::evaluate(const TermState& state, TermOutputs& out) {
     out.potential_energy += work_.energy(state.owned);
 }
 
+void ConservativeTerm::fill_fields(const TermState& state, ParticleFields& fields) const {
+    const int n = static_cast<int>(state.x.cols());
+    fields.pair_weight.resize(n);
+    for (int i = 0; i < n; ++i) fields.pair_weight[i] = work_.alpha[i].value;
+    fields.potential_energy = Eigen::Map<const Vector>(work_.particle_energy.data(), n);
+    fields.density = Eigen::Map<const Vector>(work_.density.data(), n);
+}
+
 void ConservativeTerm::add_jacobian(const TermState& state, JacobianSink& sink) {
     // Conservative forces and dE/dT depend on x and T only: nothing for a velocity-only sink.
     const bool wanted = sink.wants(Output::Force, Block::Position) || sink.wants(Output::Force, Block::Temperature) ||

@@ -17,6 +17,8 @@ public:
     void evaluate(const TermState& state, TermOutputs& out) override;
     void add_jacobian(const TermState& state, JacobianSink& sink) override;
     void apply_jacobian(const TermState& state, const TermDirection& direction, TermOutputs& d) override;
+    /// Phase (the pair weight alpha), per-particle potential energy and density.
+    void fill_fields(const TermState& state, ParticleFields& fields) const override;
 
     const ConservativePotential& potential() const { return potential_; }
     /// Per-particle values of the last evaluation (energies e_i, densities, alpha, s).

@@ -39,6 +39,11 @@ void DissipationTerm::evaluate(const TermState& state, TermOutputs& out) {
     out.dissipation_rate += state.owned == n ? evaluation_.total : evaluation_.per_particle.head(state.owned).sum();
 }
 
+void DissipationTerm::fill_fields(const TermState& state, ParticleFields& fields) const {
+    const Matrix S = strain_rates(velocity_gradients(stencil_, state.v), static_cast<int>(state.x.rows()));
+    fields.strain_rate = S.colwise().norm().transpose();
+}
+
 void DissipationTerm::add_jacobian(const TermState& state, JacobianSink& sink) {
     const bool only_friction = !sink.wants(Output::Force, Block::Position) && !sink.wants(Output::Heat, Block::Velocity) &&
                                !sink.wants(Output::Heat, Block::Position);

@@ -22,6 +22,8 @@ public:
     void evaluate(const TermState& state, TermOutputs& out) override;
     void add_jacobian(const TermState& state, JacobianSink& sink) override;
     void apply_jacobian(const TermState& state, const TermDirection& direction, TermOutputs& d) override;
+    /// The strain-rate magnitude |S_i| at the state of the last evaluate().
+    void fill_fields(const TermState& state, ParticleFields& fields) const override;
 
     /// The stencil and the evaluation of the last evaluate().
     const GradientStencil& stencil() const { return stencil_; }

@@ -20,8 +20,12 @@ public:
     void add_jacobian(const TermState&, JacobianSink&) override {}
     void apply_jacobian(const TermState&, const TermDirection&, TermOutputs&) override {}
 
-    /// The external force on every particle, D x N.
-    const Matrix& forces() const { return forces_; }
+    /// sum over the owned particles of F_i . v_i (held-velocity particles carry no load).
+    double external_power(const TermState& state) const override {
+        double power = 0.0;
+        for (int i = 0; i < state.owned; ++i) power += forces_.col(i).dot(state.v.col(i));
+        return power;
+    }
 
 private:
     Matrix forces_;

@@ -1,0 +1,57 @@
+// The built-in terms as factories: the one place a built-in term is added to every model.
+#include "mesotherm/term_factory.hpp"
+
+#include "mesotherm/error.hpp"
+#include "physics/terms/conduction_term.hpp"
+#include "physics/terms/conservative_term.hpp"
+#include "physics/terms/dissipation_term.hpp"
+#include "physics/terms/kinematics_term.hpp"
+#include "physics/terms/load_term.hpp"
+
+namespace mesotherm {
+namespace {
+
+std::unique_ptr<Term> conservative(const TermContext& c) {
+    return std::make_unique<ConservativeTerm>(c.options.potential, c.system.dim());
+}
+
+std::unique_ptr<Term> dissipation(const TermContext& c) {
+    const ModelOptions& o = c.options;
+    if (!o.dissipation_enabled || (o.dissipation.eta <= 0.0 && o.dissipation.zeta <= 0.0)) return nullptr;
+    const ConservativeTerm* weights_from = find_built_term<ConservativeTerm>(c);
+    require_invariant(weights_from != nullptr, "the dissipation term is built after the conservative term");
+    return std::make_unique<DissipationTerm>(o.dissipation, o.heat.heating, o.potential.r0, o.potential.V0,
+                                             *weights_from);
+}
+
+std::unique_ptr<Term> conduction(const TermContext& c) {
+    if (c.options.heat.conductivity <= 0.0) return nullptr;
+    return std::make_unique<ConductionTerm>(c.options.heat, c.options.potential.r0);
+}
+
+/// The [[group]] forces on the particles whose velocity no condition holds.
+std::unique_ptr<Term> loads(const TermContext& c) {
+    const int dim = c.system.dim();
+    Matrix force = Matrix::Zero(dim, c.system.size());
+    std::vector<char> held(std::size_t(c.system.size()), 0);
+    for (const GroupCondition& condition : c.options.conditions) {
+        for (int i : c.system.group(condition.group).members) {
+            force.col(i) += condition.force.head(dim);
+            if (condition.hold_velocity) held[std::size_t(i)] = 1;
+        }
+    }
+    for (int i = 0; i < c.system.size(); ++i)
+        if (held[std::size_t(i)]) force.col(i).setZero();
+    if (force.isZero(0.0)) return nullptr;
+    return std::make_unique<LoadTerm>(std::move(force));
+}
+
+std::unique_ptr<Term> kinematics(const TermContext& c) {
+    return std::make_unique<KinematicsTerm>(c.options.implicit_kinematics ? SplitPart::Implicit : SplitPart::Explicit);
+}
+
+}  // namespace
+
+std::vector<TermFactory> builtin_term_factories() { return {conservative, dissipation, conduction, loads, kinematics}; }
+
+}  // namespace mesotherm
