@@ -4,13 +4,23 @@
 
 #include <array>
 #include <cmath>
+#include <string>
 
+#include "mesotherm/enum_names.hpp"
 #include "mesotherm/types.hpp"
 
 namespace mesotherm {
 
 /// Boundary kind of one axis.
 enum class Boundary { Free, Periodic };
+
+/// The names of the boundary kinds (case key system.boundary, Python Box and System); H5MD files
+/// spell them their own way (src/io/h5md_names.hpp).
+inline constexpr EnumName<Boundary> boundary_names[] = {{Boundary::Periodic, "periodic"}, {Boundary::Free, "free"}};
+/// The name of @p boundary in boundary_names.
+std::string to_string(Boundary boundary);
+/// The value named @p name in boundary_names; throws mesotherm::Error listing the known names.
+Boundary parse_boundary(const std::string& name);
 
 /// An axis-aligned box in D = 2 or 3 dimensions. Positions are stored unwrapped; only
 /// displacements are folded back by the minimum-image convention on periodic axes.

@@ -20,6 +20,7 @@
 #include <string>
 #include <utility>
 
+#include "mesotherm/enum_names.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/ode_problem.hpp"
 
@@ -68,21 +69,36 @@ enum class PreconditionerSide {
     Left
 };
 
-/// "cvode-bdf", "cvode-adams", "arkode-erk", "arkode-dirk", "arkode-imex" or "verlet".
+/// The names of the methods (case files, `compare --methods`, Python), in the documented order.
+inline constexpr EnumName<Method> method_names[] = {
+    {Method::CvodeBdf, "cvode-bdf"},   {Method::CvodeAdams, "cvode-adams"}, {Method::ArkodeErk, "arkode-erk"},
+    {Method::ArkodeDirk, "arkode-dirk"}, {Method::ArkodeImex, "arkode-imex"}, {Method::Verlet, "verlet"}};
+/// The names of the linear solvers.
+inline constexpr EnumName<LinearSolver> linear_solver_names[] = {
+    {LinearSolver::Automatic, "auto"}, {LinearSolver::Dense, "dense"}, {LinearSolver::Klu, "klu"},
+    {LinearSolver::Gmres, "gmres"}};
+/// The names of the preconditioner sides.
+inline constexpr EnumName<PreconditionerSide> preconditioner_side_names[] = {
+    {PreconditionerSide::Right, "right"}, {PreconditionerSide::Left, "left"}};
+/// The names of the Verlet schemes.
+inline constexpr EnumName<VerletScheme> verlet_scheme_names[] = {
+    {VerletScheme::PredictorCorrector, "predictor-corrector"}, {VerletScheme::GrootWarren, "groot-warren"}};
+
+/// The name of @p method in method_names.
 std::string to_string(Method method);
-/// "auto", "dense", "klu" or "gmres".
+/// The name of @p solver in linear_solver_names.
 std::string to_string(LinearSolver solver);
-/// Inverse of to_string(Method); throws mesotherm::Error listing the valid names.
+/// Inverse of to_string(Method); throws mesotherm::Error listing the known names.
 Method parse_method(const std::string& name);
-/// Inverse of to_string(LinearSolver); throws mesotherm::Error listing the valid names.
+/// Inverse of to_string(LinearSolver); throws mesotherm::Error listing the known names.
 LinearSolver parse_linear_solver(const std::string& name);
-/// "right" or "left".
+/// The name of @p side in preconditioner_side_names.
 std::string to_string(PreconditionerSide side);
-/// Inverse of to_string(PreconditionerSide); throws mesotherm::Error listing the valid names.
+/// Inverse of to_string(PreconditionerSide); throws mesotherm::Error listing the known names.
 PreconditionerSide parse_preconditioner_side(const std::string& name);
-/// "predictor-corrector" or "groot-warren".
+/// The name of @p scheme in verlet_scheme_names.
 std::string to_string(VerletScheme scheme);
-/// Inverse of to_string(VerletScheme); throws mesotherm::Error listing the valid names.
+/// Inverse of to_string(VerletScheme); throws mesotherm::Error listing the known names.
 VerletScheme parse_verlet_scheme(const std::string& name);
 
 /// Everything that configures an integrator; a plain struct a case file or a host fills.

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mesotherm/box.hpp"
+#include "mesotherm/enum_names.hpp"
 #include "mesotherm/types.hpp"
 
 namespace mesotherm {
@@ -13,9 +14,16 @@ namespace mesotherm {
 /// The lattices mesotherm builds.
 enum class LatticeKind { Hex, Square, Fcc, SimpleCubic };
 
-/// Parses "hex", "square", "fcc", "sc"/"simple_cubic"; throws mesotherm::Error otherwise.
+/// The names of the lattices (case key system.lattice, Python System.from_lattice); "simple_cubic" is "sc".
+inline constexpr EnumName<LatticeKind> lattice_kind_names[] = {{LatticeKind::Hex, "hex"},
+                                                               {LatticeKind::Square, "square"},
+                                                               {LatticeKind::Fcc, "fcc"},
+                                                               {LatticeKind::SimpleCubic, "sc"},
+                                                               {LatticeKind::SimpleCubic, "simple_cubic", Spelling::Alias}};
+
+/// The value named @p name in lattice_kind_names; throws mesotherm::Error listing the known names.
 LatticeKind parse_lattice_kind(const std::string& name);
-/// The case-file name of @p kind.
+/// The name of @p kind in lattice_kind_names.
 std::string to_string(LatticeKind kind);
 /// 2 for hex and square, 3 for fcc and simple cubic.
 int lattice_dimension(LatticeKind kind);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "mesotherm/enum_names.hpp"
 #include "mesotherm/physics/dissipation_params.hpp"
 #include "mesotherm/physics/heat_params.hpp"
 #include "mesotherm/physics/potential_params.hpp"
@@ -50,18 +51,24 @@ enum class VelocityBlock {
     Exact
 };
 
-/// "scalar", "compact" or "exact".
+/// The names of the velocity blocks (case key integrator.velocity_block).
+inline constexpr EnumName<VelocityBlock> velocity_block_names[] = {
+    {VelocityBlock::Scalar, "scalar"}, {VelocityBlock::Compact, "compact"}, {VelocityBlock::Exact, "exact"}};
+/// The name of @p block in velocity_block_names.
 std::string to_string(VelocityBlock block);
-/// Inverse of to_string(VelocityBlock); throws mesotherm::Error listing the valid names.
+/// Inverse of to_string(VelocityBlock); throws mesotherm::Error listing the known names.
 VelocityBlock parse_velocity_block(const std::string& name);
 
 /// Particles up to which BlockSolver::Automatic picks SparseLu in @p dim dimensions: 1500 in 2D, 500
 /// in 3D (measured with the scalar velocity block, docs/performance.md).
 constexpr int largest_sparse_lu_preconditioner(int dim) { return dim == 2 ? 1500 : 500; }
 
-/// "auto", "lu" or "amg".
+/// The names of the block solvers (case key integrator.preconditioner).
+inline constexpr EnumName<BlockSolver> block_solver_names[] = {
+    {BlockSolver::Automatic, "auto"}, {BlockSolver::SparseLu, "lu"}, {BlockSolver::Amg, "amg"}};
+/// The name of @p solver in block_solver_names.
 std::string to_string(BlockSolver solver);
-/// Inverse of to_string(BlockSolver); throws mesotherm::Error listing the valid names.
+/// Inverse of to_string(BlockSolver); throws mesotherm::Error listing the known names.
 BlockSolver parse_block_solver(const std::string& name);
 
 /// Everything the model needs besides the System itself.

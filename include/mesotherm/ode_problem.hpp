@@ -5,7 +5,9 @@
 ///        the energy. Back ends know nothing of particular potentials.
 
 #include <cstdint>
+#include <string>
 
+#include "mesotherm/enum_names.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/sparse.hpp"
 #include "mesotherm/state_layout.hpp"
@@ -20,6 +22,14 @@ enum class RhsPart {
     Explicit,  ///< non-stiff part (for the model: conservative forces and loads)
     Implicit   ///< stiff part (for the model: dissipation, heating, conduction, kinematics)
 };
+
+/// The names of the parts (Python's `part=` arguments, `mesotherm check`).
+inline constexpr EnumName<RhsPart> rhs_part_names[] = {
+    {RhsPart::Full, "full"}, {RhsPart::Explicit, "explicit"}, {RhsPart::Implicit, "implicit"}};
+/// The name of @p part in rhs_part_names.
+std::string to_string(RhsPart part);
+/// The value named @p name in rhs_part_names; throws mesotherm::Error listing the known names.
+RhsPart parse_rhs_part(const std::string& name);
 
 /// A first-order system y' = f(t, y) on the state layout [x, v, T].
 ///

@@ -1,6 +1,7 @@
 #pragma once
-// Case-file names of the library's enums, both ways; an unknown name is a ValueError that
-// lists the valid ones. Python takes and shows these strings where C++ uses enums.
+// The library's enums as Python strings. The names are the library's tables (the enums' headers,
+// include/mesotherm/enum_names.hpp): to_string gives them, and the parse functions below turn a
+// name back, an unknown one being a ValueError that lists the known ones.
 #include <string>
 
 #include "mesotherm/box.hpp"
@@ -9,12 +10,9 @@
 
 namespace mesotherm::python {
 
+/// mesotherm::parse_boundary, raising ValueError.
 Boundary parse_boundary(const std::string& name);
-std::string to_string(Boundary boundary);
-std::string to_string(PairForm form);
-std::string to_string(ManyBodyExponents exponents);
-std::string to_string(MixingMode mode);
-/// "full", "explicit" or "implicit".
+/// mesotherm::parse_rhs_part ("full", "explicit" or "implicit"), raising ValueError.
 RhsPart parse_rhs_part(const std::string& name);
 
 }  // namespace mesotherm::python

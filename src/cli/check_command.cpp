@@ -38,14 +38,6 @@ void perturb_positions(Vector& y, const StateLayout& layout, double amount, unsi
         for (int a = 0; a < layout.dim; ++a) x(a, i) += uniform(generator);
 }
 
-std::string part_name(RhsPart part) {
-    switch (part) {
-        case RhsPart::Explicit: return "explicit";
-        case RhsPart::Implicit: return "implicit";
-        default: return "full";
-    }
-}
-
 int run_check(const CheckOptions& options) {
     if (!std::isfinite(options.perturb) || options.perturb < 0.0 || options.perturb > 0.2)
         throw InputError(fmt::format("--perturb: must be in [0, 0.2] (times the spacing), got {}", options.perturb));
@@ -75,7 +67,7 @@ int run_check(const CheckOptions& options) {
         JacobianCheckOptions check;
         check.part = part;
         const JacobianCheckResult result = check_jacobian(*model, 0.0, y.data(), check);
-        const std::string prefix = part == RhsPart::Full ? "" : part_name(part) + ".";
+        const std::string prefix = part == RhsPart::Full ? "" : to_string(part) + ".";
         for (const auto& [block, error] : result.block_error) blocks[prefix + block] = error;
         if (result.max_error > max_error || worst.empty()) {
             max_error = result.max_error;

@@ -24,7 +24,7 @@ std::string describe_box(const Box& box) {
     const char* axes = "xyz";
     for (int axis = 0; axis < box.dim; ++axis)
         text += fmt::format("  {}: [{:.10g}, {:.10g}] {}\n", axes[axis], box.lo[axis], box.hi[axis],
-                            box.periodic(axis) ? "periodic" : "free");
+                            to_string(box.boundary[axis]));
     return text;
 }
 

@@ -6,6 +6,9 @@
 
 namespace mesotherm {
 
+std::string to_string(Boundary boundary) { return name_of(boundary_names, boundary); }
+Boundary parse_boundary(const std::string& name) { return parse_enum(boundary_names, name, "boundary"); }
+
 double Box::volume() const {
     double v = 1.0;
     for (int a = 0; a < dim; ++a) v *= length(a);

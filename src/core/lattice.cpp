@@ -35,23 +35,9 @@ UnitCell unit_cell(LatticeKind kind) {
 
 }  // namespace
 
-LatticeKind parse_lattice_kind(const std::string& name) {
-    if (name == "hex") return LatticeKind::Hex;
-    if (name == "square") return LatticeKind::Square;
-    if (name == "fcc") return LatticeKind::Fcc;
-    if (name == "sc" || name == "simple_cubic") return LatticeKind::SimpleCubic;
-    throw Error("unknown lattice '" + name + "' (expected hex, square, fcc or sc)");
-}
+LatticeKind parse_lattice_kind(const std::string& name) { return parse_enum(lattice_kind_names, name, "lattice"); }
 
-std::string to_string(LatticeKind kind) {
-    switch (kind) {
-    case LatticeKind::Hex: return "hex";
-    case LatticeKind::Square: return "square";
-    case LatticeKind::Fcc: return "fcc";
-    case LatticeKind::SimpleCubic: return "sc";
-    }
-    return "?";
-}
+std::string to_string(LatticeKind kind) { return name_of(lattice_kind_names, kind); }
 
 int lattice_dimension(LatticeKind kind) {
     return (kind == LatticeKind::Hex || kind == LatticeKind::Square) ? 2 : 3;

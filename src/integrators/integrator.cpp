@@ -13,51 +13,6 @@
 namespace mesotherm {
 namespace {
 
-const std::vector<std::pair<Method, std::string>>& method_names() {
-    static const std::vector<std::pair<Method, std::string>> names{
-        {Method::CvodeBdf, "cvode-bdf"},   {Method::CvodeAdams, "cvode-adams"},
-        {Method::ArkodeErk, "arkode-erk"}, {Method::ArkodeDirk, "arkode-dirk"},
-        {Method::ArkodeImex, "arkode-imex"}, {Method::Verlet, "verlet"}};
-    return names;
-}
-
-const std::vector<std::pair<LinearSolver, std::string>>& linear_solver_names() {
-    static const std::vector<std::pair<LinearSolver, std::string>> names{
-        {LinearSolver::Automatic, "auto"}, {LinearSolver::Dense, "dense"},
-        {LinearSolver::Klu, "klu"}, {LinearSolver::Gmres, "gmres"}};
-    return names;
-}
-
-const std::vector<std::pair<PreconditionerSide, std::string>>& side_names() {
-    static const std::vector<std::pair<PreconditionerSide, std::string>> names{
-        {PreconditionerSide::Right, "right"}, {PreconditionerSide::Left, "left"}};
-    return names;
-}
-
-const std::vector<std::pair<VerletScheme, std::string>>& verlet_scheme_names() {
-    static const std::vector<std::pair<VerletScheme, std::string>> names{
-        {VerletScheme::PredictorCorrector, "predictor-corrector"}, {VerletScheme::GrootWarren, "groot-warren"}};
-    return names;
-}
-
-template <class Enum>
-std::string name_of(const std::vector<std::pair<Enum, std::string>>& names, Enum value) {
-    for (const auto& [v, name] : names)
-        if (v == value) return name;
-    throw Error("unknown enumerator value " + std::to_string(static_cast<int>(value)));
-}
-
-template <class Enum>
-Enum parse_name(const std::vector<std::pair<Enum, std::string>>& names, const std::string& name,
-                const char* what) {
-    std::string valid;
-    for (const auto& [v, n] : names) {
-        if (n == name) return v;
-        valid += (valid.empty() ? "" : ", ") + n;
-    }
-    throw Error(fmt::format("unknown {} '{}' (valid: {})", what, name, valid));
-}
-
 bool is_explicit(Method m) { return m == Method::ArkodeErk || m == Method::Verlet; }
 bool is_cvode(Method m) { return m == Method::CvodeBdf || m == Method::CvodeAdams; }
 
@@ -73,20 +28,22 @@ void require_non_negative_finite(double value, const char* name) {
 
 }  // namespace
 
-std::string to_string(Method method) { return name_of(method_names(), method); }
-std::string to_string(LinearSolver solver) { return name_of(linear_solver_names(), solver); }
-Method parse_method(const std::string& name) { return parse_name(method_names(), name, "method"); }
+std::string to_string(Method method) { return name_of(method_names, method); }
+std::string to_string(LinearSolver solver) { return name_of(linear_solver_names, solver); }
+Method parse_method(const std::string& name) { return parse_enum(method_names, name, "method"); }
 LinearSolver parse_linear_solver(const std::string& name) {
-    return parse_name(linear_solver_names(), name, "linear solver");
+    return parse_enum(linear_solver_names, name, "linear solver");
 }
-std::string to_string(PreconditionerSide side) { return name_of(side_names(), side); }
+std::string to_string(PreconditionerSide side) { return name_of(preconditioner_side_names, side); }
 PreconditionerSide parse_preconditioner_side(const std::string& name) {
-    return parse_name(side_names(), name, "preconditioner side");
+    return parse_enum(preconditioner_side_names, name, "preconditioner side");
 }
-std::string to_string(VerletScheme scheme) { return name_of(verlet_scheme_names(), scheme); }
+std::string to_string(VerletScheme scheme) { return name_of(verlet_scheme_names, scheme); }
 VerletScheme parse_verlet_scheme(const std::string& name) {
-    return parse_name(verlet_scheme_names(), name, "verlet scheme");
+    return parse_enum(verlet_scheme_names, name, "verlet scheme");
 }
+std::string to_string(RhsPart part) { return name_of(rhs_part_names, part); }
+RhsPart parse_rhs_part(const std::string& name) { return parse_enum(rhs_part_names, name, "part"); }
 
 void IntegratorOptions::validate() const {
     require_positive_finite(rtol, "rtol");

@@ -22,9 +22,7 @@ std::vector<OptionSpec> dissipation_options() {
                     "support of the least-squares weight of the velocity gradient", "2.5")
             .with_range("> 1 (units of r0), and beyond `system.spacing`"),
         choice_option(d, "weight", MESOTHERM_CASE_FIELD(model.dissipation.weight),
-                      std::vector<std::pair<std::string, DissipationWeight>>{
-                          {"potential", DissipationWeight::PotentialShare}, {"unit", DissipationWeight::Unit}},
-                      parse_dissipation_weight,
+                      dissipation_weight_names, parse_dissipation_weight,
                       "dissipation weight w_i (`\"potential-share\"` is `\"potential\"`): the particle's share of "
                       "the potential energy, or V0",
                       "\"unit\""),
@@ -51,14 +49,10 @@ std::vector<OptionSpec> heat_options() {
                     "support of the conduction kernel", "1.8")
             .with_range("> 1 (units of r0), and beyond `system.spacing` when conducting"),
         choice_option(h, "heating", MESOTHERM_CASE_FIELD(model.heat.heating),
-                      std::vector<std::pair<std::string, HeatingMode>>{{"local", HeatingMode::Local},
-                                                                       {"paper", HeatingMode::Paper}},
-                      parse_heating_mode,
+                      heating_mode_names, parse_heating_mode,
                       "who receives the dissipated heat: q_i = 2 D_i, or the paper's v_i . dD/dv_i", "\"paper\""),
         choice_option(h, "closure", MESOTHERM_CASE_FIELD(model.heat.closure),
-                      std::vector<std::pair<std::string, HeatClosure>>{{"paper", HeatClosure::Paper},
-                                                                       {"consistent", HeatClosure::Consistent}},
-                      parse_heat_closure,
+                      heat_closure_names, parse_heat_closure,
                       "c dT/dt = q + Q, or (c + dE/dT) dT/dt = q + Q (conserves H with a T-dependent potential)",
                       "\"consistent\""),
     };

@@ -40,19 +40,9 @@ std::vector<OptionSpec> integrator_options() {
     const IntegratorOptions defaults;
     return {
         choice_option(i, "method", MESOTHERM_CASE_FIELD(integrator.method),
-                      std::vector<std::pair<std::string, Method>>{{"cvode-bdf", Method::CvodeBdf},
-                                                                  {"cvode-adams", Method::CvodeAdams},
-                                                                  {"arkode-erk", Method::ArkodeErk},
-                                                                  {"arkode-dirk", Method::ArkodeDirk},
-                                                                  {"arkode-imex", Method::ArkodeImex},
-                                                                  {"verlet", Method::Verlet}},
-                      parse_method, "integration method", "\"cvode-adams\""),
+                      method_names, parse_method, "integration method", "\"cvode-adams\""),
         choice_option(i, "linear_solver", MESOTHERM_CASE_FIELD(integrator.linear_solver),
-                      std::vector<std::pair<std::string, LinearSolver>>{{"auto", LinearSolver::Automatic},
-                                                                        {"dense", LinearSolver::Dense},
-                                                                        {"klu", LinearSolver::Klu},
-                                                                        {"gmres", LinearSolver::Gmres}},
-                      parse_linear_solver,
+                      linear_solver_names, parse_linear_solver,
                       "linear solver of implicit methods (auto: dense up to 100 unknowns, KLU up to 300, GMRES above; docs/performance.md)", "\"klu\""),
         real_option(i, "rtol", MESOTHERM_CASE_FIELD(integrator.rtol), {0.0, 1.0, true, true}, "relative tolerance",
                     "1e-7"),
@@ -65,10 +55,7 @@ std::vector<OptionSpec> integrator_options() {
                     "0.01")
             .with_context({"integrator.method=\"arkode-erk\""}),
         choice_option(i, "verlet_scheme", MESOTHERM_CASE_FIELD(integrator.verlet_scheme),
-                      std::vector<std::pair<std::string, VerletScheme>>{
-                          {"predictor-corrector", VerletScheme::PredictorCorrector},
-                          {"groot-warren", VerletScheme::GrootWarren}},
-                      parse_verlet_scheme,
+                      verlet_scheme_names, parse_verlet_scheme,
                       "`verlet` only, with velocity-dependent forces or heat: `predictor-corrector` evaluates f "
                       "twice per step (second order, damping stable for dt |eig J_vv| < 2); `groot-warren` once, "
                       "the modified velocity Verlet of explicit DPD codes (docs/theory.md, \"Velocity Verlet\"). "
@@ -102,18 +89,13 @@ std::vector<OptionSpec> integrator_options() {
         boolean_option(i, "use_preconditioner", MESOTHERM_CASE_FIELD(integrator.use_preconditioner),
                        "`gmres` only: precondition with the problem's block preconditioner"),
         choice_option(i, "preconditioner_side", MESOTHERM_CASE_FIELD(integrator.preconditioner_side),
-                      std::vector<std::pair<std::string, PreconditionerSide>>{{"right", PreconditionerSide::Right},
-                                                                              {"left", PreconditionerSide::Left}},
-                      parse_preconditioner_side,
+                      preconditioner_side_names, parse_preconditioner_side,
                       "`gmres` only: `right` tests the Newton corrections on the true residual (an approximate "
                       "preconditioner costs Krylov iterations, not steps), `left` on the preconditioned one "
                       "(docs/performance.md)",
                       "\"left\""),
         choice_option(i, "preconditioner", MESOTHERM_CASE_FIELD(model.block_solver),
-                      std::vector<std::pair<std::string, BlockSolver>>{{"auto", BlockSolver::Automatic},
-                                                                       {"lu", BlockSolver::SparseLu},
-                                                                       {"amg", BlockSolver::Amg}},
-                      parse_block_solver,
+                      block_solver_names, parse_block_solver,
                       "`gmres` only: how the block preconditioner solves its velocity and temperature blocks: "
                       "`lu` exactly (sparse LU), `amg` by three BoomerAMG V-cycles (hypre; cost linear in N), `auto` LU up "
                       "to 500 particles, AMG above (docs/performance.md)",
@@ -121,10 +103,7 @@ std::vector<OptionSpec> integrator_options() {
         integer_option(i, "amg_cycles", MESOTHERM_CASE_FIELD(model.amg_cycles), Range::at_least(1),
                        "`gmres` with `amg` blocks: BoomerAMG V-cycles per block solve", "3"),
         choice_option(i, "velocity_block", MESOTHERM_CASE_FIELD(model.velocity_block),
-                      std::vector<std::pair<std::string, VelocityBlock>>{{"scalar", VelocityBlock::Scalar},
-                                                                         {"compact", VelocityBlock::Compact},
-                                                                         {"exact", VelocityBlock::Exact}},
-                      parse_velocity_block,
+                      velocity_block_names, parse_velocity_block,
                       "`gmres` only: the preconditioner's velocity block: `compact` builds the viscous operator from "
                       "each particle's nearest stencil members (`compact_block_radius`; one neighbour hop), `scalar` "
                       "reduces it to one scalar matrix shared by the velocity components (a D^2-th of the memory), "

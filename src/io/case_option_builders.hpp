@@ -7,6 +7,7 @@
 ///     real_option("potential", "V0", MESOTHERM_CASE_FIELD(potential.V0), Range::positive(),
 ///                 "well depth of the pair potential", "2.0")
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <type_traits>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "io/case_schema.hpp"
+#include "mesotherm/enum_names.hpp"
 
 /// The member at @p path of a Case, as a generic accessor (const Case gives a const reference).
 #define MESOTHERM_CASE_FIELD(path) [](auto& c) -> auto& { return c.path; }
@@ -70,26 +72,19 @@ OptionSpec boolean_option(std::string section, std::string key, Field field, std
     return option;
 }
 
-/// One of the names in @p names (each paired with its enum value). @p parse reads the text
-/// (it may accept aliases and words the error message); the value is written by name.
-template <class Field, class Enum, class Parse>
-OptionSpec choice_option(std::string section, std::string key, Field field,
-                         std::vector<std::pair<std::string, Enum>> names, Parse parse, std::string doc,
-                         std::string example) {
-    std::vector<std::string> words;
-    for (const auto& entry : names) words.push_back(entry.first);
-    const auto name_of = [names](Enum value) {
-        for (const auto& entry : names)
-            if (entry.second == value) return entry.first;
-        return names.front().first;
+/// One of the names in @p names, the enum's table (include/mesotherm/enum_names.hpp): the docs list
+/// its names, the value is written by name. @p parse reads the text (it words the error message).
+template <class Field, class Enum, std::size_t N, class Parse>
+OptionSpec choice_option(std::string section, std::string key, Field field, const EnumName<Enum> (&names)[N],
+                         Parse parse, std::string doc, std::string example) {
+    const auto name = [&names](Enum value) { return std::string(name_of(names, value)); };
+    OptionSpec option{std::move(section), key, "string", "`\"" + name(field(default_case())) + "\"`",
+                      doc_choices(enum_names(names)), std::move(doc), true, std::move(example), {}, {}, {}};
+    option.read = [key, field, name, parse](SectionReader& reader, Case& c) {
+        field(c) = reader.choice(key, name(field(c)), parse);
     };
-    OptionSpec option{std::move(section), key, "string", "`\"" + name_of(field(default_case())) + "\"`",
-                      doc_choices(words), std::move(doc), true, std::move(example), {}, {}, {}};
-    option.read = [key, field, name_of, parse](SectionReader& reader, Case& c) {
-        field(c) = reader.choice(key, name_of(field(c)), parse);
-    };
-    option.value = [field, name_of](const Case& c, std::size_t) {
-        return std::optional<TomlValue>(TomlValue(name_of(field(c))));
+    option.value = [field, name](const Case& c, std::size_t) {
+        return std::optional<TomlValue>(TomlValue(name(field(c))));
     };
     return option;
 }

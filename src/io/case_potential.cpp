@@ -12,9 +12,7 @@ std::vector<OptionSpec> potential_options() {
         real_option(p, "r0", MESOTHERM_CASE_FIELD(potential.r0), Range::positive(),
                     "pair equilibrium distance at T = 0", "1.1"),
         choice_option(p, "pair", MESOTHERM_CASE_FIELD(potential.pair),
-                      std::vector<std::pair<std::string, PairForm>>{{"lj", PairForm::LennardJones},
-                                                                    {"ostermeyer", PairForm::Ostermeyer}},
-                      parse_pair_form,
+                      pair_form_names, parse_pair_form,
                       "pair form (`\"lennard-jones\"` is `\"lj\"`): eq. (2) V0[(r0/r)^12 - 2(r0/r)^6], or eq. (1) "
                       "with the attraction scaled by s(T) = sqrt(1 - (T/Tc)^2)",
                       "\"ostermeyer\""),
@@ -29,17 +27,12 @@ std::vector<OptionSpec> potential_options() {
                     "2.5")
             .with_range("> 1 (units of r0)"),
         choice_option(p, "exponents", MESOTHERM_CASE_FIELD(potential.exponents),
-                      std::vector<std::pair<std::string, ManyBodyExponents>>{
-                          {"calibrated", ManyBodyExponents::Calibrated}, {"paper", ManyBodyExponents::Paper}},
-                      parse_exponents,
+                      exponents_names, parse_exponents,
                       "exponents (a, b) of V*(n) = (Z/2) V0 [(n/n0)^a - 2 (n/n0)^b]: (12/p, 6/p) with p measured "
                       "from the kernel on the reference lattice, or the paper's (12/D, 6/D)",
                       "\"paper\""),
         choice_option(p, "mixing", MESOTHERM_CASE_FIELD(potential.mixing),
-                      std::vector<std::pair<std::string, MixingMode>>{{"constant", MixingMode::Constant},
-                                                                      {"linear", MixingMode::Linear},
-                                                                      {"first-order", MixingMode::FirstOrder}},
-                      parse_mixing_mode,
+                      mixing_mode_names, parse_mixing_mode,
                       "how the pair weight alpha(T) depends on T (beta = 1 - alpha weights the many-body term)",
                       "\"first-order\""),
         real_option(p, "alpha", MESOTHERM_CASE_FIELD(potential.alpha), Range::between(0.0, 1.0),

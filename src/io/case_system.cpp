@@ -9,12 +9,6 @@
 namespace mesotherm {
 namespace {
 
-Boundary parse_boundary(const std::string& name) {
-    if (name == "periodic") return Boundary::Periodic;
-    if (name == "free") return Boundary::Free;
-    throw Error("unknown boundary '" + name + "' (expected \"periodic\" or \"free\")");
-}
-
 std::string axes_word(int dim) { return dim == 2 ? "2 entries (x, y)" : "3 entries (x, y, z)"; }
 
 bool from_file(const Case& c) { return !c.system.initial_state.empty(); }
@@ -93,7 +87,8 @@ void read_cells(SectionReader& section, Case& result) {
 void read_boundary(SectionReader& section, Case& result) {
     if (from_file(result)) return;
     const int dim = result.system.dimension;
-    const std::vector<std::string> boundary = section.texts("boundary", std::vector<std::string>(dim, "periodic"));
+    const std::vector<std::string> boundary =
+        section.texts("boundary", std::vector<std::string>(dim, to_string(Boundary::Periodic)));
     if (static_cast<int>(boundary.size()) != dim)
         section.fail("boundary", "needs " + axes_word(dim) + " in " + std::to_string(dim) + "D, got " +
                                      std::to_string(boundary.size()));
@@ -134,6 +129,28 @@ std::optional<TomlValue> thermal_velocity_value(const Case& c, std::size_t) {
     return TomlValue(table);
 }
 
+// `"hex"` for the docs.
+std::string quoted(const std::string& name) { return "`\"" + name + "\"`"; }
+
+// The lattices of each dimension, for the docs: `"hex"`, `"square"` (2D); `"fcc"`, `"sc"` (3D).
+std::string lattice_choices() {
+    std::string text;
+    for (const int dim : {2, 3}) {
+        std::vector<std::string> names;
+        for (const EnumName<LatticeKind>& entry : lattice_kind_names)
+            if (entry.spelling == Spelling::Name && lattice_dimension(entry.value) == dim) names.push_back(entry.name);
+        text += (text.empty() ? "" : "; ") + doc_choices(names) + " (" + std::to_string(dim) + "D)";
+    }
+    return text;
+}
+
+// Each boundary kind, for the docs: each `"periodic"` or `"free"`.
+std::string boundary_choices() {
+    std::string text;
+    for (const std::string& name : enum_names(boundary_names)) text += (text.empty() ? "each " : " or ") + quoted(name);
+    return text;
+}
+
 // A value written only for a lattice (not with an initial_state file).
 template <class Make>
 auto lattice_only(Make make) {
@@ -143,10 +160,10 @@ auto lattice_only(Make make) {
     };
 }
 
-std::vector<std::string> boundary_names(const SystemSpec& system) {
+std::vector<std::string> boundary_texts(const SystemSpec& system) {
     std::vector<std::string> names;
     for (int axis = 0; axis < system.dimension; ++axis)
-        names.push_back(system.lattice.boundary[axis] == Boundary::Free ? "free" : "periodic");
+        names.push_back(to_string(system.lattice.boundary[axis]));
     return names;
 }
 
@@ -197,8 +214,10 @@ std::vector<OptionSpec> system_options() {
         custom_option(s, "dimension", "integer", "from `lattice` (or the `initial_state` file), else 2", "2 or 3",
                       "spatial dimension D", "3", read_dimension,
                       [](const Case& c, std::size_t) { return std::optional<TomlValue>(TomlValue(c.system.dimension)); }),
-        custom_option(s, "lattice", "string", "`\"hex\"` in 2D, `\"fcc\"` in 3D",
-                      "`\"hex\"`, `\"square\"` (2D); `\"fcc\"`, `\"sc\"` (3D)", "crystal to build; must match `dimension`",
+        custom_option(s, "lattice", "string",
+                      quoted(to_string(reference_lattice(2))) + " in 2D, " + quoted(to_string(reference_lattice(3))) +
+                          " in 3D",
+                      lattice_choices(), "crystal to build; must match `dimension`",
                       "\"square\"", read_lattice,
                       lattice_only([](const SystemSpec& system) { return TomlValue(to_string(system.lattice.kind)); })),
         custom_option(s, "cells", "array of D integers", "10 per axis in 2D, 5 per axis in 3D", "each >= 1",
@@ -213,10 +232,10 @@ std::vector<OptionSpec> system_options() {
                               c.system.lattice.spacing = section.real("spacing", c.potential.r0, Range::positive());
                       },
                       lattice_only([](const SystemSpec& system) { return TomlValue(system.lattice.spacing); })),
-        custom_option(s, "boundary", "array of D strings", "all `\"periodic\"`", "each `\"periodic\"` or `\"free\"`",
+        custom_option(s, "boundary", "array of D strings", "all " + quoted(to_string(Boundary::Periodic)), boundary_choices(),
                       "boundary kind per axis", "[\"free\", \"periodic\"]", read_boundary,
                       lattice_only([](const SystemSpec& system) {
-                          const std::vector<std::string> names = boundary_names(system);
+                          const std::vector<std::string> names = boundary_texts(system);
                           return toml_array(names, names.size());
                       })),
         std::move(mass),

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "io/h5md_names.hpp"
 #include "io/hdf5_handle.hpp"
 #include "mesotherm/error.hpp"
 
@@ -78,12 +79,6 @@ hsize_t complete_entries(const OpenSeries& series) {
     const std::vector<std::int64_t> steps = read_int64s(series.step.get(), length);
     const auto uncommitted = std::find(steps.begin(), steps.end(), h5md_unwritten_step);
     return static_cast<hsize_t>(uncommitted - steps.begin());
-}
-
-Boundary parse_boundary(const std::string& name) {
-    if (name == "periodic") return Boundary::Periodic;
-    if (name == "none") return Boundary::Free;
-    throw Error("box boundary '" + name + "' is neither 'periodic' nor 'none'");
 }
 
 bool file_exists(const std::string& path) {
@@ -202,7 +197,7 @@ void H5mdReader::Impl::read_box() {
         for (int axis = 0; axis < box.dim; ++axis) upper[axis] = lower[axis] + edges[axis];
     }
     for (int axis = 0; axis < box.dim; ++axis) {
-        box.boundary[axis] = parse_boundary(boundary[axis]);
+        box.boundary[axis] = parse_enum(h5md_boundary_names, boundary[axis], "box boundary");
         box.lo[axis] = lower[axis];
         box.hi[axis] = upper[axis];
     }

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "io/h5md_names.hpp"
 #include "io/hdf5_handle.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/xdmf.hpp"
@@ -156,8 +157,6 @@ const char* observable_unit(const std::string& name) {
     return energy || name == "reservoir_heat" || name == "prescribed_work" || name == "external_work" ? "V0" : nullptr;
 }
 
-std::string boundary_name(Boundary boundary) { return boundary == Boundary::Periodic ? "periodic" : "none"; }
-
 std::string file_stem_name(const std::string& path) {
     const auto slash = path.find_last_of('/');
     return slash == std::string::npos ? path : path.substr(slash + 1);
@@ -264,7 +263,7 @@ void H5mdWriter::Impl::write_fixed_parts(const Vector& masses) {
     std::vector<std::string> boundary;
     std::vector<double> lower, upper;
     for (int axis = 0; axis < dim; ++axis) {
-        boundary.push_back(boundary_name(box.boundary[axis]));
+        boundary.push_back(name_of(h5md_boundary_names, box.boundary[axis]));
         lower.push_back(box.lo[axis]);
         upper.push_back(box.hi[axis]);
     }

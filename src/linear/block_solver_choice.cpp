@@ -17,35 +17,11 @@ std::unique_ptr<BlockSolverBackend> make_block_solver(BlockSolver resolved, int 
     throw Error("block solver: resolve Automatic before making one");
 }
 
-std::string to_string(BlockSolver solver) {
-    switch (solver) {
-    case BlockSolver::Automatic: return "auto";
-    case BlockSolver::SparseLu: return "lu";
-    case BlockSolver::Amg: return "amg";
-    }
-    return "?";
-}
-
-std::string to_string(VelocityBlock block) {
-    switch (block) {
-    case VelocityBlock::Scalar: return "scalar";
-    case VelocityBlock::Compact: return "compact";
-    case VelocityBlock::Exact: return "exact";
-    }
-    return "?";
-}
-
+std::string to_string(BlockSolver solver) { return name_of(block_solver_names, solver); }
+std::string to_string(VelocityBlock block) { return name_of(velocity_block_names, block); }
 VelocityBlock parse_velocity_block(const std::string& name) {
-    for (VelocityBlock block : {VelocityBlock::Scalar, VelocityBlock::Compact, VelocityBlock::Exact})
-        if (name == to_string(block)) return block;
-    throw Error("unknown velocity block '" + name + "' (known: scalar, compact, exact)");
+    return parse_enum(velocity_block_names, name, "velocity block");
 }
-
-BlockSolver parse_block_solver(const std::string& name) {
-    if (name == "auto") return BlockSolver::Automatic;
-    if (name == "lu") return BlockSolver::SparseLu;
-    if (name == "amg") return BlockSolver::Amg;
-    throw Error("unknown preconditioner '" + name + "' (known: auto, lu, amg)");
-}
+BlockSolver parse_block_solver(const std::string& name) { return parse_enum(block_solver_names, name, "preconditioner"); }
 
 }  // namespace mesotherm

@@ -18,13 +18,8 @@ void DissipationParams::validate() const {
 }
 
 DissipationWeight parse_dissipation_weight(const std::string& name) {
-    if (name == "potential" || name == "potential-share") return DissipationWeight::PotentialShare;
-    if (name == "unit") return DissipationWeight::Unit;
-    throw Error("dissipation: weight must be \"potential\" or \"unit\", got \"" + name + "\"");
+    return parse_enum(dissipation_weight_names, name, "dissipation weight");
 }
-
-std::string to_string(DissipationWeight weight) {
-    return weight == DissipationWeight::Unit ? "unit" : "potential";
-}
+std::string to_string(DissipationWeight weight) { return name_of(dissipation_weight_names, weight); }
 
 }  // namespace mesotherm

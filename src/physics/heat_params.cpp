@@ -14,22 +14,9 @@ void HeatParams::validate() const {
             "heat: radius must exceed 1 (units of r0): the kernel is normalised at r0");
 }
 
-HeatingMode parse_heating_mode(const std::string& name) {
-    if (name == "local") return HeatingMode::Local;
-    if (name == "paper") return HeatingMode::Paper;
-    throw Error("heat: heating must be \"local\" or \"paper\", got \"" + name + "\"");
-}
-
-HeatClosure parse_heat_closure(const std::string& name) {
-    if (name == "paper") return HeatClosure::Paper;
-    if (name == "consistent") return HeatClosure::Consistent;
-    throw Error("heat: closure must be \"paper\" or \"consistent\", got \"" + name + "\"");
-}
-
-std::string to_string(HeatingMode mode) { return mode == HeatingMode::Paper ? "paper" : "local"; }
-
-std::string to_string(HeatClosure closure) {
-    return closure == HeatClosure::Consistent ? "consistent" : "paper";
-}
+HeatingMode parse_heating_mode(const std::string& name) { return parse_enum(heating_mode_names, name, "heating mode"); }
+HeatClosure parse_heat_closure(const std::string& name) { return parse_enum(heat_closure_names, name, "heat closure"); }
+std::string to_string(HeatingMode mode) { return name_of(heating_mode_names, mode); }
+std::string to_string(HeatClosure closure) { return name_of(heat_closure_names, closure); }
 
 }  // namespace mesotherm

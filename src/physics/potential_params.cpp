@@ -1,7 +1,5 @@
 #include "mesotherm/physics/potential_params.hpp"
 
-#include <algorithm>
-#include <cctype>
 #include <cmath>
 
 #include "mesotherm/error.hpp"
@@ -13,12 +11,6 @@ void require_positive(double value, const char* name) {
     require(std::isfinite(value) && value > 0.0,
             std::string("potential parameter '") + name + "' must be positive and finite, got " +
                 std::to_string(value));
-}
-
-std::string lowercase(std::string text) {
-    std::transform(text.begin(), text.end(), text.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return text;
 }
 
 }  // namespace
@@ -44,26 +36,13 @@ void PotentialParams::validate() const {
     require_positive(width, "width");
 }
 
-PairForm parse_pair_form(const std::string& name) {
-    const std::string key = lowercase(name);
-    if (key == "lj" || key == "lennard-jones" || key == "lennard_jones") return PairForm::LennardJones;
-    if (key == "ostermeyer") return PairForm::Ostermeyer;
-    throw Error("unknown pair form '" + name + "' (expected 'lj', 'lennard-jones' or 'ostermeyer')");
-}
-
+PairForm parse_pair_form(const std::string& name) { return parse_enum(pair_form_names, name, "pair form"); }
 ManyBodyExponents parse_exponents(const std::string& name) {
-    const std::string key = lowercase(name);
-    if (key == "calibrated") return ManyBodyExponents::Calibrated;
-    if (key == "paper") return ManyBodyExponents::Paper;
-    throw Error("unknown many-body exponents '" + name + "' (expected 'calibrated' or 'paper')");
+    return parse_enum(exponents_names, name, "many-body exponents");
 }
-
-MixingMode parse_mixing_mode(const std::string& name) {
-    const std::string key = lowercase(name);
-    if (key == "constant") return MixingMode::Constant;
-    if (key == "linear") return MixingMode::Linear;
-    if (key == "first-order" || key == "first_order") return MixingMode::FirstOrder;
-    throw Error("unknown mixing mode '" + name + "' (expected 'constant', 'linear' or 'first-order')");
-}
+MixingMode parse_mixing_mode(const std::string& name) { return parse_enum(mixing_mode_names, name, "mixing mode"); }
+std::string to_string(PairForm form) { return name_of(pair_form_names, form); }
+std::string to_string(ManyBodyExponents exponents) { return name_of(exponents_names, exponents); }
+std::string to_string(MixingMode mode) { return name_of(mixing_mode_names, mode); }
 
 }  // namespace mesotherm

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "mesotherm/enum_names.hpp"
+
 namespace mesotherm {
 
 /// What the dissipation weight w_i ("potential at the particle", eq. 17) is.
@@ -29,9 +31,15 @@ struct DissipationParams {
     void validate() const;
 };
 
-/// Parses "potential" (also "potential-share") and "unit"; throws mesotherm::Error otherwise.
+/// The names of the dissipation weights (case key dissipation.weight); "potential-share" is "potential".
+inline constexpr EnumName<DissipationWeight> dissipation_weight_names[] = {
+    {DissipationWeight::PotentialShare, "potential"},
+    {DissipationWeight::Unit, "unit"},
+    {DissipationWeight::PotentialShare, "potential-share", Spelling::Alias}};
+
+/// The value named @p name in dissipation_weight_names; throws mesotherm::Error listing the known names.
 DissipationWeight parse_dissipation_weight(const std::string& name);
-/// The case-file name of @p weight.
+/// The name of @p weight in dissipation_weight_names.
 std::string to_string(DissipationWeight weight);
 
 }  // namespace mesotherm

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "mesotherm/enum_names.hpp"
+
 namespace mesotherm {
 
 /// Which particle receives the heat of dissipation.
@@ -30,13 +32,20 @@ struct HeatParams {
     void validate() const;
 };
 
-/// Parses "local" and "paper"; throws mesotherm::Error otherwise.
+/// The names of the heating modes (case key heat.heating).
+inline constexpr EnumName<HeatingMode> heating_mode_names[] = {{HeatingMode::Local, "local"},
+                                                               {HeatingMode::Paper, "paper"}};
+/// The names of the temperature closures (case key heat.closure).
+inline constexpr EnumName<HeatClosure> heat_closure_names[] = {{HeatClosure::Paper, "paper"},
+                                                               {HeatClosure::Consistent, "consistent"}};
+
+/// The value named @p name in heating_mode_names; throws mesotherm::Error listing the known names.
 HeatingMode parse_heating_mode(const std::string& name);
-/// Parses "paper" and "consistent"; throws mesotherm::Error otherwise.
+/// The value named @p name in heat_closure_names; throws mesotherm::Error listing the known names.
 HeatClosure parse_heat_closure(const std::string& name);
-/// The case-file name of @p mode.
+/// The name of @p mode in heating_mode_names.
 std::string to_string(HeatingMode mode);
-/// The case-file name of @p closure.
+/// The name of @p closure in heat_closure_names.
 std::string to_string(HeatClosure closure);
 
 }  // namespace mesotherm

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "mesotherm/enum_names.hpp"
+
 namespace mesotherm {
 
 /// Pair potential form.
@@ -46,11 +48,31 @@ struct PotentialParams {
     void validate() const;
 };
 
-/// Parses "lj"/"lennard-jones" and "ostermeyer"; throws mesotherm::Error otherwise.
+/// The names of the pair forms (case key potential.pair); "lennard-jones" and "lennard_jones" are "lj".
+inline constexpr EnumName<PairForm> pair_form_names[] = {{PairForm::LennardJones, "lj"},
+                                                         {PairForm::Ostermeyer, "ostermeyer"},
+                                                         {PairForm::LennardJones, "lennard-jones", Spelling::Alias},
+                                                         {PairForm::LennardJones, "lennard_jones", Spelling::Alias}};
+/// The names of the many-body exponent choices (case key potential.exponents).
+inline constexpr EnumName<ManyBodyExponents> exponents_names[] = {{ManyBodyExponents::Calibrated, "calibrated"},
+                                                                  {ManyBodyExponents::Paper, "paper"}};
+/// The names of the mixing modes (case key potential.mixing); "first_order" is "first-order".
+inline constexpr EnumName<MixingMode> mixing_mode_names[] = {{MixingMode::Constant, "constant"},
+                                                             {MixingMode::Linear, "linear"},
+                                                             {MixingMode::FirstOrder, "first-order"},
+                                                             {MixingMode::FirstOrder, "first_order", Spelling::Alias}};
+
+/// The value named @p name in pair_form_names; throws mesotherm::Error listing the known names.
 PairForm parse_pair_form(const std::string& name);
-/// Parses "calibrated" and "paper".
+/// The value named @p name in exponents_names; throws mesotherm::Error listing the known names.
 ManyBodyExponents parse_exponents(const std::string& name);
-/// Parses "constant", "linear" and "first-order".
+/// The value named @p name in mixing_mode_names; throws mesotherm::Error listing the known names.
 MixingMode parse_mixing_mode(const std::string& name);
+/// The name of @p form in pair_form_names.
+std::string to_string(PairForm form);
+/// The name of @p exponents in exponents_names.
+std::string to_string(ManyBodyExponents exponents);
+/// The name of @p mode in mixing_mode_names.
+std::string to_string(MixingMode mode);
 
 }  // namespace mesotherm
