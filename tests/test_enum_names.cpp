@@ -1,7 +1,7 @@
 // The enums' name tables (include/mesotherm/enum_names.hpp): every value has one name that
 // round-trips name -> value -> name through the public parse and to_string functions, aliases
 // parse to their value, unknown names are refused listing the known ones, the case schema offers
-// exactly the table's names.
+// exactly the table's names, and every method has one integrator back end.
 #include <cstddef>
 #include <set>
 #include <string>
@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "integrators/backends.hpp"
 #include "io/case_option_builders.hpp"
 #include "io/case_schema.hpp"
 #include "io/h5md_names.hpp"
@@ -135,6 +136,45 @@ TEST(EnumNames, TheSchemaOffersExactlyTheTablesNames) {
     EXPECT_EQ(boundary->range_text, "each `\"" + enum_names(boundary_names).at(0) + "\"` or `\"" +
                                         enum_names(boundary_names).at(1) + "\"`");
     EXPECT_EQ(enum_names(boundary_names).size(), 2u);
+}
+
+TEST(IntegratorBackends, EveryMethodHasExactlyOneBackEnd) {
+    for (const EnumName<Method>& entry : method_names) {
+        SCOPED_TRACE(entry.name);
+        int count = 0;
+        for (const IntegratorBackend& backend : integrator_backends()) count += backend.method == entry.value;
+        EXPECT_EQ(count, 1);
+        EXPECT_NE(integrator_backend(entry.value).create, nullptr);
+    }
+    EXPECT_EQ(integrator_backends().size(), std::size(method_names));
+    EXPECT_EQ(&integrator_backends(), &integrator_backends()) << "one table, built once";
+}
+
+TEST(IntegratorBackends, TheTableAgreesWithValidate) {
+    for (const IntegratorBackend& backend : integrator_backends()) {
+        SCOPED_TRACE(to_string(backend.method));
+        IntegratorOptions options;
+        options.method = backend.method;
+        options.dt = backend.step_control == StepControl::Fixed ? 0.01 : 0.0;
+        EXPECT_NO_THROW(options.validate());
+        options.linear_solver = LinearSolver::Dense;
+        if (backend.implicit)
+            EXPECT_NO_THROW(options.validate());
+        else
+            EXPECT_THROW(options.validate(), Error);
+        options.linear_solver = LinearSolver::Automatic;
+        options.implicit_is_linear = true;
+        if (backend.linear_implicit_part)
+            EXPECT_NO_THROW(options.validate());
+        else
+            EXPECT_THROW(options.validate(), Error);
+        options.implicit_is_linear = false;
+        options.dt = backend.step_control == StepControl::Adaptive ? 0.01 : 0.0;
+        if (backend.step_control == StepControl::AdaptiveOrFixed)
+            EXPECT_NO_THROW(options.validate());
+        else
+            EXPECT_THROW(options.validate(), Error);
+    }
 }
 
 }  // namespace

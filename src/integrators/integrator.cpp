@@ -6,15 +6,22 @@
 
 #include <fmt/format.h>
 
-#include "integrators/sundials/sundials_factory.hpp"
-#include "integrators/verlet.hpp"
+#include "integrators/backends.hpp"
 #include "mesotherm/error.hpp"
 
 namespace mesotherm {
 namespace {
 
-bool is_explicit(Method m) { return m == Method::ArkodeErk || m == Method::Verlet; }
-bool is_cvode(Method m) { return m == Method::CvodeBdf || m == Method::CvodeAdams; }
+// "arkode-dirk and arkode-imex": the methods that honour implicit_is_linear.
+std::string methods_with_linear_implicit_part() {
+    std::string text;
+    std::vector<std::string> names;
+    for (const IntegratorBackend& entry : integrator_backends())
+        if (entry.linear_implicit_part) names.push_back(to_string(entry.method));
+    for (std::size_t k = 0; k < names.size(); ++k)
+        text += (k == 0 ? "" : k + 1 == names.size() ? " and " : ", ") + names[k];
+    return text;
+}
 
 void require_positive_finite(double value, const char* name) {
     require(std::isfinite(value) && value > 0.0,
@@ -63,22 +70,22 @@ void IntegratorOptions::validate() const {
             fmt::format("integrator option linear_tolerance must be in (0, 1), got {}", linear_tolerance));
     require(!(max_step > 0.0 && initial_step > max_step),
             fmt::format("integrator option initial_step ({}) exceeds max_step ({})", initial_step, max_step));
-    if (method == Method::Verlet)
-        require(dt > 0.0, "method 'verlet' needs a fixed step: set integrator option dt > 0");
-    if (is_cvode(method))
+    const IntegratorBackend& backend = integrator_backend(method);
+    if (backend.step_control == StepControl::Fixed)
+        require(dt > 0.0, fmt::format("method '{}' needs a fixed step: set integrator option dt > 0", to_string(method)));
+    if (backend.step_control == StepControl::Adaptive)
         require(dt == 0.0, fmt::format("method '{}' is adaptive: integrator option dt must be 0 (got {}); "
                                        "use max_step to limit the step",
                                        to_string(method), dt));
-    if (is_explicit(method))
+    if (!backend.implicit)
         require(linear_solver == LinearSolver::Automatic,
                 fmt::format("method '{}' is explicit and solves no linear systems: linear_solver '{}' "
                             "is not allowed (use 'auto')",
                             to_string(method), to_string(linear_solver)));
     if (implicit_is_linear)
-        require(method == Method::ArkodeDirk || method == Method::ArkodeImex,
-                fmt::format("integrator option implicit_is_linear applies to arkode-dirk and arkode-imex "
-                            "only, not '{}'",
-                            to_string(method)));
+        require(backend.linear_implicit_part,
+                fmt::format("integrator option implicit_is_linear applies to {} only, not '{}'",
+                            methods_with_linear_implicit_part(), to_string(method)));
 }
 
 std::string to_string(const IntegratorStats& s) {
@@ -109,24 +116,6 @@ std::string to_string(const IntegratorStats& s) {
         s.jacobian_product_seconds, s.preconditioner_solve_seconds, s.total_seconds);
 }
 
-LinearSolver resolve_linear_solver(LinearSolver requested, const OdeProblem& problem) {
-    if (problem.global_size() != problem.size()) {
-        // Distributed: no process holds the whole Jacobian for a direct factorisation.
-        require(requested == LinearSolver::Automatic || requested == LinearSolver::Gmres,
-                fmt::format("integrator.linear_solver = \"{}\" needs the whole Jacobian on one process; a run on "
-                            "several MPI processes solves with gmres (the default there)",
-                            to_string(requested)));
-        return LinearSolver::Gmres;
-    }
-    const std::int64_t size = problem.size();
-    if (requested != LinearSolver::Automatic) return requested;
-    // Dense LU is cheapest for tiny systems; then sparse LU, until its fill-in costs more than
-    // GMRES with the block preconditioner (equal at about 300 unknowns with the scalar velocity
-    // block: docs/performance.md, "Crossovers of auto").
-    if (size <= 100) return LinearSolver::Dense;
-    return size <= 300 ? LinearSolver::Klu : LinearSolver::Gmres;
-}
-
 std::unique_ptr<Integrator> Integrator::create(OdeProblem& problem, const IntegratorOptions& options,
                                                double t0, const double* y0) {
     options.validate();
@@ -136,15 +125,7 @@ std::unique_ptr<Integrator> Integrator::create(OdeProblem& problem, const Integr
     for (std::int64_t i = 0; i < problem.size(); ++i)
         require(std::isfinite(y0[i]),
                 fmt::format("Integrator::create: initial state entry {} is not finite ({})", i, y0[i]));
-    switch (options.method) {
-    case Method::CvodeBdf:
-    case Method::CvodeAdams: return make_cvode_integrator(problem, options, t0, y0);
-    case Method::ArkodeErk: return make_erkstep_integrator(problem, options, t0, y0);
-    case Method::ArkodeDirk:
-    case Method::ArkodeImex: return make_arkstep_integrator(problem, options, t0, y0);
-    case Method::Verlet: return make_verlet_integrator(problem, options, t0, y0);
-    }
-    throw Error("Integrator::create: unknown method");
+    return integrator_backend(options.method).create(problem, options, t0, y0);
 }
 
 }  // namespace mesotherm

@@ -29,7 +29,7 @@
 // classic velocity Verlet, bit for bit: one force call per step, symplectic, energy error
 // O(h^2) without drift.
 
-#include "integrators/verlet.hpp"
+#include "integrators/backends.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -223,12 +223,17 @@ private:
     double total_seconds_ = 0.0;
 };
 
-}  // namespace
-
+// Velocity Verlet with step options.dt (options.method must be Verlet).
 std::unique_ptr<Integrator> make_verlet_integrator(OdeProblem& problem, const IntegratorOptions& options,
                                                    double t0, const double* y0) {
     require(options.method == Method::Verlet && options.dt > 0.0, "verlet: needs method verlet and dt > 0");
     return std::make_unique<VerletIntegrator>(problem, options, t0, y0);
+}
+
+}  // namespace
+
+std::vector<IntegratorBackend> verlet_backends() {
+    return {{Method::Verlet, false, false, StepControl::Fixed, make_verlet_integrator}};
 }
 
 }  // namespace mesotherm

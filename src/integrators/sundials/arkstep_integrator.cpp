@@ -9,7 +9,8 @@
 #include <arkode/arkode_arkstep.h>
 #include <fmt/format.h>
 
-#include "integrators/sundials/sundials_factory.hpp"
+#include "integrators/backends.hpp"
+#include "integrators/sundials/linear_solver_choice.hpp"
 #include "integrators/sundials/sundials_integrator.hpp"
 #include "mesotherm/error.hpp"
 
@@ -113,11 +114,16 @@ private:
     bool imex_;
 };
 
-}  // namespace
-
 std::unique_ptr<Integrator> make_arkstep_integrator(OdeProblem& problem, const IntegratorOptions& options,
                                                     double t0, const double* y0) {
     return std::make_unique<ArkstepIntegrator>(problem, options, t0, y0);
+}
+
+}  // namespace
+
+std::vector<IntegratorBackend> arkstep_backends() {
+    return {{Method::ArkodeDirk, true, true, StepControl::AdaptiveOrFixed, make_arkstep_integrator},
+            {Method::ArkodeImex, true, true, StepControl::AdaptiveOrFixed, make_arkstep_integrator}};
 }
 
 }  // namespace mesotherm

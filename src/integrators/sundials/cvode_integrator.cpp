@@ -9,7 +9,8 @@
 #include <cvode/cvode_ls.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include "integrators/sundials/sundials_factory.hpp"
+#include "integrators/backends.hpp"
+#include "integrators/sundials/linear_solver_choice.hpp"
 #include "integrators/sundials/sundials_integrator.hpp"
 #include "mesotherm/error.hpp"
 
@@ -91,11 +92,16 @@ private:
     }
 };
 
-}  // namespace
-
 std::unique_ptr<Integrator> make_cvode_integrator(OdeProblem& problem, const IntegratorOptions& options,
                                                   double t0, const double* y0) {
     return std::make_unique<CvodeIntegrator>(problem, options, t0, y0);
+}
+
+}  // namespace
+
+std::vector<IntegratorBackend> cvode_backends() {
+    return {{Method::CvodeBdf, true, false, StepControl::Adaptive, make_cvode_integrator},
+            {Method::CvodeAdams, true, false, StepControl::Adaptive, make_cvode_integrator}};
 }
 
 }  // namespace mesotherm

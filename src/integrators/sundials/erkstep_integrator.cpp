@@ -7,7 +7,7 @@
 
 #include <arkode/arkode_erkstep.h>
 
-#include "integrators/sundials/sundials_factory.hpp"
+#include "integrators/backends.hpp"
 #include "integrators/sundials/sundials_integrator.hpp"
 #include "mesotherm/error.hpp"
 
@@ -60,11 +60,15 @@ private:
     }
 };
 
-}  // namespace
-
 std::unique_ptr<Integrator> make_erkstep_integrator(OdeProblem& problem, const IntegratorOptions& options,
                                                     double t0, const double* y0) {
     return std::make_unique<ErkstepIntegrator>(problem, options, t0, y0);
+}
+
+}  // namespace
+
+std::vector<IntegratorBackend> erkstep_backends() {
+    return {{Method::ArkodeErk, false, false, StepControl::AdaptiveOrFixed, make_erkstep_integrator}};
 }
 
 }  // namespace mesotherm

@@ -15,7 +15,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "integrators/phase_timer.hpp"
-#include "integrators/sundials/sundials_factory.hpp"
+#include "integrators/sundials/linear_solver_choice.hpp"
 #include "integrators/sundials/timed_linear_solver.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/parallel/communicator.hpp"
@@ -268,6 +268,24 @@ IntegratorStats SundialsIntegrator::stats() const {
     s.preconditioner_solve_seconds = callbacks_.seconds.preconditioner_solve;
     s.total_seconds = total_seconds_;
     return s;
+}
+
+LinearSolver resolve_linear_solver(LinearSolver requested, const OdeProblem& problem) {
+    if (problem.global_size() != problem.size()) {
+        // Distributed: no process holds the whole Jacobian for a direct factorisation.
+        require(requested == LinearSolver::Automatic || requested == LinearSolver::Gmres,
+                fmt::format("integrator.linear_solver = \"{}\" needs the whole Jacobian on one process; a run on "
+                            "several MPI processes solves with gmres (the default there)",
+                            to_string(requested)));
+        return LinearSolver::Gmres;
+    }
+    const std::int64_t size = problem.size();
+    if (requested != LinearSolver::Automatic) return requested;
+    // Dense LU is cheapest for tiny systems; then sparse LU, until its fill-in costs more than
+    // GMRES with the block preconditioner (equal at about 300 unknowns with the scalar velocity
+    // block: docs/performance.md, "Crossovers of auto").
+    if (size <= 100) return LinearSolver::Dense;
+    return size <= 300 ? LinearSolver::Klu : LinearSolver::Gmres;
 }
 
 }  // namespace mesotherm
