@@ -215,7 +215,8 @@ TEST(PotentialParams, ValidationNamesTheBadParameter) {
     p = PotentialParams{};
     p.Tc = 0.0;
     EXPECT_THROW(p.validate(), Error);
-    EXPECT_EQ(parse_pair_form("Ostermeyer"), PairForm::Ostermeyer);
+    EXPECT_EQ(parse_pair_form("ostermeyer"), PairForm::Ostermeyer);
+    EXPECT_THROW(parse_pair_form("Ostermeyer"), Error);  // names are case-sensitive, as every enum's
     EXPECT_EQ(parse_pair_form("lj"), PairForm::LennardJones);
     EXPECT_EQ(parse_mixing_mode("first-order"), MixingMode::FirstOrder);
     EXPECT_EQ(parse_exponents("paper"), ManyBodyExponents::Paper);
