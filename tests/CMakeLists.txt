@@ -92,6 +92,28 @@ if(TARGET mesotherm_cli)
     set_tests_properties(mpi.cli_${mode} PROPERTIES TIMEOUT 600 PROCESSORS 2
       ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT};OMPI_MCA_mpi_yield_when_idle=1")
   endforeach()
+  # Across process counts (tests/mpi/check_process_counts.py, issue 22 item 5): restart P -> Q,
+  # the same P twice to the same bits, ParaView and MDAnalysis reading a 2-process run, and a
+  # signal stopping every process. Each about 5 to 15 s on 2 idle cores.
+  set(mesotherm_process_count_checks
+    restart_1to2:restart-1-2 restart_2to1:restart-2-1 restart_3to2:restart-3-2 restart_2to3:restart-2-3
+    same_bits_np2:same-bits-np2 same_bits_np3:same-bits-np3
+    signal_term_mpirun:signal-term-mpirun signal_int_mpirun:signal-int-mpirun signal_term_ranks:signal-term-ranks)
+  set(mesotherm_process_count_environment "${MESOTHERM_TEST_ENVIRONMENT};OMPI_MCA_mpi_yield_when_idle=1")
+  if(TARGET mesotherm_python)  # MDAnalysis reads through mesotherm.mdanalysis
+    list(APPEND mesotherm_process_count_checks readers_np2:readers-np2)
+    list(APPEND mesotherm_process_count_environment "PYTHONPATH=${PROJECT_BINARY_DIR}/python" PYTHONDONTWRITEBYTECODE=1)
+  endif()
+  foreach(check ${mesotherm_process_count_checks})
+    string(REPLACE ":" ";" check "${check}")
+    list(GET check 0 name)
+    list(GET check 1 mode)
+    add_test(NAME mpi.${name}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/check_process_counts.py
+        $<TARGET_FILE:mesotherm_cli> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi-${mode} ${mode})
+    set_tests_properties(mpi.${name} PROPERTIES TIMEOUT 300 PROCESSORS 2
+      ENVIRONMENT "${mesotherm_process_count_environment}")
+  endforeach()
 endif()
 
 mesotherm_default_test_timeouts()
