@@ -57,7 +57,9 @@ if(TARGET mesotherm_cli)
   add_test(NAME output.paraview_reads_sidecars
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_paraview.py
       $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-paraview)
-  set_tests_properties(output.paraview_reads_sidecars PROPERTIES TIMEOUT 300 ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
+  # RESOURCE_LOCK: one private Xvfb at a time (two starting together on a loaded machine failed once).
+  set_tests_properties(output.paraview_reads_sidecars PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb
+    ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
   add_test(NAME output.h5md_conformance
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_h5md.py
       $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-h5md)
@@ -77,6 +79,10 @@ endif()
 add_executable(test_distributed_model mpi/test_distributed_model.cpp)
 target_link_libraries(test_distributed_model PRIVATE mesotherm_test_support GTest::gtest)
 target_compile_definitions(test_distributed_model PRIVATE MESOTHERM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# One model for any process count: host terms under MPI and migration (tests/mpi/test_migration.cpp).
+add_executable(test_migration mpi/test_migration.cpp)
+target_link_libraries(test_migration PRIVATE mesotherm_test_support GTest::gtest)
+target_compile_definitions(test_migration PRIVATE MESOTHERM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set(MESOTHERM_MPIRUN ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
 foreach(processes 2 3)
   add_test(NAME mpi.library_np${processes}
@@ -84,6 +90,9 @@ foreach(processes 2 3)
   set_tests_properties(mpi.library_np${processes} PROPERTIES TIMEOUT 600 PROCESSORS 2
     ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT};OMPI_MCA_mpi_yield_when_idle=1")
 endforeach()
+add_test(NAME mpi.migration_np2 COMMAND ${MESOTHERM_MPIRUN} -np 2 $<TARGET_FILE:test_migration>)
+set_tests_properties(mpi.migration_np2 PROPERTIES TIMEOUT 600 PROCESSORS 2
+  ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT};OMPI_MCA_mpi_yield_when_idle=1")
 if(TARGET mesotherm_cli)
   foreach(mode np2 np3 restart stop)
     add_test(NAME mpi.cli_${mode}
@@ -114,6 +123,9 @@ if(TARGET mesotherm_cli)
     set_tests_properties(mpi.${name} PROPERTIES TIMEOUT 300 PROCESSORS 2
       ENVIRONMENT "${mesotherm_process_count_environment}")
   endforeach()
+  if(TEST mpi.readers_np2)
+    set_tests_properties(mpi.readers_np2 PROPERTIES RESOURCE_LOCK xvfb)  # see output.paraview_reads_sidecars
+  endif()
 endif()
 
 mesotherm_default_test_timeouts()

@@ -44,7 +44,7 @@ def start_a_display():
         server = subprocess.Popen([xvfb, ":%d" % number, "-screen", "0", "1024x768x24", "+extension", "GLX",
                                    "-nolisten", "tcp"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                   start_new_session=True)
-        for _ in range(100):
+        for _ in range(300):  # up to 30 s: a loaded machine starts it slowly
             if os.path.exists("/tmp/.X11-unix/X%d" % number) or server.poll() is not None:
                 break
             time.sleep(0.1)
