@@ -7,6 +7,7 @@
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "mesotherm/io/case_file.hpp"
+#include "mesotherm/io/case_schema.hpp"
 #include "mesotherm/run.hpp"
 
 namespace mesotherm::python {
@@ -172,6 +173,17 @@ void bind_run_types(py::module_& m) {
 
 void bind_case(py::module_& m) {
     bind_run_types(m);
+    py::class_<CaseOptionInfo>(m, "CaseOption", "One case-file option as the case schema declares it (docs/case-files.md).")
+        .def_readonly("section", &CaseOptionInfo::section, "Its section: 'potential', ...; 'group' for [[group]] keys.")
+        .def_readonly("key", &CaseOptionInfo::key, "The key inside the section.")
+        .def_readonly("type", &CaseOptionInfo::type, "Its type, as the docs name it ('number', ...).")
+        .def_readonly("default", &CaseOptionInfo::default_text, "Its default, as the docs' table shows it.")
+        .def_readonly("range", &CaseOptionInfo::range_text, "Its allowed values as the docs show them ('' for any).")
+        .def_readonly("doc", &CaseOptionInfo::doc, "What it means, one line.")
+        .def("__repr__", [](const CaseOptionInfo& o) { return "<mesotherm.CaseOption " + o.section + "." + o.key + ">"; });
+    m.def("case_options", &case_options,
+          "Every option a case file takes (a list of CaseOption), sections in reading order: the schema the "
+          "option classes' docstrings are generated from.");
     py::class_<Case>(m, "Case", R"(A case file read and validated: the system spec, model, integrator and run options.
 
 model, integrator and run are live references (``case.run.t_end = 5`` changes this Case, which

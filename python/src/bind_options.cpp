@@ -1,32 +1,102 @@
 // The plain option structs, with the case file's names and defaults. Each is built with
 // keyword arguments and validated as a whole (ValueError naming the parameter); assigning an
 // attribute later checks the type and finiteness only, the whole is validated again when a
-// Model or Simulation is built (mesotherm.Error).
+// Model or Simulation is built (mesotherm.Error). The properties that mirror case-file keys
+// take their docstrings (meaning, range, default) from the case schema, where each key is
+// declared once; their defaults are the structs' own, from which the schema's are generated.
 #include <pybind11/stl.h>
+
+#include <stdexcept>
+#include <vector>
 
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "names.hpp"
+
 #include "mesotherm/integrator.hpp"
+#include "mesotherm/io/case_schema.hpp"
 #include "mesotherm/model_options.hpp"
-#include "mesotherm/run.hpp"
+#include "mesotherm/run_options.hpp"
 
 namespace mesotherm::python {
 namespace {
 
-// A float property that rejects NaN and infinity.
-#define MESOTHERM_NUMBER(cls, Type, field, doc)                                                          \
-    cls.def_property(                                                                                    \
-        #field, [](const Type& o) { return o.field; },                                                   \
-        [](Type& o, double v) { o.field = finite_number(v, std::string(#Type ".") + #field); }, doc)
-// A property of a plain value (bool, int, string).
-#define MESOTHERM_VALUE(cls, Type, field, doc) cls.def_readwrite(#field, &Type::field, doc)
-// An enum property shown and set as its case-file string.
-#define MESOTHERM_NAMED(cls, Type, field, parse, doc)                                                     \
-    cls.def_property(                                                                                    \
-        #field, [](const Type& o) { return to_string(o.field); },                                        \
-        [](Type& o, const std::string& name) { o.field = value_error_on_failure([&] { return parse(name); }); }, \
-        doc)
+// The case schema's declaration of `section.key` (mesotherm::case_options(): the one
+// declaration of every option, read by the case-file reader and printed in docs/case-files.md).
+const CaseOptionInfo& declared(const std::string& dotted) {
+    static const std::vector<CaseOptionInfo> schema = case_options();
+    for (const CaseOptionInfo& option : schema)
+        if (option.section + "." + option.key == dotted) return option;
+    throw std::logic_error("mesotherm Python bindings: the case schema declares no option " + dotted);
+}
+
+/// What a property's docstring says beyond the schema's words.
+struct Note {
+    Note(std::string text_ = "", std::string python_default_ = "")
+        : text(std::move(text_)), python_default(std::move(python_default_)) {}
+    std::string text;            ///< a sentence about the Python side, appended
+    std::string python_default;  ///< the Python default where it differs from a case file's
+};
+
+// "<schema doc>. Range: <range>. Default: <default>. Case file: `section.key`." plus the note.
+std::string declared_doc(const std::string& dotted, const Note& note = {}) {
+    const CaseOptionInfo& option = declared(dotted);
+    std::string text = option.doc + ".";
+    if (!option.range_text.empty()) text += " Range: " + option.range_text + ".";
+    text += note.python_default.empty()
+                ? " Default: " + option.default_text + "."
+                : " Default: " + note.python_default + " (in a case file: " + option.default_text + ").";
+    text += " Case file: `" + dotted + "`.";
+    if (!note.text.empty()) text += " " + note.text;
+    return text;
+}
+
+/// Binds the properties of an options struct that mirror case-file keys: the docstring of
+/// each (its meaning, range and default) is the case schema's declaration of the key, which
+/// is `section.name` unless another key is given.
+template <class Type>
+class DeclaredProperties {
+public:
+    DeclaredProperties(py::class_<Type>& cls, std::string type_name, std::string section)
+        : cls_(cls), type_name_(std::move(type_name)), section_(std::move(section)) {}
+
+    /// A float property that rejects NaN and infinity.
+    template <class Field>
+    DeclaredProperties& number(const char* name, Field Type::*field, const std::string& key = "", const Note& note = {}) {
+        const std::string what = type_name_ + "." + name;
+        cls_.def_property(
+            name, [field](const Type& o) { return o.*field; },
+            [field, what](Type& o, double v) { o.*field = finite_number(v, what); }, doc(name, key, note).c_str());
+        return *this;
+    }
+    /// A property of a plain value (bool, int, string, list of strings).
+    template <class Field>
+    DeclaredProperties& value(const char* name, Field Type::*field, const std::string& key = "", const Note& note = {}) {
+        cls_.def_readwrite(name, field, doc(name, key, note).c_str());
+        return *this;
+    }
+    /// An enum property shown and set as its case-file string.
+    template <class Field, class Parse>
+    DeclaredProperties& named(const char* name, Field Type::*field, Parse parse, const std::string& key = "",
+                              const Note& note = {}) {
+        cls_.def_property(
+            name, [field](const Type& o) { return to_string(o.*field); },
+            [field, parse](Type& o, const std::string& text) {
+                o.*field = value_error_on_failure([&] { return parse(text); });
+            },
+            doc(name, key, note).c_str());
+        return *this;
+    }
+
+private:
+    std::string doc(const char* name, const std::string& key, const Note& note) const {
+        return declared_doc(key.empty() ? section_ + "." + name : key, note);
+    }
+
+    py::class_<Type>& cls_;
+    std::string type_name_;
+    std::string section_;
+};
 
 /// Registers `Type(**keywords)`: defaults, then each keyword through its property, then
 /// @p validate on the whole (ValueError).
@@ -52,42 +122,42 @@ void bind_potential(py::module_& m) {
                                   "The conservative energy E(x, T): the [potential] section of a case file "
                                   "(docs/case-files.md). Lengths in units of r0, energies in units of V0.");
     def_keyword_init<PotentialParams>(c, "Potential", [](const PotentialParams& p) { p.validate(); });
-    MESOTHERM_NUMBER(c, PotentialParams, V0, "Well depth of the pair potential (> 0; default 1).");
-    MESOTHERM_NUMBER(c, PotentialParams, r0, "Pair equilibrium distance at T = 0 (> 0; default 1).");
-    MESOTHERM_NAMED(c, PotentialParams, pair, parse_pair_form, "Pair form: 'lj' (default) or 'ostermeyer'.");
-    MESOTHERM_NUMBER(c, PotentialParams, pair_cutoff, "Pair range in units of r0 (> 1.25; default 1.4).");
-    MESOTHERM_NUMBER(c, PotentialParams, kernel_radius, "Density kernel support in units of r0 (> 1; default 2).");
-    MESOTHERM_NAMED(c, PotentialParams, exponents, parse_exponents,
-                    "Many-body exponents: 'calibrated' (default) or 'paper'.");
-    MESOTHERM_NAMED(c, PotentialParams, mixing, parse_mixing_mode,
-                    "Pair weight alpha(T): 'constant' (default), 'linear' or 'first-order'.");
-    MESOTHERM_NUMBER(c, PotentialParams, alpha, "Pair weight for mixing='constant' (in [0, 1]; default 1).");
-    MESOTHERM_NUMBER(c, PotentialParams, Tc, "Critical temperature (> 0; default 1).");
-    MESOTHERM_NUMBER(c, PotentialParams, Tm, "Melting temperature of first-order mixing (>= 0; default 0.5).");
-    MESOTHERM_NUMBER(c, PotentialParams, width, "Smoothing width of the first-order step (> 0; default 0.05).");
+    DeclaredProperties<PotentialParams>(c, "Potential", "potential")
+        .number("V0", &PotentialParams::V0)
+        .number("r0", &PotentialParams::r0)
+        .named("pair", &PotentialParams::pair, parse_pair_form)
+        .number("pair_cutoff", &PotentialParams::pair_cutoff)
+        .number("kernel_radius", &PotentialParams::kernel_radius)
+        .named("exponents", &PotentialParams::exponents, parse_exponents)
+        .named("mixing", &PotentialParams::mixing, parse_mixing_mode)
+        .number("alpha", &PotentialParams::alpha)
+        .number("Tc", &PotentialParams::Tc)
+        .number("Tm", &PotentialParams::Tm)
+        .number("width", &PotentialParams::width);
 }
 
 void bind_dissipation(py::module_& m) {
     py::class_<DissipationParams> c(m, "Dissipation",
                                     "Viscous dissipation and its heat: the [dissipation] section of a case file.");
     def_keyword_init<DissipationParams>(c, "Dissipation", [](const DissipationParams& p) { p.validate(); });
-    MESOTHERM_NUMBER(c, DissipationParams, eta, "Shear time (>= 0; default 1).");
-    MESOTHERM_NUMBER(c, DissipationParams, zeta, "Bulk time (>= 0; default 1).");
-    MESOTHERM_NUMBER(c, DissipationParams, radius, "Support of the velocity-gradient weight, units of r0 (> 1; default 2).");
-    MESOTHERM_NAMED(c, DissipationParams, weight, parse_dissipation_weight,
-                    "Dissipation weight: 'potential' (default) or 'unit'.");
-    MESOTHERM_NUMBER(c, DissipationParams, isotropy_floor, "Below this isotropy a particle does not dissipate (default 1e-3).");
-    MESOTHERM_NUMBER(c, DissipationParams, isotropy_full, "Above this isotropy a particle fully dissipates (default 1e-2).");
+    DeclaredProperties<DissipationParams>(c, "Dissipation", "dissipation")
+        .number("eta", &DissipationParams::eta)
+        .number("zeta", &DissipationParams::zeta)
+        .number("radius", &DissipationParams::radius)
+        .named("weight", &DissipationParams::weight, parse_dissipation_weight)
+        .number("isotropy_floor", &DissipationParams::isotropy_floor)
+        .number("isotropy_full", &DissipationParams::isotropy_full);
 }
 
 void bind_heat(py::module_& m) {
     py::class_<HeatParams> c(m, "Heat", "Heat capacity, conduction, heating and closure: the [heat] section.");
     def_keyword_init<HeatParams>(c, "Heat", [](const HeatParams& p) { p.validate(); });
-    MESOTHERM_NUMBER(c, HeatParams, capacity, "Heat capacity c of every particle (> 0; default 1).");
-    MESOTHERM_NUMBER(c, HeatParams, conductivity, "Conductance of a bond of length r0 (>= 0; default 0: no conduction).");
-    MESOTHERM_NUMBER(c, HeatParams, radius, "Support of the conduction kernel, units of r0 (> 1; default 1.5).");
-    MESOTHERM_NAMED(c, HeatParams, heating, parse_heating_mode, "Who receives the heat: 'local' (default) or 'paper'.");
-    MESOTHERM_NAMED(c, HeatParams, closure, parse_heat_closure, "Temperature closure: 'paper' (default) or 'consistent'.");
+    DeclaredProperties<HeatParams>(c, "Heat", "heat")
+        .number("capacity", &HeatParams::capacity)
+        .number("conductivity", &HeatParams::conductivity)
+        .number("radius", &HeatParams::radius)
+        .named("heating", &HeatParams::heating, parse_heating_mode)
+        .named("closure", &HeatParams::closure, parse_heat_closure);
 }
 
 py::object optional_point(bool given, const Vec3& v) { return given ? py::object(point_tuple(v, 3)) : py::none(); }
@@ -159,8 +229,10 @@ dissipation_enabled=False is given too. The nested options are live references:
     c.def("__copy__", [](const ModelOptions& o) { return o; });
     c.def("__deepcopy__", [](const ModelOptions& o, py::handle) { return o; }, py::arg("memo"));
     c.def_readwrite("potential", &ModelOptions::potential, "The conservative energy (a mesotherm.Potential).");
-    c.def_readwrite("dissipation_enabled", &ModelOptions::dissipation_enabled,
-                    "False (default): no dissipative force and no heating.");
+    DeclaredProperties<ModelOptions>(c, "ModelOptions", "integrator")
+        .value("dissipation_enabled", &ModelOptions::dissipation_enabled, "dissipation.enabled",
+               {"False: no dissipative force and no heating; passing dissipation= to ModelOptions() sets it.",
+                "False"});
     c.def_readwrite("dissipation", &ModelOptions::dissipation,
                     "The dissipation function (a mesotherm.Dissipation), used when dissipation_enabled.");
     c.def_readwrite("heat", &ModelOptions::heat, "Heat capacity and conduction (a mesotherm.Heat).");
@@ -168,19 +240,13 @@ dissipation_enabled=False is given too. The nested options are live references:
         "conditions", [](const ModelOptions& o) { return py::tuple(py::cast(o.conditions)); },
         [](ModelOptions& o, const std::vector<GroupCondition>& conditions) { o.conditions = conditions; },
         "Group conditions (a tuple of mesotherm.GroupCondition; assign a list to change them).");
-    MESOTHERM_NUMBER(c, ModelOptions, skin, "Verlet skin of the neighbour list, units of r0 (default 0.3).");
-    MESOTHERM_VALUE(c, ModelOptions, implicit_kinematics,
-                    "IMEX split: x' = v in the implicit part (default True); see docs/theory.md.");
-    MESOTHERM_NAMED(c, ModelOptions, block_solver, parse_block_solver,
-                    "How the GMRES block preconditioner solves its blocks: 'lu', 'amg' (hypre BoomerAMG) or "
-                    "'auto' (default: LU up to 500 particles).");
-    MESOTHERM_VALUE(c, ModelOptions, amg_cycles, "BoomerAMG V-cycles per block solve (default 2).");
-    MESOTHERM_NAMED(c, ModelOptions, velocity_block, parse_velocity_block,
-                    "The preconditioner's velocity block: 'scalar' (default: the compact operator as one scalar "
-                    "matrix shared by the components), 'compact' (the viscous operator of each particle's nearest "
-                    "stencil members) or 'exact' (the two-hop block).");
-    MESOTHERM_NUMBER(c, ModelOptions, compact_block_radius,
-                     "'scalar' and 'compact' blocks: stencil members closer than this enter, units of r0 (default 1.5).");
+    DeclaredProperties<ModelOptions>(c, "ModelOptions", "integrator")
+        .number("skin", &ModelOptions::skin)
+        .value("implicit_kinematics", &ModelOptions::implicit_kinematics)
+        .named("block_solver", &ModelOptions::block_solver, parse_block_solver, "integrator.preconditioner")
+        .value("amg_cycles", &ModelOptions::amg_cycles)
+        .named("velocity_block", &ModelOptions::velocity_block, parse_velocity_block)
+        .number("compact_block_radius", &ModelOptions::compact_block_radius);
 }
 
 py::dict atol_dict(const IntegratorOptions& o) {
@@ -213,50 +279,45 @@ void bind_integrator_options(py::module_& m) {
                                     "Time integration: the [integrator] section of a case file "
                                     "(include/mesotherm/integrator.hpp, docs/case-files.md).");
     def_keyword_init<IntegratorOptions>(c, "IntegratorOptions", [](const IntegratorOptions& o) { o.validate(); });
-    MESOTHERM_NAMED(c, IntegratorOptions, method, parse_method,
-                    "'cvode-bdf' (default), 'cvode-adams', 'arkode-erk', 'arkode-dirk', 'arkode-imex' or 'verlet'.");
-    MESOTHERM_NAMED(c, IntegratorOptions, linear_solver, parse_linear_solver,
-                    "'auto' (default), 'dense', 'klu' or 'gmres'.");
-    MESOTHERM_NUMBER(c, IntegratorOptions, rtol, "Relative tolerance (in (0, 1); default 1e-6).");
+    DeclaredProperties<IntegratorOptions> declared(c, "IntegratorOptions", "integrator");
+    declared.named("method", &IntegratorOptions::method, parse_method)
+        .named("linear_solver", &IntegratorOptions::linear_solver, parse_linear_solver)
+        .number("rtol", &IntegratorOptions::rtol);
     c.def_property("atol", &atol_dict, &set_atol,
-                   "Absolute tolerances as {'position', 'velocity', 'temperature'}; assign a number to set all three "
-                   "or a dict to set some.");
-    MESOTHERM_NUMBER(c, IntegratorOptions, atol_position, "Absolute tolerance on positions (default 1e-8).");
-    MESOTHERM_NUMBER(c, IntegratorOptions, atol_velocity, "Absolute tolerance on velocities (default 1e-8).");
-    MESOTHERM_NUMBER(c, IntegratorOptions, atol_temperature, "Absolute tolerance on temperatures (default 1e-8).");
-    MESOTHERM_NUMBER(c, IntegratorOptions, initial_step, "First step; 0 (default) lets the solver estimate it.");
-    MESOTHERM_NUMBER(c, IntegratorOptions, max_step, "Largest step; 0 (default) means unlimited.");
-    MESOTHERM_VALUE(c, IntegratorOptions, max_steps, "Most internal steps per advance (default 100000).");
-    MESOTHERM_NUMBER(c, IntegratorOptions, dt, "Fixed step: required for verlet, fixed-step arkode-*, 0 for cvode-*.");
-    MESOTHERM_NAMED(c, IntegratorOptions, verlet_scheme, parse_verlet_scheme,
-                    "Verlet on dissipative dynamics: 'predictor-corrector' (default; two evaluations per step) or "
-                    "'groot-warren' (one, the modified velocity Verlet of explicit DPD codes).");
-    MESOTHERM_NUMBER(c, IntegratorOptions, verlet_lambda,
-                     "groot-warren: predictor weight lambda in [0, 1] (default 0.5; 1 is second order).");
-    MESOTHERM_VALUE(c, IntegratorOptions, implicit_is_linear, "ARKODE: the implicit part is linear (default False).");
-    MESOTHERM_VALUE(c, IntegratorOptions, use_preconditioner, "GMRES: use the block preconditioner (default True).");
-    MESOTHERM_NAMED(c, IntegratorOptions, preconditioner_side, parse_preconditioner_side,
-                    "GMRES: 'right' (default: the Newton test sees the true residual) or 'left'.");
-    MESOTHERM_VALUE(c, IntegratorOptions, krylov_dimension, "GMRES: Krylov dimension (default 20; 0: SUNDIALS' 5).");
-    MESOTHERM_NUMBER(c, IntegratorOptions, linear_tolerance,
-                     "GMRES: stop below this fraction of the Newton tolerance (in (0, 1); default 0.05).");
-    MESOTHERM_VALUE(c, IntegratorOptions, stop_at_output,
-                    "True (default): advance_to(t) stops exactly at t; False: interpolates.");
+                   declared_doc("integrator.atol", {"Shown as {'position', 'velocity', 'temperature'}; assign a "
+                                                    "number to set all three or a dict to set some."})
+                       .c_str());
+    declared.number("atol_position", &IntegratorOptions::atol_position, "integrator.atol", {"This is its position entry."})
+        .number("atol_velocity", &IntegratorOptions::atol_velocity, "integrator.atol", {"This is its velocity entry."})
+        .number("atol_temperature", &IntegratorOptions::atol_temperature, "integrator.atol",
+                {"This is its temperature entry."})
+        .number("initial_step", &IntegratorOptions::initial_step)
+        .number("max_step", &IntegratorOptions::max_step)
+        .value("max_steps", &IntegratorOptions::max_steps)
+        .number("dt", &IntegratorOptions::dt)
+        .named("verlet_scheme", &IntegratorOptions::verlet_scheme, parse_verlet_scheme)
+        .number("verlet_lambda", &IntegratorOptions::verlet_lambda)
+        .value("implicit_is_linear", &IntegratorOptions::implicit_is_linear)
+        .value("use_preconditioner", &IntegratorOptions::use_preconditioner)
+        .named("preconditioner_side", &IntegratorOptions::preconditioner_side, parse_preconditioner_side)
+        .value("krylov_dimension", &IntegratorOptions::krylov_dimension)
+        .number("linear_tolerance", &IntegratorOptions::linear_tolerance)
+        .value("stop_at_output", &IntegratorOptions::stop_at_output);
 }
 
 void bind_run_options(py::module_& m) {
     py::class_<RunOptions> c(m, "RunOptions", "The [run] section of a case file: how long, how often to write, where.");
     def_keyword_init<RunOptions>(c, "RunOptions", [](const RunOptions& o) { o.validate(); });
-    MESOTHERM_NUMBER(c, RunOptions, t_end, "Final time (default 1).");
-    MESOTHERM_NUMBER(c, RunOptions, output_interval, "Time between frames (> 0; default 0.1).");
-    MESOTHERM_VALUE(c, RunOptions, output, "H5MD output file.");
-    MESOTHERM_NUMBER(c, RunOptions, checkpoint_interval, "Time between checkpoints; 0: only at the end or on a stop.");
-    MESOTHERM_VALUE(c, RunOptions, checkpoint, "Checkpoint file; '' means <output stem>.checkpoint.h5.");
-    c.def_readwrite("forces", &RunOptions::write_forces, "Also store the force on every particle in each frame.");
-    MESOTHERM_VALUE(c, RunOptions, fields,
-                    "Per-particle fields stored in each frame: any of 'phase', 'potential_energy', 'density', "
-                    "'heating_power', 'strain_rate' (docs/output.md).");
-    MESOTHERM_VALUE(c, RunOptions, progress_reports_per_frame, "Progress reports between two frames (default 4).");
+    DeclaredProperties<RunOptions>(c, "RunOptions", "run")
+        .number("t_end", &RunOptions::t_end)
+        .number("output_interval", &RunOptions::output_interval)
+        .value("output", &RunOptions::output, "", {"", "'mesotherm.h5'"})
+        .number("checkpoint_interval", &RunOptions::checkpoint_interval)
+        .value("checkpoint", &RunOptions::checkpoint, "", {"", "'' (meaning `<output stem>.checkpoint.h5`)"})
+        .value("forces", &RunOptions::write_forces)
+        .value("fields", &RunOptions::fields)
+        .value("author", &RunOptions::author, "", {"", "'' (meaning the login name)"})
+        .value("progress_reports_per_frame", &RunOptions::progress_reports_per_frame);
 }
 
 }  // namespace
