@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "bindings.hpp"
+#include "communicator.hpp"
 #include "convert.hpp"
 #include "mesotherm/io/case_file.hpp"
 #include "mesotherm/io/case_schema.hpp"
@@ -90,7 +91,9 @@ void create_parent_directory(const std::string& path) {
     if (error) throw Error(path + ": cannot create directory " + parent.string() + ": " + error.message());
 }
 
-RunResult run_case(const py::object& case_or_path, const py::object& overrides, const py::object& output, py::object progress) {
+RunResult run_case(const py::object& case_or_path, const py::object& overrides, const py::object& output, py::object progress,
+                   const py::object& comm) {
+    const std::unique_ptr<Communicator> communicator = communicator_argument(comm, "run_case");
     std::vector<std::string> settings = override_strings(overrides);
     if (!output.is_none()) settings.push_back("run.output=" + toml_string(path_argument(output, "run_case: output")));
     Case c;
@@ -106,11 +109,13 @@ RunResult run_case(const py::object& case_or_path, const py::object& overrides, 
     }
     if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
         throw py::type_error("run_case: progress must be callable (it receives a mesotherm.RunProgress)");
-    Simulation simulation(build_system(c), c.model, c.integrator);
+    Simulation simulation(build_system(c), c.model, c.integrator, 0.0, communicator.get());
     if (!(c.run.t_end > simulation.time()))
         throw Error(c.name + ": run.t_end = " + std::to_string(c.run.t_end) + " must lie after the start time");
-    create_parent_directory(c.run.output);
-    create_parent_directory(c.run.checkpoint_path());
+    if (simulation.is_root()) {  // the one process that writes files
+        create_parent_directory(c.run.output);
+        create_parent_directory(c.run.checkpoint_path());
+    }
 
     // At each progress point: run the callback and look for Ctrl-C; either failing stops the
     // run cleanly (checkpoint written) and the Python exception is raised afterwards.
@@ -216,14 +221,20 @@ applied, defaults written out) and is what run_case() records and reruns when gi
         py::arg("text"), py::arg("name") = "<string>", py::arg("overrides") = py::none(),
         "As load_case, from TOML text; name stands for the file in messages.");
     m.def("run_case", &run_case, py::arg("case"), py::arg("overrides") = py::none(), py::arg("output") = py::none(),
-          py::arg("progress") = py::none(),
+          py::arg("progress") = py::none(), py::kw_only(), py::arg("comm") = py::none(),
           R"(Run a case as `mesotherm run` does: integrate to run.t_end writing H5MD frames, observables and
 checkpoints. `case` is a path (with overrides as for load_case) or a Case (run as it stands,
 its attribute changes included; the output records the case text as read); output replaces run.output;
 progress(p) is called with a RunProgress at every progress point (run.progress_reports_per_frame
 per frame). Returns a RunResult. Ctrl-C, or an exception raised by progress, stops the run at
 the next progress point: the frames so far and a checkpoint are written, then the exception
-(KeyboardInterrupt) is raised. mesotherm.Error if the case is invalid or the solver fails.)");
+(KeyboardInterrupt) is raised. mesotherm.Error if the case is invalid or the solver fails.
+
+comm (an mpi4py communicator, e.g. MPI.COMM_WORLD) runs the case on its processes, each of
+which calls run_case alike: rank 0 writes the one output file and checkpoint (the serial
+run's data, to the solver tolerance), progress is called on every process, and a stop
+(Ctrl-C, an exception from progress) on any process stops all of them at the same progress
+point. Without mpi4py, comm= is an ImportError.)");
 }
 
 }  // namespace mesotherm::python

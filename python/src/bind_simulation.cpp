@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "communicator.hpp"
 #include "convert.hpp"
 #include "handles.hpp"
 #include "mesotherm/io/case_file.hpp"
@@ -10,26 +11,65 @@
 
 namespace mesotherm::python {
 
-void InterruptibleProblem::step_accepted(double t, const double* y) {
-    model_.step_accepted(t, y);
+void SignalWatch::after_step(double t) {
     last_accepted_ = t;
     if (!watching_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_check_ < std::chrono::milliseconds(50)) return;
-    last_check_ = now;
+    if (!seen_) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_look_ >= std::chrono::milliseconds(50)) {
+            last_look_ = now;
+            py::gil_scoped_acquire gil;
+            if (PyErr_CheckSignals() != 0) seen_.emplace();
+        }
+    }
+    if (comm_ == MPI_COMM_NULL) {
+        if (seen_) throw_seen();
+        return;
+    }
+    int here = seen_ ? 1 : 0;
+    int anywhere = 0;
+    MPI_Allreduce(&here, &anywhere, 1, MPI_INT, MPI_LOR, comm_);
+    if (anywhere == 0) return;
+    if (seen_) throw_seen();
     py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    PyErr_SetNone(PyExc_KeyboardInterrupt);  // another process saw the signal
+    throw py::error_already_set();
 }
 
+void SignalWatch::throw_seen() {
+    py::error_already_set error = std::move(*seen_);
+    seen_.reset();
+    throw error;
+}
+
+namespace {
+
+MPI_Comm duplicate(const Communicator* communicator) {
+    if (communicator == nullptr || communicator->size() <= 1) return MPI_COMM_NULL;
+    MPI_Comm copy = MPI_COMM_NULL;
+    MPI_Comm_dup(communicator->handle(), &copy);
+    return copy;
+}
+
+}  // namespace
+
 SimulationHandle::SimulationHandle(const System& system, const ModelOptions& model_options,
-                                   const IntegratorOptions& integrator_options, double t0)
-    : model_(std::make_unique<Model>(system, model_options)),
-      problem_(std::make_unique<InterruptibleProblem>(*model_)),
-      options(integrator_options) {
-    const Vector y0 = model_->initial_state();
-    model_->reset_flows(t0, y0.data());
-    integrator_ = Integrator::create(*problem_, options, t0, y0.data());
-    problem_->set_last_accepted_time(t0);
+                                   const IntegratorOptions& integrator_options, double t0,
+                                   std::unique_ptr<Communicator> communicator_, py::object comm_)
+    : comm(std::move(comm_)),
+      communicator(std::move(communicator_)),
+      simulation(std::make_unique<Simulation>(system, model_options, integrator_options, t0, communicator.get())) {
+    agreement = duplicate(communicator.get());
+    signals.agree_on(agreement);
+    simulation->integrator().set_step_check([this](double t, const double*) { signals.after_step(t); });
+    signals.set_last_accepted_time(t0);
+}
+
+SimulationHandle::~SimulationHandle() {
+    simulation.reset();
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (!finalized && agreement != MPI_COMM_NULL) MPI_Comm_free(&agreement);
 }
 
 namespace {
@@ -59,55 +99,90 @@ bool on_main_thread() {
 void SimulationHandle::advance_to(double t) {
     finite_number(t, "Simulation.advance_to: t");
     BusyGuard guard(busy);
-    if (t < integrator_->time())
+    if (t < simulation->time())
         throw py::value_error("Simulation.advance_to: t = " + std::to_string(t) + " is before the current time " +
-                              std::to_string(integrator_->time()));
-    problem_->watch_signals(on_main_thread());
+                              std::to_string(simulation->time()));
+    // Distributed, every process takes part in the agreement (only the main thread sees signals).
+    signals.watch(agreement != MPI_COMM_NULL || on_main_thread());
     try {
         py::gil_scoped_release release;
-        integrator_->advance_to(t);
+        simulation->advance_to(t);
     } catch (py::error_already_set&) {
         // Stopped by a signal right after an accepted step: settle time() on that step's end
         // (no further step is taken), then let the KeyboardInterrupt propagate.
-        problem_->watch_signals(false);
-        const double reached = problem_->last_accepted_time();
+        signals.watch(false);
+        const double reached = signals.last_accepted_time();
         {
             py::gil_scoped_release release;
-            integrator_->advance_to(reached);
+            simulation->advance_to(reached);
         }
         throw;
     }
-    problem_->watch_signals(false);
+    signals.watch(false);
 }
 
 void SimulationHandle::step() {
     BusyGuard guard(busy);
-    problem_->watch_signals(false);
+    signals.watch(false);
     py::gil_scoped_release release;
-    integrator_->step();
+    simulation->step();
 }
 
 void SimulationHandle::restart(double t, const double* y, const EnergyFlows& flows) {
     BusyGuard guard(busy);
-    model_->reset_flows(t, y);
-    model_->restore_flows(flows);
-    integrator_->reset(t, y);
-    problem_->set_last_accepted_time(t);
+    simulation->restart(t, y, flows);
+    signals.set_last_accepted_time(t);
 }
 
 namespace {
 
-Vector current_state(const SimulationHandle& s) {
-    const Integrator& integrator = s.integrator();
-    return Eigen::Map<const Vector>(integrator.state(), s.model_->layout().size());
+// The layout of the whole state (every particle), which Python shows.
+StateLayout whole_layout(const SimulationHandle& s) {
+    const System& system = s.get().system();
+    return StateLayout{system.dim(), system.size()};
 }
 
-// Replaces one block of the current state and restarts the integrator from it.
+// The whole current state on the root, in particle-id order (collective); None elsewhere.
+std::optional<Vector> gathered_state(const SimulationHandle& s) {
+    Vector y = s.get().gathered_state();
+    if (!s.get().is_root()) return std::nullopt;
+    return y;
+}
+
+// This process's part of the whole state @p whole (every process holds all of it).
+Vector local_part(const SimulationHandle& s, const Vector& whole) {
+    const Simulation& sim = s.get();
+    const StateLayout all = whole_layout(s);
+    const StateLayout mine = sim.layout();
+    const std::vector<int> ids = sim.particle_ids();
+    Vector y(mine.size());
+    for (const Block block : {Block::Position, Block::Velocity, Block::Temperature}) {
+        const int width = block == Block::Temperature ? 1 : all.dim;
+        for (std::size_t k = 0; k < ids.size(); ++k)
+            for (int c = 0; c < width; ++c)
+                y[mine.offset(block) + std::int64_t(k) * width + c] = whole[all.offset(block) + std::int64_t(ids[k]) * width + c];
+    }
+    return y;
+}
+
+// Replaces one block of the current state by @p values (the whole block, given on every
+// process) and restarts the integrator from it.
 void replace_block(SimulationHandle& s, Block block, const Vector& values) {
-    Vector y = current_state(s);
-    const StateLayout layout = s.model_->layout();
-    y.segment(layout.offset(block), layout.block_size(block)) = values;
-    s.restart(s.integrator().time(), y.data(), s.model_->flows());
+    const Simulation& sim = s.get();
+    const StateLayout all = whole_layout(s);
+    Vector whole = Vector::Zero(all.size());
+    whole.segment(all.offset(block), all.block_size(block)) = values;
+    const Vector mine = local_part(s, whole);
+    const StateLayout layout = sim.layout();
+    Vector y = Eigen::Map<const Vector>(sim.state(), layout.size());
+    y.segment(layout.offset(block), layout.block_size(block)) = mine.segment(layout.offset(block), layout.block_size(block));
+    s.restart(sim.time(), y.data(), sim.flows());
+}
+
+py::object particles_or_none(const std::optional<Vector>& y, const StateLayout& l, Block block) {
+    if (!y) return py::none();
+    if (block == Block::Temperature) return copy_vector(y->data() + l.offset(Block::Temperature), l.particles);
+    return copy_particles(block == Block::Position ? l.positions(y->data()) : l.velocities(y->data()));
 }
 
 py::dict stats_dict(const IntegratorStats& s) {
@@ -139,14 +214,15 @@ py::dict stats_dict(const IntegratorStats& s) {
 
 void write_snapshot(SimulationHandle& s, const py::object& path_object, const std::string& author) {
     const std::string path = path_argument(path_object, "Simulation.write_h5md: path");
-    const Model& model = s.model();
-    const StateLayout layout = model.layout();
-    const Vector y = current_state(s);
+    const std::optional<Vector> y = gathered_state(s);  // collective
+    if (!y) return;                                       // the root writes
+    const Simulation& sim = s.get();
+    const StateLayout layout = whole_layout(s);
     H5mdWriterOptions options;
     options.author = author;
-    H5mdWriter writer(path, model.system().box(), model.system().masses(), options);
-    writer.append_frame(s.integrator().stats().steps, s.integrator().time(), layout.positions(y.data()),
-                        layout.velocities(y.data()), layout.temperatures(y.data()));
+    H5mdWriter writer(path, sim.system().box(), sim.system().masses(), options);
+    writer.append_frame(sim.stats().steps, sim.time(), layout.positions(y->data()), layout.velocities(y->data()),
+                        layout.temperatures(y->data()));
     writer.close();
 }
 
@@ -209,97 +285,120 @@ Arrays: positions, velocities (N, D), temperatures (N,) and state ((2D+1)N,) are
 the current state (new float64 arrays; changing them changes nothing). Assigning to
 positions, velocities or temperatures (same shape) replaces that part of the state and
 restarts the integrator there (as restart(): statistics start again, energy flows continue);
-the next step starts from the new values.)")
+the next step starts from the new values.
+
+comm=MPI.COMM_WORLD (an mpi4py communicator; mpi4py is needed only then) runs one simulation
+on its processes, each of which builds it alike and calls every method in the same order
+(they are collective). It gives the serial answer to the solver tolerance. state, positions,
+velocities and temperatures are then the whole state, gathered in particle-id order on rank 0
+(is_root), and None on the other processes; an assignment or restart() takes the whole array
+on every process. energy() and flows() are the totals on every process; model is not
+available. Ctrl-C on any process stops all of them after the same step.)")
         .def(py::init([](const System& system, const std::optional<ModelOptions>& model,
-                         const std::optional<IntegratorOptions>& integrator, double t0) {
+                         const std::optional<IntegratorOptions>& integrator, double t0, const py::object& comm) {
                  finite_number(t0, "Simulation: t0");
                  return std::make_unique<SimulationHandle>(system, model.value_or(ModelOptions{}),
-                                                           integrator.value_or(IntegratorOptions{}), t0);
+                                                           integrator.value_or(IntegratorOptions{}), t0,
+                                                           communicator_argument(comm, "Simulation"), comm);
              }),
              py::arg("system"), py::arg("model") = py::none(), py::arg("integrator") = py::none(), py::arg("t0") = 0.0,
-             "Simulation(system, model=ModelOptions(), integrator=IntegratorOptions(), t0=0.0); mesotherm.Error "
-             "names the first invalid input.")
-        .def(py::init([](const Case& c) {
-                 return std::make_unique<SimulationHandle>(build_system(c), c.model, c.integrator, 0.0);
+             py::kw_only(), py::arg("comm") = py::none(),
+             "Simulation(system, model=ModelOptions(), integrator=IntegratorOptions(), t0=0.0, *, comm=None); "
+             "mesotherm.Error names the first invalid input. comm: an mpi4py communicator to run on (see the "
+             "class help).")
+        .def(py::init([](const Case& c, const py::object& comm) {
+                 return std::make_unique<SimulationHandle>(build_system(c), c.model, c.integrator, 0.0,
+                                                           communicator_argument(comm, "Simulation"), comm);
              }),
-             py::arg("case"), "Simulation(case): the simulation a case file describes (its initial System, model and "
-                              "integrator), at t = 0.")
+             py::arg("case"), py::kw_only(), py::arg("comm") = py::none(),
+             "Simulation(case, *, comm=None): the simulation a case file describes (its initial System, model and "
+             "integrator), at t = 0.")
         .def("advance_to", &SimulationHandle::advance_to, py::arg("t"),
              "Integrate to time t (>= time; exactly t with stop_at_output). mesotherm.Error if the solver fails "
              "(time is then its last successful step); KeyboardInterrupt on Ctrl-C (see the class help).")
         .def("step", &SimulationHandle::step, "Take one internal step of the integrator.")
-        .def_property_readonly("time", [](const SimulationHandle& s) { return s.integrator().time(); }, "Current time.")
-        .def_property_readonly("layout", [](const SimulationHandle& s) { return s.model_->layout(); },
-                               "Where x, v and T sit in state.")
-        .def_property_readonly("state", [](const SimulationHandle& s) {
-            const Vector y = current_state(s);
-            return copy_vector(y.data(), y.size());
-        }, "The current state y = [x, v, T] (a copy).")
+        .def_property_readonly("time", [](const SimulationHandle& s) { return s.get().time(); }, "Current time.")
+        .def_property_readonly("layout", &whole_layout, "Where x, v and T sit in state (every particle).")
+        .def_property_readonly("state", [](const SimulationHandle& s) -> py::object {
+            const std::optional<Vector> y = gathered_state(s);
+            if (!y) return py::none();
+            return copy_vector(y->data(), y->size());
+        }, "The current state y = [x, v, T] (a copy; distributed: on rank 0, None elsewhere).")
         .def_property(
-            "positions", [](const SimulationHandle& s) { return copy_particles(s.model_->layout().positions(current_state(s).data())); },
+            "positions", [](const SimulationHandle& s) { return particles_or_none(gathered_state(s), whole_layout(s), Block::Position); },
             [](SimulationHandle& s, const py::object& value) {
-                const StateLayout l = s.model_->layout();
+                const StateLayout l = whole_layout(s);
                 const Matrix x = to_particle_matrix(value, l.dim, l.particles, "Simulation.positions");
                 replace_block(s, Block::Position, Eigen::Map<const Vector>(x.data(), x.size()));
             },
             "Positions (N, D) now: a copy. Assigning restarts from the new positions.")
         .def_property(
-            "velocities", [](const SimulationHandle& s) { return copy_particles(s.model_->layout().velocities(current_state(s).data())); },
+            "velocities", [](const SimulationHandle& s) { return particles_or_none(gathered_state(s), whole_layout(s), Block::Velocity); },
             [](SimulationHandle& s, const py::object& value) {
-                const StateLayout l = s.model_->layout();
+                const StateLayout l = whole_layout(s);
                 const Matrix v = to_particle_matrix(value, l.dim, l.particles, "Simulation.velocities");
                 replace_block(s, Block::Velocity, Eigen::Map<const Vector>(v.data(), v.size()));
             },
             "Velocities (N, D) now: a copy. Assigning restarts from the new velocities.")
         .def_property(
-            "temperatures", [](const SimulationHandle& s) {
-                const Vector y = current_state(s);
-                const StateLayout l = s.model_->layout();
-                return copy_vector(y.data() + l.offset(Block::Temperature), l.particles);
-            },
+            "temperatures", [](const SimulationHandle& s) { return particles_or_none(gathered_state(s), whole_layout(s), Block::Temperature); },
             [](SimulationHandle& s, const py::object& value) {
-                const Vector T = to_vector(value, s.model_->layout().particles, "Simulation.temperatures");
+                const Vector T = to_vector(value, whole_layout(s).particles, "Simulation.temperatures");
                 if (T.minCoeff() < 0) throw py::value_error("Simulation.temperatures: must be >= 0");
                 replace_block(s, Block::Temperature, T);
             },
             "Temperatures (N,) now: a copy. Assigning (values >= 0) restarts from the new temperatures.")
-        .def("energy", [](SimulationHandle& s) {
-            const Vector y = current_state(s);
-            return s.model().energy_parts(y.data());
-        }, "Kinetic, potential and thermal energy now (EnergyParts).")
-        .def("flows", [](SimulationHandle& s) { return s.model().flows(); },
+        .def("energy", [](SimulationHandle& s) { return s.get().energy(); },
+             "Kinetic, potential and thermal energy now (EnergyParts).")
+        .def("flows", [](SimulationHandle& s) { return s.get().flows(); },
              "Energy that crossed the boundaries (and was dissipated) since the start (EnergyFlows).")
-        .def("stats", [](const SimulationHandle& s) { return s.integrator().stats(); },
+        .def("stats", [](const SimulationHandle& s) { return s.get().stats(); },
              "Solver work counters and timings (IntegratorStats).")
         .def(
             "restart",
             [](SimulationHandle& s, double t, const py::object& y, const std::optional<EnergyFlows>& flows) {
                 finite_number(t, "Simulation.restart: t");
-                const Vector state = to_vector(y, s.model_->layout().size(), "Simulation.restart: y");
-                s.restart(t, state.data(), flows.value_or(EnergyFlows{}));
+                const Vector whole = to_vector(y, whole_layout(s).size(), "Simulation.restart: y");
+                const Vector mine = local_part(s, whole);
+                s.restart(t, mine.data(), flows.value_or(EnergyFlows{}));
             },
             py::arg("t"), py::arg("y"), py::arg("flows") = py::none(),
-            "Replace the state by y at time t and restart the integrator; flows continues an earlier run's "
-            "energy accounting (default: from zero).")
+            "Replace the state by y (every particle) at time t and restart the integrator; flows continues an "
+            "earlier run's energy accounting (default: from zero).")
         .def_property_readonly("model", [](py::object self) {
             auto& s = py::cast<SimulationHandle&>(self);
             ModelHandle h;
-            h.model = s.model_.get();
+            h.model = &s.get().model();
             h.busy = &s.busy;
             py::object handle = py::cast(std::move(h));
             py::detail::keep_alive_impl(handle, self);
             return handle;
-        }, "The Model being integrated (shares the simulation's neighbour list and energy accounting).")
-        .def_property_readonly("integrator_options", [](const SimulationHandle& s) { return s.options; },
+        }, "The Model being integrated (shares the simulation's neighbour list and energy accounting); "
+           "mesotherm.Error when distributed.")
+        .def_property_readonly("integrator_options", [](const SimulationHandle& s) { return s.get().integrator_options(); },
                                "The IntegratorOptions it was built with (a copy).")
-        .def_property_readonly("description", [](const SimulationHandle& s) { return s.integrator().description(); },
+        .def_property_readonly("description", [](SimulationHandle& s) { return s.get().integrator().description(); },
                                "The back end, e.g. 'cvode-bdf + klu'.")
+        .def_property_readonly("comm", [](const SimulationHandle& s) { return s.comm; },
+                               "The mpi4py communicator it runs on, or None.")
+        .def_property_readonly("distributed", [](const SimulationHandle& s) { return s.get().distributed(); },
+                               "True when the state is spread over several processes.")
+        .def_property_readonly("is_root", [](const SimulationHandle& s) { return s.get().is_root(); },
+                               "True on the process that holds the gathered state and writes files: rank 0, "
+                               "or the only process.")
+        .def_property_readonly("particle_ids", [](const SimulationHandle& s) { return s.get().particle_ids(); },
+                               "The particles (System indices) this process integrates, in order: all of them "
+                               "unless distributed.")
         .def("write_h5md", &write_snapshot, py::arg("path"), py::arg("author") = "unknown",
              "Write the current state as a one-frame H5MD file (with its XDMF sidecar), readable by "
-             "mesotherm.H5mdReader, `mesotherm info`, h5py and ParaView; mesotherm.Error on I/O failure.")
-        .def("__repr__", [](const SimulationHandle& s) {
-            return "<mesotherm.Simulation: " + std::to_string(s.model_->layout().particles) + " particles, t = " +
-                   std::to_string(s.integrator().time()) + ", " + s.integrator().description() + ">";
+             "mesotherm.H5mdReader, `mesotherm info`, h5py and ParaView; mesotherm.Error on I/O failure. "
+             "Distributed: collective, rank 0 writes.")
+        .def("__repr__", [](SimulationHandle& s) {
+            Simulation& sim = s.get();
+            std::string text = "<mesotherm.Simulation: " + std::to_string(sim.system().size()) + " particles, t = " +
+                               std::to_string(sim.time()) + ", " + sim.integrator().description();
+            if (sim.distributed()) text += ", " + std::to_string(sim.communicator()->size()) + " MPI processes";
+            return text + ">";
         });
 }
 

@@ -1,18 +1,23 @@
 #pragma once
 // What the Python Model and Simulation objects hold.
 //
-// mesotherm::Simulation offers no hook between internal steps, so the binding composes the
-// same parts itself (Model, Integrator::create, the flow reset; exactly Simulation::Impl)
-// with the integrator bound to a forwarding problem whose step_accepted() lets Python check
-// for Ctrl-C. Results are those of mesotherm::Simulation, bit for bit.
+// A Python Simulation is a mesotherm::Simulation, on this process alone or on the processes
+// of an mpi4py communicator (comm=). Its integrator's step check (run after every accepted
+// internal step, from C++, not from inside SUNDIALS) lets Python look for Ctrl-C between
+// steps; on many processes they agree at every step whether any of them saw one, so they all
+// stop after the same step.
 #include <pybind11/pybind11.h>
 
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <optional>
 
-#include "mesotherm/integrator.hpp"
+#include <mpi.h>
+
 #include "mesotherm/model.hpp"
+#include "mesotherm/parallel/communicator.hpp"
+#include "mesotherm/simulation.hpp"
 
 namespace mesotherm::python {
 
@@ -33,84 +38,72 @@ struct ModelHandle {
     }
 };
 
-/// Forwards every call to a Model; after each accepted step it checks (at most every 50 ms,
-/// holding the GIL briefly) whether Python has a pending signal such as Ctrl-C, and if so
-/// throws py::error_already_set out of the integrator's advance (step_accepted is called by
-/// the back ends after each accepted step, from C++, not from inside SUNDIALS).
-class InterruptibleProblem final : public OdeProblem {
+/// The step check of a Python Simulation: after each accepted step it looks (at most every
+/// 50 ms, holding the GIL briefly) whether Python has a pending signal such as Ctrl-C, and if
+/// so throws py::error_already_set out of the integrator's advance. With @p comm (a
+/// distributed simulation) the processes combine their findings after every step (one
+/// MPI_Allreduce of a flag), so all of them throw after the same step; a process that saw
+/// no signal itself raises KeyboardInterrupt.
+class SignalWatch {
 public:
-    explicit InterruptibleProblem(Model& model) : model_(model) {}
+    /// Agree on @p comm (MPI_COMM_NULL, the default: this process alone).
+    void agree_on(MPI_Comm comm) { comm_ = comm; }
 
-    /// Checks for signals during the next advances iff @p on (only the main thread sees them).
-    void watch_signals(bool on) {
+    /// Looks for signals during the next advances iff @p on. Distributed: @p on must be the
+    /// same on every process; only the main thread sees signals, the others just agree.
+    void watch(bool on) {
         watching_ = on;
-        last_check_ = std::chrono::steady_clock::now();
+        last_look_ = std::chrono::steady_clock::now();
     }
     /// Time of the last accepted step.
     double last_accepted_time() const { return last_accepted_; }
     void set_last_accepted_time(double t) { last_accepted_ = t; }
-
-    StateLayout layout() const override { return model_.layout(); }
-    void rhs(double t, const double* y, double* ydot, RhsPart part) override { model_.rhs(t, y, ydot, part); }
-    void jacobian(double t, const double* y, RhsPart part, CsrMatrix& jac) override {
-        model_.jacobian(t, y, part, jac);
-    }
-    void jacobian_times_vector(double t, const double* y, const double* v, double* jv, RhsPart part) override {
-        model_.jacobian_times_vector(t, y, v, jv, part);
-    }
-    std::int64_t pattern_version() const override { return model_.pattern_version(); }
-    const CsrMatrix* jacobian_pattern() override { return model_.jacobian_pattern(); }
-    void jacobian_values(double t, const double* y, RhsPart part, double* values) override {
-        model_.jacobian_values(t, y, part, values);
-    }
-    void preconditioner_setup(double t, const double* y, double gamma, RhsPart part) override {
-        model_.preconditioner_setup(t, y, gamma, part);
-    }
-    bool preconditioner_rescale(double gamma, RhsPart part) override {
-        return model_.preconditioner_rescale(gamma, part);
-    }
-    void preconditioner_solve(const double* r, double* z) override { model_.preconditioner_solve(r, z); }
-    void step_accepted(double t, const double* y) override;
-    double energy(double t, const double* y) override { return model_.energy(t, y); }
-    std::int64_t neighbor_rebuilds() const override { return model_.neighbor_rebuilds(); }
-    std::int64_t refused_states() const override { return model_.refused_states(); }
-    std::int64_t trial_rebuilds() const override { return model_.trial_rebuilds(); }
-    std::int64_t model_evaluations() const override { return model_.model_evaluations(); }
-    bool conservative_dynamics() const override { return model_.conservative_dynamics(); }
+    /// The integrator's step check.
+    void after_step(double t);
 
 private:
-    Model& model_;
+    [[noreturn]] void throw_seen();
+
+    MPI_Comm comm_ = MPI_COMM_NULL;
     bool watching_ = false;
     double last_accepted_ = 0.0;
-    std::chrono::steady_clock::time_point last_check_{};
+    std::chrono::steady_clock::time_point last_look_{};
+    std::optional<py::error_already_set> seen_;  ///< a signal's exception, seen here
 };
 
 /// The state behind a Python Simulation.
 struct SimulationHandle {
+    /// On the processes of @p communicator (null: this process alone); @p comm is the mpi4py
+    /// object it came from (kept, as Simulation.comm).
     SimulationHandle(const System& system, const ModelOptions& model_options, const IntegratorOptions& options,
-                     double t0);
+                     double t0, std::unique_ptr<Communicator> communicator, py::object comm);
+    ~SimulationHandle();
+    SimulationHandle(const SimulationHandle&) = delete;
+    SimulationHandle& operator=(const SimulationHandle&) = delete;
 
     /// Integrates to @p t with the GIL released; Ctrl-C stops it after the current step
     /// (time() is then that step's end) and raises KeyboardInterrupt.
     void advance_to(double t);
     /// One internal step with the GIL released.
     void step();
-    /// Replaces the state and restarts the integrator (as Simulation::restart).
+    /// Replaces this process's part of the state and restarts the integrator (as Simulation::restart).
     void restart(double t, const double* y, const EnergyFlows& flows);
 
-    const Integrator& integrator() const {
+    /// The simulation, refusing while it advances in another thread.
+    Simulation& get() {
         require_idle(busy, "Simulation");
-        return *integrator_;
+        return *simulation;
     }
-    Model& model() {
+    const Simulation& get() const {
         require_idle(busy, "Simulation");
-        return *model_;
+        return *simulation;
     }
 
-    std::unique_ptr<Model> model_;
-    std::unique_ptr<InterruptibleProblem> problem_;
-    IntegratorOptions options;
-    std::unique_ptr<Integrator> integrator_;
+    py::object comm;                             ///< the mpi4py communicator given, or None
+    std::unique_ptr<Communicator> communicator;  ///< its handle (null: serial)
+    MPI_Comm agreement = MPI_COMM_NULL;          ///< our duplicate of it, for the signal agreement
+    std::unique_ptr<Simulation> simulation;
+    SignalWatch signals;
     std::atomic<bool> busy{false};
 };
 
