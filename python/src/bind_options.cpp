@@ -246,7 +246,8 @@ dissipation_enabled=False is given too. The nested options are live references:
         .named("block_solver", &ModelOptions::block_solver, parse_block_solver, "integrator.preconditioner")
         .value("amg_cycles", &ModelOptions::amg_cycles)
         .named("velocity_block", &ModelOptions::velocity_block, parse_velocity_block)
-        .number("compact_block_radius", &ModelOptions::compact_block_radius);
+        .number("compact_block_radius", &ModelOptions::compact_block_radius)
+        .number("rebalance_ghost_growth", &ModelOptions::rebalance_ghost_growth);
 }
 
 py::dict atol_dict(const IntegratorOptions& o) {

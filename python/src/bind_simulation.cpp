@@ -22,14 +22,11 @@ void SignalWatch::after_step(double t) {
             if (PyErr_CheckSignals() != 0) seen_.emplace();
         }
     }
-    if (comm_ == MPI_COMM_NULL) {
+    if (simulation_.processes() == 1) {
         if (seen_) throw_seen();
         return;
     }
-    int here = seen_ ? 1 : 0;
-    int anywhere = 0;
-    MPI_Allreduce(&here, &anywhere, 1, MPI_INT, MPI_LOR, comm_);
-    if (anywhere == 0) return;
+    if (!simulation_.model().any_process(seen_.has_value())) return;
     if (seen_) throw_seen();
     py::gil_scoped_acquire gil;
     PyErr_SetNone(PyExc_KeyboardInterrupt);  // another process saw the signal
@@ -42,34 +39,14 @@ void SignalWatch::throw_seen() {
     throw error;
 }
 
-namespace {
-
-MPI_Comm duplicate(const Communicator* communicator) {
-    if (communicator == nullptr || communicator->size() <= 1) return MPI_COMM_NULL;
-    MPI_Comm copy = MPI_COMM_NULL;
-    MPI_Comm_dup(communicator->handle(), &copy);
-    return copy;
-}
-
-}  // namespace
-
 SimulationHandle::SimulationHandle(const System& system, const ModelOptions& model_options,
                                    const IntegratorOptions& integrator_options, double t0,
                                    std::unique_ptr<Communicator> communicator_, py::object comm_)
     : comm(std::move(comm_)),
       communicator(std::move(communicator_)),
       simulation(std::make_unique<Simulation>(system, model_options, integrator_options, t0, communicator.get())) {
-    agreement = duplicate(communicator.get());
-    signals.agree_on(agreement);
-    simulation->integrator().set_step_check([this](double t, const double*) { signals.after_step(t); });
+    simulation->set_step_check([this](double t, const double*) { signals.after_step(t); });
     signals.set_last_accepted_time(t0);
-}
-
-SimulationHandle::~SimulationHandle() {
-    simulation.reset();
-    int finalized = 0;
-    MPI_Finalized(&finalized);
-    if (!finalized && agreement != MPI_COMM_NULL) MPI_Comm_free(&agreement);
 }
 
 namespace {
@@ -103,7 +80,7 @@ void SimulationHandle::advance_to(double t) {
         throw py::value_error("Simulation.advance_to: t = " + std::to_string(t) + " is before the current time " +
                               std::to_string(simulation->time()));
     // Distributed, every process takes part in the agreement (only the main thread sees signals).
-    signals.watch(agreement != MPI_COMM_NULL || on_main_thread());
+    signals.watch(simulation->processes() > 1 || on_main_thread());
     try {
         py::gil_scoped_release release;
         simulation->advance_to(t);
@@ -150,20 +127,7 @@ std::optional<Vector> gathered_state(const SimulationHandle& s) {
 }
 
 // This process's part of the whole state @p whole (every process holds all of it).
-Vector local_part(const SimulationHandle& s, const Vector& whole) {
-    const Simulation& sim = s.get();
-    const StateLayout all = whole_layout(s);
-    const StateLayout mine = sim.layout();
-    const std::vector<int> ids = sim.particle_ids();
-    Vector y(mine.size());
-    for (const Block block : {Block::Position, Block::Velocity, Block::Temperature}) {
-        const int width = block == Block::Temperature ? 1 : all.dim;
-        for (std::size_t k = 0; k < ids.size(); ++k)
-            for (int c = 0; c < width; ++c)
-                y[mine.offset(block) + std::int64_t(k) * width + c] = whole[all.offset(block) + std::int64_t(ids[k]) * width + c];
-    }
-    return y;
-}
+Vector local_part(const SimulationHandle& s, const Vector& whole) { return s.get().model().local_part(whole.data()); }
 
 // Replaces one block of the current state by @p values (the whole block, given on every
 // process) and restarts the integrator from it.
@@ -367,8 +331,12 @@ available. Ctrl-C on any process stops all of them after the same step.)")
             "earlier run's energy accounting (default: from zero).")
         .def_property_readonly("model", [](py::object self) {
             auto& s = py::cast<SimulationHandle&>(self);
+            auto* model = dynamic_cast<Model*>(&s.get().model());
+            if (model == nullptr)
+                throw Error("Simulation.model: a simulation on " + std::to_string(s.get().processes()) +
+                            " processes has no one Model to show (each process holds its part)");
             ModelHandle h;
-            h.model = &s.get().model();
+            h.model = model;
             h.busy = &s.busy;
             py::object handle = py::cast(std::move(h));
             py::detail::keep_alive_impl(handle, self);
@@ -381,14 +349,14 @@ available. Ctrl-C on any process stops all of them after the same step.)")
                                "The back end, e.g. 'cvode-bdf + klu'.")
         .def_property_readonly("comm", [](const SimulationHandle& s) { return s.comm; },
                                "The mpi4py communicator it runs on, or None.")
-        .def_property_readonly("distributed", [](const SimulationHandle& s) { return s.get().distributed(); },
+        .def_property_readonly("distributed", [](const SimulationHandle& s) { return s.get().processes() > 1; },
                                "True when the state is spread over several processes.")
         .def_property_readonly("is_root", [](const SimulationHandle& s) { return s.get().is_root(); },
                                "True on the process that holds the gathered state and writes files: rank 0, "
                                "or the only process.")
         .def_property_readonly("particle_ids", [](const SimulationHandle& s) { return s.get().particle_ids(); },
-                               "The particles (System indices) this process integrates, in order: all of them "
-                               "unless distributed.")
+                               "The particles (System indices) this process integrates now, in order: all of "
+                               "them on one process; on several they migrate as the particles move.")
         .def("write_h5md", &write_snapshot, py::arg("path"), py::arg("author") = "unknown",
              "Write the current state as a one-frame H5MD file (with its XDMF sidecar), readable by "
              "mesotherm.H5mdReader, `mesotherm info`, h5py and ParaView; mesotherm.Error on I/O failure. "
@@ -397,7 +365,7 @@ available. Ctrl-C on any process stops all of them after the same step.)")
             Simulation& sim = s.get();
             std::string text = "<mesotherm.Simulation: " + std::to_string(sim.system().size()) + " particles, t = " +
                                std::to_string(sim.time()) + ", " + sim.integrator().description();
-            if (sim.distributed()) text += ", " + std::to_string(sim.communicator()->size()) + " MPI processes";
+            if (sim.processes() > 1) text += ", " + std::to_string(sim.processes()) + " MPI processes";
             return text + ">";
         });
 }

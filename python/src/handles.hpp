@@ -2,18 +2,16 @@
 // What the Python Model and Simulation objects hold.
 //
 // A Python Simulation is a mesotherm::Simulation, on this process alone or on the processes
-// of an mpi4py communicator (comm=). Its integrator's step check (run after every accepted
-// internal step, from C++, not from inside SUNDIALS) lets Python look for Ctrl-C between
-// steps; on many processes they agree at every step whether any of them saw one, so they all
-// stop after the same step.
+// of an mpi4py communicator (comm=). Its step check (run after every accepted internal step,
+// from C++, not from inside SUNDIALS) lets Python look for Ctrl-C between steps; on many
+// processes they agree at every step whether any of them saw one (ParticleModel::any_process),
+// so they all stop after the same step.
 #include <pybind11/pybind11.h>
 
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <optional>
-
-#include <mpi.h>
 
 #include "mesotherm/model.hpp"
 #include "mesotherm/parallel/communicator.hpp"
@@ -40,14 +38,13 @@ struct ModelHandle {
 
 /// The step check of a Python Simulation: after each accepted step it looks (at most every
 /// 50 ms, holding the GIL briefly) whether Python has a pending signal such as Ctrl-C, and if
-/// so throws py::error_already_set out of the integrator's advance. With @p comm (a
-/// distributed simulation) the processes combine their findings after every step (one
-/// MPI_Allreduce of a flag), so all of them throw after the same step; a process that saw
-/// no signal itself raises KeyboardInterrupt.
+/// so throws py::error_already_set out of the integrator's advance. On several processes
+/// they combine their findings after every step (one collective any_process of the model),
+/// so all of them throw after the same step; a process that saw no signal itself raises
+/// KeyboardInterrupt.
 class SignalWatch {
 public:
-    /// Agree on @p comm (MPI_COMM_NULL, the default: this process alone).
-    void agree_on(MPI_Comm comm) { comm_ = comm; }
+    explicit SignalWatch(Simulation& simulation) : simulation_(simulation) {}
 
     /// Looks for signals during the next advances iff @p on. Distributed: @p on must be the
     /// same on every process; only the main thread sees signals, the others just agree.
@@ -64,7 +61,7 @@ public:
 private:
     [[noreturn]] void throw_seen();
 
-    MPI_Comm comm_ = MPI_COMM_NULL;
+    Simulation& simulation_;
     bool watching_ = false;
     double last_accepted_ = 0.0;
     std::chrono::steady_clock::time_point last_look_{};
@@ -77,7 +74,6 @@ struct SimulationHandle {
     /// object it came from (kept, as Simulation.comm).
     SimulationHandle(const System& system, const ModelOptions& model_options, const IntegratorOptions& options,
                      double t0, std::unique_ptr<Communicator> communicator, py::object comm);
-    ~SimulationHandle();
     SimulationHandle(const SimulationHandle&) = delete;
     SimulationHandle& operator=(const SimulationHandle&) = delete;
 
@@ -101,9 +97,8 @@ struct SimulationHandle {
 
     py::object comm;                             ///< the mpi4py communicator given, or None
     std::unique_ptr<Communicator> communicator;  ///< its handle (null: serial)
-    MPI_Comm agreement = MPI_COMM_NULL;          ///< our duplicate of it, for the signal agreement
     std::unique_ptr<Simulation> simulation;
-    SignalWatch signals;
+    SignalWatch signals{*simulation};
     std::atomic<bool> busy{false};
 };
 

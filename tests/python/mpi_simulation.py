@@ -81,6 +81,12 @@ def check_simulation():
     agree(serial.positions if root else None, sim.positions, "after assigning temperatures: positions at t = 1")
     agree(serial.temperatures if root else None, sim.temperatures, "after assigning temperatures: temperatures at t = 1")
 
+    try:
+        sim.model
+        raise AssertionError("Simulation.model on 2 processes did not raise")
+    except mesotherm.Error as error:
+        check("2 processes" in str(error), f"Simulation.model: {error}")
+
     # The other constructor, on the same communicator.
     built = mesotherm.Simulation(case.system(), case.model, case.integrator, comm=comm)
     check(built.distributed and "MPI" in repr(built), f"Simulation(system, ..., comm=): {built!r}")

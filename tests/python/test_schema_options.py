@@ -23,6 +23,7 @@ ELSEWHERE = {
     "integrator.compact_block_radius": (mesotherm.ModelOptions, "compact_block_radius"),
     "integrator.skin": (mesotherm.ModelOptions, "skin"),
     "integrator.implicit_kinematics": (mesotherm.ModelOptions, "implicit_kinematics"),
+    "integrator.rebalance_ghost_growth": (mesotherm.ModelOptions, "rebalance_ghost_growth"),
 }
 # Defaults a case file computes (from the case's name, the login, the section's presence):
 # the Python default stands for the same rule.
