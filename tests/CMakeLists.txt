@@ -94,7 +94,7 @@ add_test(NAME mpi.migration_np2 COMMAND ${MESOTHERM_MPIRUN} -np 2 $<TARGET_FILE:
 set_tests_properties(mpi.migration_np2 PROPERTIES TIMEOUT 600 PROCESSORS 2
   ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT};OMPI_MCA_mpi_yield_when_idle=1")
 if(TARGET mesotherm_cli)
-  foreach(mode np2 np3 restart stop)
+  foreach(mode np2 np3 restart stop migrate)
     add_test(NAME mpi.cli_${mode}
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi/check_cli_runs.py
         $<TARGET_FILE:mesotherm_cli> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi-cli-${mode} ${mode})

@@ -94,7 +94,7 @@ struct ModelOptions {
     /// MPI runs: particles are cut afresh among the processes (and migrate) once the ghosts over
     /// all processes exceed this factor times their count just after the last cut (flowing
     /// matter spreads each domain); 0: never (costs, not results; docs/scaling.md).
-    double rebalance_ghost_growth = 1.5;
+    double rebalance_ghost_growth = 2.0;
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.
     void validate() const;

@@ -79,8 +79,8 @@ void SimulationHandle::advance_to(double t) {
     if (t < simulation->time())
         throw py::value_error("Simulation.advance_to: t = " + std::to_string(t) + " is before the current time " +
                               std::to_string(simulation->time()));
-    // Distributed, every process takes part in the agreement (only the main thread sees signals).
-    signals.watch(simulation->processes() > 1 || on_main_thread());
+    // Only the main thread sees signals; where processes agree on a stop, every one takes part.
+    signals.watch(!simulation->model().stops_within_steps() || on_main_thread());
     try {
         py::gil_scoped_release release;
         simulation->advance_to(t);

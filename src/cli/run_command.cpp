@@ -199,7 +199,9 @@ namespace {
 
 std::string description_of(Simulation& simulation) {
     std::string text = simulation.integrator().description();
-    if (simulation.processes() > 1) text += fmt::format(", {} MPI processes", simulation.processes());
+    if (simulation.processes() > 1)
+        text += fmt::format(", {} MPI processes, {} re-cuts (particle migrations)", simulation.processes(),
+                            simulation.rebalances());
     return text;
 }
 

@@ -128,7 +128,7 @@ std::vector<OptionSpec> integrator_options() {
                     "MPI runs: the particles are cut afresh among the processes, and migrate to their new owners, "
                     "once the ghost copies over all processes exceed this factor times their count after the last "
                     "cut; 0: never (costs, not results)",
-                    "2.0")
+                    "1.5")
             .with_range("0 or > 1"),
         boolean_option(i, "implicit_kinematics", MESOTHERM_CASE_FIELD(model.implicit_kinematics),
                        "`arkode-imex` split: true puts x' = v into the implicit part with the dissipation, false "

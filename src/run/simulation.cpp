@@ -42,7 +42,9 @@ struct Simulation::Impl {
         integrator = Integrator::create(*model, options, t0, y0.data());
     }
 
-    /// A fresh integrator at (t, y), with the watches of the one it replaces.
+    /// A fresh integrator at (t, y), with the watches of the one it replaces. It estimates its
+    /// first step afresh: starting order 1 with the last step taken measured worse (more
+    /// error-test failures; docs/scaling.md).
     void start_integrator(double t, const double* y) {
         earlier = add_integrations(earlier, integrator->stats());
         integrator = Integrator::create(*model, options, t, y);

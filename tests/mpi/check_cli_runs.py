@@ -10,6 +10,10 @@ boundaries) closes the same. np2 also runs twice: the same process count gives t
 checkpoint is continued on 3 to t = 2; the result is the serial run's to t = 2.
 stop: SIGTERM to mpirun during a long run on 2 processes reaches both; they stop together at
 the next progress point, write the checkpoint of that state and finish the file.
+migrate: a flowing liquid slab (tests/mpi/flowing-slab.toml) on 2 processes, whose particles
+migrate between them (the run reports its re-cuts), gives the serial answer in every frame, in
+particle-id order; so does the same run with migration off; its checkpoint, written after the
+re-cuts, continues on 2 processes to the serial answer at a later time.
 """
 import os
 import signal
@@ -90,11 +94,53 @@ def check_stop(mesotherm, mpiexec, work):
     print(f"stop: both processes stopped at t = {saved}, checkpoint written, file finished")
 
 
+def frames(path):
+    with h5py.File(path, "r") as f:
+        return f["particles/all/position/value"][()], f["particles/all/temperature/value"][()]
+
+
+def check_migration(mesotherm, mpiexec, work):
+    case = os.path.join(HERE, "flowing-slab.toml")
+    serial = os.path.join(work, "serial.h5")
+    run([mesotherm, "run", case, "-o", serial, "--quiet", "--set", "run.t_end=12"])
+    migrating = os.path.join(work, "migrating.h5")
+    summary = mpirun(mpiexec, 2, mesotherm, "run", case, "-o", migrating, "--quiet")
+    recuts = int(summary.split(" re-cuts")[0].rsplit(" ", 1)[-1])
+    if recuts < 1:
+        sys.exit(f"the flowing slab never migrated:\n{summary}")
+    fixed = os.path.join(work, "fixed.h5")
+    summary_fixed = mpirun(mpiexec, 2, mesotherm, "run", case, "-o", fixed, "--quiet",
+                           "--set", "integrator.rebalance_ghost_growth=0")
+    if "0 re-cuts" not in summary_fixed:
+        sys.exit(f"migration off still migrated:\n{summary_fixed}")
+    xs, Ts = frames(serial)
+    failures = []
+    for name, path in (("migrating", migrating), ("fixed owners", fixed)):
+        x, T = frames(path)
+        for k in range(len(x)):  # every frame, particle-id order
+            errors = relative_rms(xs[k], x[k]), relative_rms(Ts[k], T[k])
+            if not max(errors) < 1e-6:
+                failures.append(f"{name}, frame {k}: positions {errors[0]:.3g}, temperatures {errors[1]:.3g} of the spread")
+    continued = os.path.join(work, "continued.h5")
+    mpirun(mpiexec, 2, mesotherm, "restart", migrating.replace(".h5", ".checkpoint.h5"), "--t-end", "12",
+           "-o", continued, "--quiet")
+    x, T = frames(continued)
+    errors = relative_rms(xs[-1], x[-1]), relative_rms(Ts[-1], T[-1])
+    if not max(errors) < 1e-6:
+        failures.append(f"continued after the re-cuts: positions {errors[0]:.3g}, temperatures {errors[1]:.3g}")
+    if failures:
+        sys.exit("; ".join(failures))
+    print(f"migrate: {recuts} re-cuts; every frame of the migrating and the fixed-owner runs, and the restart "
+          f"after the re-cuts, agree with the serial run below 1e-6 of the spread")
+
+
 def main():
     mesotherm, mpiexec, work, mode = sys.argv[1:5]
     os.makedirs(work, exist_ok=True)
     if mode == "stop":
         return check_stop(mesotherm, mpiexec, work)
+    if mode == "migrate":
+        return check_migration(mesotherm, mpiexec, work)
     serial = os.path.join(work, "serial.h5")
     run([mesotherm, "run", CASE, "-o", serial, "--quiet"])
     if mode in ("np2", "np3"):
