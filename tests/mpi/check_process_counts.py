@@ -24,6 +24,7 @@ MODE:
                  one checkpoint of the stopped state, the output file finished, and the checkpoint
                  continues on 2 processes.
 """
+import importlib.util
 import os
 import re
 import shutil
@@ -223,14 +224,12 @@ def check_same_bits(mesotherm, mpiexec, work, P):
 
 def check_paraview_module():
     """tests/output/check_paraview.py's functions (pvbatch command, Xvfb, the frame-by-frame
-    comparison), without its main(): it calls main() at module level (no __main__ guard)."""
+    comparison), as a namespace (its main() runs only as a script)."""
     path = os.path.join(OUTPUT_CHECKS, "check_paraview.py")
-    source = open(path).read()
-    if not source.rstrip().endswith("\nmain()"):
-        fail(f"{path} no longer ends with its main() call: update check_paraview_module()")
-    namespace = {"__name__": "check_paraview", "__file__": path}
-    exec(compile(source.rstrip()[:-len("main()")], path, "exec"), namespace)
-    return namespace
+    spec = importlib.util.spec_from_file_location("check_paraview", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return vars(module)
 
 
 def check_readers(mesotherm, mpiexec, work):

@@ -131,4 +131,5 @@ def check_all(cli, work):
     print("check_paraview: OK")
 
 
-main()
+if __name__ == "__main__":
+    main()
