@@ -76,7 +76,10 @@ void Simulation::advance_to(double t) {
     Impl& m = *impl_;
     require(t >= m.integrator->time(), "simulation: cannot advance backwards to t = " + std::to_string(t) +
                                            " from t = " + std::to_string(m.integrator->time()));
-    if (m.stop_flag != nullptr && m.model->any_process(m.stop_flag->load()))
+    // Every process takes part, flag or none, so that a flag set on some processes only still
+    // stops all of them at the same advance.
+    const bool stop_here = m.stop_flag != nullptr && m.stop_flag->load();
+    if (m.model->any_process(stop_here))
         throw StopRequested("simulation: stopped on request at t = " + std::to_string(time()));
     m.integrator->advance_to(t);
     if (m.model->rebalance_due(state())) {
