@@ -335,9 +335,15 @@ def check_signal(mesotherm, mpiexec, work, mode):
     except subprocess.TimeoutExpired:
         process.kill()
         fail(f"mpirun had not ended 120 s after the signal: {process.communicate()}")
+    # mpirun may return while a rank is still exiting (under the sanitizers the leak check at exit
+    # takes seconds): every rank must be gone soon after, not at the same instant.
+    gone_by = time.time() + 30
     left = [pid for pid in ranks if alive(pid)]
+    while left and time.time() < gone_by:
+        time.sleep(0.1)
+        left = [pid for pid in left if alive(pid)]
     if left:
-        fail(f"processes {left} still run after mpirun ended")
+        fail(f"processes {left} still run 30 s after mpirun ended")
 
     name, status = EXPECTED[mode]
     failures = []
