@@ -91,6 +91,7 @@ void hash_model(KeyHash& h, const ModelOptions& m) {
     h.integer(m.amg_cycles);
     h.integer(static_cast<std::int64_t>(m.velocity_block));
     h.real(m.compact_block_radius);
+    h.real(m.rebalance_ghost_growth);
 }
 
 void hash_integrator(KeyHash& h, const IntegratorOptions& o) {

@@ -36,6 +36,8 @@ import time
 import h5py
 import numpy as np
 
+from check_cli_runs import frames_in  # the same frame count of a file being written
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 CASE = os.path.join(HERE, "hot-floor.toml")
 OUTPUT_CHECKS = os.path.join(os.path.dirname(HERE), "output")
@@ -273,14 +275,6 @@ def check_readers(mesotherm, mpiexec, work):
 
 
 # --- a signal stops every process ---------------------------------------------------------------
-
-def frames_in(path):
-    try:
-        with h5py.File(path, "r", locking=False) as f:
-            return len(f["particles/all/position/time"])
-    except (OSError, KeyError):
-        return 0
-
 
 def children(pid):
     try:
