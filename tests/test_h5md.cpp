@@ -652,7 +652,8 @@ TEST_F(H5mdTest, AFileImageInMemoryReadsAsTheFileDoes) {
 // left open, read from disk or from memory.
 TEST_F(H5mdTest, DamagedFilesFromTheFuzzerAreANamedErrorAndLeaveNoIdentifierOpen) {
     for (const char* name : {"damaged-object-header.h5", "damaged-object-header-2.h5", "damaged-local-heap-size.h5",
-                             "damaged-dataset-layout.h5", "damaged-huge-lower-corner.h5"}) {
+                             "damaged-dataset-layout.h5", "damaged-huge-lower-corner.h5",
+                             "damaged-chunk-size.h5"}) {
         const std::string path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/" + name;
         const std::string bytes = read_text(path);
         ASSERT_GT(bytes.size(), 1000u) << path;
@@ -673,6 +674,16 @@ TEST_F(H5mdTest, ADatasetClaimingMoreThanItStoresIsRefusedBeforeAnythingIsAlloca
     const std::string path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/damaged-huge-lower-corner.h5";
     const std::string message = message_of([&] { (void)H5mdReader(path); });
     EXPECT_NE(message.find("box lower_corner (one value per axis) declares 134217730 elements but stores only 16 bytes"),
+              std::string::npos)
+        << message;
+}
+
+TEST_F(H5mdTest, AChunkClaimingMoreThanTheFileHoldsIsRefusedBeforeLibhdf5AllocatesIt) {
+    // The fuzzer's input: velocity/value's first chunk of 128 bytes claims 2,348,810,368 bytes
+    // in a 167,746-byte file; libhdf5's H5Dread asked malloc for all of it.
+    const std::string path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/damaged-chunk-size.h5";
+    const std::string message = message_of([&] { (void)H5mdReader(path); });
+    EXPECT_NE(message.find("'particles/all/velocity/value' claims 2348810624 bytes of storage in a file of 167746 bytes"),
               std::string::npos)
         << message;
 }

@@ -30,6 +30,9 @@ OpenSeries open_series(hid_t location, const std::string& path) {
     series.step = hdf5::open_dataset(location, path + "/step");
     series.time = hdf5::open_dataset(location, path + "/time");
     series.value = hdf5::open_dataset(location, path + "/value");
+    // Once per series, not per frame: the check walks the chunk index, which grows with the frames.
+    for (const auto& [dataset, name] : {std::pair{&series.step, "step"}, {&series.time, "time"}, {&series.value, "value"}})
+        hdf5::require_storage_within_file(dataset->get(), "'" + path + "/" + name + "'");
     return series;
 }
 

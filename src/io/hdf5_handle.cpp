@@ -329,8 +329,20 @@ std::uint64_t stored_element_count(hid_t dataset, std::size_t element_size, cons
     return count;
 }
 
+void require_storage_within_file(hid_t dataset, const std::string& what) {
+    Handle file(H5Iget_file_id(dataset), H5Fclose);
+    if (file.get() < 0) check(-1, "cannot find the file of " + what);
+    hsize_t file_size = 0;
+    check(H5Fget_filesize(file.get(), &file_size), "cannot read the size of the file of " + what);
+    const hsize_t storage = H5Dget_storage_size(dataset);
+    if (storage > file_size)
+        throw Error(what + " claims " + std::to_string(storage) + " bytes of storage in a file of " +
+                    std::to_string(file_size) + " bytes (a damaged file)");
+}
+
 std::vector<double> read_doubles(hid_t dataset, std::size_t expected, const std::string& what) {
     const std::uint64_t count = stored_element_count(dataset, sizeof(double), what);
+    require_storage_within_file(dataset, what);
     if (count != expected)
         throw Error(what + " holds " + std::to_string(count) + " values, expected " + std::to_string(expected));
     std::vector<double> values(static_cast<std::size_t>(count));
@@ -341,6 +353,7 @@ std::vector<double> read_doubles(hid_t dataset, std::size_t expected, const std:
 }
 
 std::string read_string_dataset(hid_t dataset) {
+    require_storage_within_file(dataset, "a text dataset");
     Handle type = checked_type(H5Dget_type(dataset), "cannot read a dataset's type");
     const auto strings = read_strings(type.get(), 1, "a text dataset", [&](hid_t memory_type, void* buffer) {
         return H5Dread(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer);

@@ -125,6 +125,10 @@ std::vector<hsize_t> dataset_dims(hid_t dataset);
 /// dimensions overflows or its unfiltered storage holds fewer bytes than @p element_size times
 /// that (a damaged file claiming a huge dataset must not make the reader allocate it).
 std::uint64_t stored_element_count(hid_t dataset, std::size_t element_size, const std::string& what);
+/// Throws mesotherm::Error when dataset @p dataset claims more bytes of storage than its whole
+/// file holds: libhdf5 allocates what a damaged chunk index claims before it finds the file too
+/// short (a 160 kB file claiming a 2.3 GB chunk, tests/data/h5md/damaged-chunk-size.h5).
+void require_storage_within_file(hid_t dataset, const std::string& what);
 /// Reads a whole double dataset, which must hold @p expected values (checked before
 /// anything is allocated); @p what names it in the error.
 std::vector<double> read_doubles(hid_t dataset, std::size_t expected, const std::string& what);
