@@ -50,15 +50,18 @@ Outcome run_cli(const std::vector<std::string>& args) {
     return outcome;
 }
 
-// Parses a flat JSON object of numbers {"key": number, ...}; fails the test on anything else.
-std::map<std::string, double> parse_flat_json(const std::string& text) {
+// Parses a flat JSON object {"key": number, ...}; null reads as NaN, a string value goes to
+// @p strings (when given); fails the test on anything else.
+std::map<std::string, double> parse_flat_json(const std::string& text,
+                                              std::map<std::string, std::string>* strings = nullptr) {
     std::map<std::string, double> values;
     const std::regex object(R"(^\s*\{(.*)\}\s*$)");
     std::smatch match;
     EXPECT_TRUE(std::regex_match(text, match, object)) << "not one JSON object: " << text;
     if (match.empty()) return values;
     const std::string body = match[1];
-    const std::regex member(R"re(\s*"([a-z_]+)"\s*:\s*(-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][-+]?[0-9]+)?)\s*(,|$))re");
+    const std::regex member(
+        R"re(\s*"([a-z_]+)"\s*:\s*(-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][-+]?[0-9]+)?|null|"[^"\\]*")\s*(,|$))re");
     auto position = body.cbegin();
     while (position != body.cend()) {
         std::smatch item;
@@ -67,19 +70,27 @@ std::map<std::string, double> parse_flat_json(const std::string& text) {
         EXPECT_TRUE(ok) << "bad JSON member at: " << std::string(position, body.cend());
         if (!ok) break;
         EXPECT_EQ(values.count(item[1]), 0u) << "duplicate key " << item[1];
-        values[item[1]] = std::stod(item[2]);
+        const std::string value = item[2];
+        if (value.front() == '"') {
+            EXPECT_NE(strings, nullptr) << "unexpected string member " << item[1];
+            if (strings != nullptr) (*strings)[item[1]] = value.substr(1, value.size() - 2);
+        } else {
+            values[item[1]] = value == "null" ? std::nan("") : std::stod(value);
+        }
         position = item[0].second;
     }
     return values;
 }
 
-std::map<std::string, double> probe_json(const std::vector<std::string>& extra) {
+std::map<std::string, double> probe_json(const std::vector<std::string>& extra,
+                                         std::map<std::string, std::string>* strings = nullptr) {
     std::vector<std::string> args = {"probe", example, "--json"};
     args.insert(args.end(), extra.begin(), extra.end());
     const Outcome outcome = run_cli(args);
     EXPECT_EQ(outcome.status, 0) << outcome.err;
     EXPECT_EQ(outcome.err, "");
-    return parse_flat_json(outcome.out);
+    std::map<std::string, std::string> ignored;
+    return parse_flat_json(outcome.out, strings != nullptr ? strings : &ignored);
 }
 
 std::vector<std::string> bad_case_names() { return mesotherm::testing::toml_stems(bad_cases_dir); }
@@ -141,7 +152,9 @@ TEST(CliProbe, TableNamesEveryQuantity) {
     ASSERT_EQ(outcome.status, 0) << outcome.err;
     EXPECT_EQ(outcome.err, "");
     for (const char* word : {"spacing", "kernel exponent", "energy", "bulk modulus", "shear modulus",
-                             "pair", "many-body", "mixed"})
+                             "pair", "many-body", "mixed", "surface energy", "close-packed row (10)",
+                             "melting temperature", "melting range", "latent heat", "heat conductivity",
+                             "diffusivity"})
         EXPECT_NE(outcome.out.find(word), std::string::npos) << word << " missing from:\n" << outcome.out;
 }
 
@@ -149,7 +162,11 @@ TEST(CliProbe, JsonHasEveryKeyAndTheCaseTemperature) {
     const auto values = probe_json({});
     const std::vector<std::string> keys = {"temperature", "spacing", "energy_pair", "energy_many",
                                            "kernel_exponent", "bulk_pair", "bulk_many", "bulk_mix",
-                                           "shear_pair", "shear_many", "shear_mix"};
+                                           "shear_pair", "shear_many", "shear_mix",
+                                           "surface_energy", "surface_energy_unrelaxed",
+                                           "melting_temperature", "solidus", "liquidus", "latent_heat",
+                                           "latent_heat_per_mass", "heat_capacity_per_volume", "conductivity",
+                                           "thermal_diffusivity"};
     EXPECT_EQ(values.size(), keys.size());
     for (const std::string& key : keys) {
         ASSERT_EQ(values.count(key), 1u) << key;
@@ -204,11 +221,41 @@ TEST(CliProbe, LiquidHasTheSolidsBulkModulusAndNoShear) {
     for (const std::string& probed : {example, fcc_case_with_example_potential()}) {
         const Outcome outcome = run_cli({"probe", probed, "--json"});
         ASSERT_EQ(outcome.status, 0) << outcome.err;
-        const auto values = parse_flat_json(outcome.out);
+        std::map<std::string, std::string> strings;
+        const auto values = parse_flat_json(outcome.out, &strings);
         EXPECT_NEAR(values.at("bulk_many"), values.at("bulk_pair"), 1e-9 * values.at("bulk_pair"));
         EXPECT_NEAR(values.at("shear_many"), 0.0, 1e-9 * values.at("shear_pair"));
         EXPECT_GT(values.at("shear_pair"), 0.0);
     }
+}
+
+// The material constants of the example (nearest-neighbour LJ, first-order mixing at Tm = 0.45,
+// width 0.05, kappa = 2, c = 1, unit mass): the closed forms of docs/theory.md, Part I section 5.
+TEST(CliProbe, MaterialConstantsOfTheExampleAreTheClosedForms) {
+    std::map<std::string, std::string> strings;
+    const auto values = probe_json({}, &strings);
+    EXPECT_NEAR(values.at("surface_energy"), 1.0, 1e-12);  // 2 broken bonds of V0 per r0 of row, two faces
+    EXPECT_EQ(strings.at("surface_plane"), "hex close-packed row (10), normal to y");
+    EXPECT_NEAR(values.at("melting_temperature"), 0.45, 1e-9);
+    EXPECT_NEAR(values.at("solidus"), 0.425, 1e-12);
+    EXPECT_NEAR(values.at("liquidus"), 0.475, 1e-12);
+    EXPECT_NEAR(values.at("latent_heat"), 0.0, 1e-12);  // V*(n0) = (Z/2)(-V0): the nn pair solid's energy
+    EXPECT_NEAR(values.at("thermal_diffusivity"), 2.0 * 6.0 / 4.0, 1e-12);  // kappa Z r0^2 / (2 D c)
+    // Per unit mass scales with 1/m; the diffusivity with kappa / c.
+    const auto heavy = probe_json({"--set", "system.mass=4", "--set", "potential.pair_cutoff=2.5",
+                                   "--set", "heat.capacity=2"});
+    EXPECT_GT(heavy.at("latent_heat"), 0.1);
+    EXPECT_NEAR(heavy.at("latent_heat_per_mass"), heavy.at("latent_heat") / 4.0, 1e-15);
+    EXPECT_NEAR(heavy.at("conductivity"), heavy.at("thermal_diffusivity") * heavy.at("heat_capacity_per_volume"),
+                1e-12);
+}
+
+// A constant pair weight never melts: the melting figures are null in JSON, not made up.
+TEST(CliProbe, ConstantMixingHasNoMeltingTemperature) {
+    const auto values = probe_json({"--set", "potential.mixing=constant"});
+    EXPECT_TRUE(std::isnan(values.at("melting_temperature")));
+    EXPECT_TRUE(std::isnan(values.at("latent_heat")));
+    EXPECT_TRUE(std::isfinite(values.at("surface_energy")));
 }
 
 }  // namespace

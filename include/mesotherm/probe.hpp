@@ -2,6 +2,9 @@
 /// @file probe.hpp
 /// @brief Static properties of a potential on its perfect periodic reference lattice.
 
+#include <string>
+
+#include "mesotherm/physics/heat_params.hpp"
 #include "mesotherm/physics/potential_params.hpp"
 
 namespace mesotherm {
@@ -34,5 +37,46 @@ struct ProbeResult {
 /// uniform temperature @p temperature. Moduli are affine (homogeneous strain, no relaxation),
 /// evaluated at spacing r0 (the reference state, where n = n0).
 ProbeResult probe_potential(const PotentialParams& params, int dim, double temperature);
+
+/// The energy of a free surface of the pure pair solid (alpha = 1) at T = 0 (docs/theory.md,
+/// Part I section 5): a slab with two free surfaces, relaxed by a damped Newton minimiser on
+/// the exact Hessian, against the periodic bulk of the same in-plane cell.
+struct SurfaceEnergy {
+    double energy = 0.0;            ///< (E_slab - E_bulk) / (2 A), relaxed: V0 / r0 (2D), V0 / r0^2 (3D)
+    double unrelaxed = 0.0;         ///< the same before relaxation (cut crystal)
+    double spacing = 0.0;           ///< nearest-neighbour distance of slab and bulk (zero pressure, T = 0)
+    std::string plane;              ///< which lattice plane is the surface
+    int particles = 0;              ///< particles in the slab
+    double largest_force = 0.0;     ///< largest |F_i| left after relaxation
+};
+
+/// Surface energy of the (close-packed row) surface of the hex crystal in 2D, of the (100)
+/// surface of fcc in 3D, for the pair potential of @p params at T = 0.
+SurfaceEnergy probe_surface_energy(const PotentialParams& params, int dim);
+
+/// Where and how the model melts, from its energy and its shear stiffness (docs/theory.md,
+/// Part I section 5, "Melting"). Temperatures in V0 / k_B, energies per particle in V0.
+struct MeltingProperties {
+    bool melts = false;             ///< the solid's shear stiffness drops to half somewhere: otherwise NaNs
+    double temperature = 0.0;       ///< where the mixed shear modulus (at r0) is half its T = 0 value
+    double solidus = 0.0;           ///< highest T with the full pair weight (alpha = 1)
+    double liquidus = 0.0;          ///< lowest T with no pair weight left (alpha = 0)
+    double spacing = 0.0;           ///< zero-pressure spacing of the solid at the solidus
+    double latent_heat = 0.0;       ///< per particle: what the consistent closure absorbs across [solidus, liquidus]
+};
+
+/// Melting temperature, melting range and latent heat of @p params on the reference lattice.
+MeltingProperties probe_melting(const PotentialParams& params, int dim);
+
+/// Continuum heat constants of the conduction model on the reference lattice at @p spacing.
+struct ThermalProperties {
+    double conductivity = 0.0;           ///< k = n kappa (1/(2D)) sum_j Psi(r_j) r_j^2
+    double capacity_per_volume = 0.0;    ///< n c
+    double diffusivity = 0.0;            ///< k / (n c) = (kappa / (2 D c)) sum_j Psi(r_j) r_j^2
+};
+
+/// The heat equation's constants for @p heat (capacity c, bond conductance kappa, radius)
+/// on the reference lattice of dimension @p dim at nearest-neighbour distance @p spacing.
+ThermalProperties probe_thermal(const HeatParams& heat, double r0, int dim, double spacing);
 
 }  // namespace mesotherm

@@ -1,5 +1,7 @@
 // `mesotherm probe CASE.toml`: spacing, energies and affine moduli of the case's potential
-// on its perfect reference lattice, as a table or as one JSON object.
+// on its perfect reference lattice, and the material constants the continuum laws need
+// (surface energy, melting temperature and range, latent heat, heat conduction), as a table
+// or as one JSON object.
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -29,7 +31,27 @@ std::string json_number(double value) {
     return std::isfinite(value) ? fmt::format("{}", value) : std::string("null");
 }
 
-std::string format_json(const ProbeResult& result) {
+/// The figures that do not depend on the probed temperature, for the case's material.
+struct MaterialConstants {
+    SurfaceEnergy surface;
+    MeltingProperties melting;
+    ThermalProperties thermal;
+    double mass = 1.0;  ///< mean particle mass of the case's initial state
+};
+
+MaterialConstants material_constants(const Case& probed, const System& system) {
+    MaterialConstants m;
+    const int dim = probed.system.dimension;
+    m.surface = probe_surface_energy(probed.potential, dim);
+    m.melting = probe_melting(probed.potential, dim);
+    const double spacing = m.melting.melts ? m.melting.spacing : probe_potential(probed.potential, dim, 0.0).spacing;
+    m.thermal = probe_thermal(probed.model.heat, probed.potential.r0, dim,
+                              std::isfinite(spacing) ? spacing : probed.potential.r0);
+    m.mass = system.size() > 0 ? system.masses().mean() : probed.system.mass;
+    return m;
+}
+
+std::string format_json(const ProbeResult& result, const MaterialConstants& m) {
     const std::vector<std::pair<const char*, double>> fields = {
         {"temperature", result.temperature}, {"spacing", result.spacing},
         {"energy_pair", result.energy_pair}, {"energy_many", result.energy_many},
@@ -37,15 +59,21 @@ std::string format_json(const ProbeResult& result) {
         {"bulk_pair", result.bulk_pair},     {"bulk_many", result.bulk_many},
         {"bulk_mix", result.bulk_mix},       {"shear_pair", result.shear_pair},
         {"shear_many", result.shear_many},   {"shear_mix", result.shear_mix},
+        {"surface_energy", m.surface.energy}, {"surface_energy_unrelaxed", m.surface.unrelaxed},
+        {"melting_temperature", m.melting.temperature}, {"solidus", m.melting.solidus},
+        {"liquidus", m.melting.liquidus},    {"latent_heat", m.melting.latent_heat},
+        {"latent_heat_per_mass", m.melting.latent_heat / m.mass},
+        {"heat_capacity_per_volume", m.thermal.capacity_per_volume},
+        {"conductivity", m.thermal.conductivity}, {"thermal_diffusivity", m.thermal.diffusivity},
     };
     std::string text = "{";
     for (std::size_t i = 0; i < fields.size(); ++i)
         text += fmt::format("{}\"{}\": {}", i == 0 ? "" : ", ", fields[i].first,
                             json_number(fields[i].second));
-    return text + "}\n";
+    return text + fmt::format(", \"surface_plane\": \"{}\"}}\n", m.surface.plane);
 }
 
-std::string format_table(const Case& probed, const ProbeResult& result) {
+std::string format_table(const Case& probed, const ProbeResult& result, const MaterialConstants& m) {
     const int dim = probed.system.dimension;
     std::string text = fmt::format("mesotherm probe: {}\n", probed.name);
     text += fmt::format("  reference lattice {} ({}D, periodic, perfect), T = {}\n",
@@ -59,6 +87,20 @@ std::string format_table(const Case& probed, const ProbeResult& result) {
                         result.bulk_pair, result.bulk_many, result.bulk_mix);
     text += fmt::format("  {:<28}{:>16.10g}{:>16.10g}{:>16.10g}\n", "shear modulus (at r0)",
                         result.shear_pair, result.shear_many, result.shear_mix);
+    const char* area = dim == 2 ? "length" : "area";
+    text += fmt::format("\n  material constants (independent of T)\n");
+    text += fmt::format("  {:<28}{:>16.10g}  per unit {}, {}, relaxed ({} particles; unrelaxed {:.10g})\n",
+                        "surface energy (T = 0)", m.surface.energy, area, m.surface.plane, m.surface.particles,
+                        m.surface.unrelaxed);
+    text += fmt::format("  {:<28}{:>16.10g}  shear modulus at half its T = 0 value\n", "melting temperature",
+                        m.melting.temperature);
+    text += fmt::format("  {:<28}{:>16.10g}  to {:.10g}\n", "melting range (alpha 1 -> 0)", m.melting.solidus,
+                        m.melting.liquidus);
+    text += fmt::format("  {:<28}{:>16.10g}  per particle ({:.10g} per unit mass), consistent closure\n",
+                        "latent heat", m.melting.latent_heat, m.melting.latent_heat / m.mass);
+    text += fmt::format("  {:<28}{:>16.10g}  heat capacity per {} {:.10g}, diffusivity {:.10g}\n",
+                        "heat conductivity", m.thermal.conductivity, dim == 2 ? "area" : "volume",
+                        m.thermal.capacity_per_volume, m.thermal.diffusivity);
     return text;
 }
 
@@ -68,7 +110,8 @@ int run_probe(const ProbeOptions& options) {
     const double temperature = uniform_temperature(
         probed, system, options.temperature_given ? &options.temperature : nullptr, "probe's perfect lattice");
     const ProbeResult result = probe_potential(probed.potential, probed.system.dimension, temperature);
-    std::cout << (options.json ? format_json(result) : format_table(probed, result));
+    const MaterialConstants constants = material_constants(probed, system);
+    std::cout << (options.json ? format_json(result, constants) : format_table(probed, result, constants));
     return exit_success;
 }
 
@@ -78,7 +121,8 @@ Command add_probe_command(CLI::App& program) {
     auto options = std::make_shared<ProbeOptions>();
     CLI::App* probe = program.add_subcommand(
         "probe", "Static properties of the case's potential on its perfect reference lattice "
-                 "(hex in 2D, fcc in 3D): zero-pressure spacing, energies, bulk and shear moduli");
+                 "(hex in 2D, fcc in 3D): zero-pressure spacing, energies, bulk and shear moduli; surface "
+                 "energy, melting temperature and range, latent heat and heat conduction constants");
     add_case_arguments(probe, options->case_path, options->overrides);
     probe->add_option_function<double>(
         "--temperature,-T",
