@@ -154,7 +154,7 @@ TEST(CliProbe, TableNamesEveryQuantity) {
     for (const char* word : {"spacing", "kernel exponent", "energy", "bulk modulus", "shear modulus",
                              "pair", "many-body", "mixed", "surface energy", "close-packed row (10)",
                              "melting temperature", "melting range", "latent heat", "heat conductivity",
-                             "diffusivity"})
+                             "diffusivity", "shear viscosity"})
         EXPECT_NE(outcome.out.find(word), std::string::npos) << word << " missing from:\n" << outcome.out;
 }
 
@@ -166,7 +166,8 @@ TEST(CliProbe, JsonHasEveryKeyAndTheCaseTemperature) {
                                            "surface_energy", "surface_energy_unrelaxed",
                                            "melting_temperature", "solidus", "liquidus", "latent_heat",
                                            "latent_heat_per_mass", "heat_capacity_per_volume", "conductivity",
-                                           "thermal_diffusivity"};
+                                           "thermal_diffusivity", "dissipation_weight", "shear_viscosity",
+                                           "bulk_viscosity", "kinematic_viscosity"};
     EXPECT_EQ(values.size(), keys.size());
     for (const std::string& key : keys) {
         ASSERT_EQ(values.count(key), 1u) << key;

@@ -321,5 +321,36 @@ TEST_P(ProbeByDimension, DiffusivityIsTheLongWaveLimitOfConduction) {
     EXPECT_NEAR(probe_thermal(heat, 1.0, dim, 1.0).diffusivity, 2.0 * Z / (2.0 * dim * 1.5), 1e-12);
 }
 
+// mu = n w eta with w the particle's share of the potential energy: checked against
+// ConservativePotential's per-particle energy and the number density of a periodic crystal.
+TEST_P(ProbeByDimension, ViscosityIsDensityTimesWeightTimesEta) {
+    const int dim = GetParam();
+    PotentialParams p;
+    p.mixing = MixingMode::FirstOrder;
+    p.pair_cutoff = 2.5;  // e_pair != e_many: the mixed weight depends on alpha(T)
+    DissipationParams d;
+    d.eta = 3.0;
+    d.zeta = 0.5;
+    const double T = p.Tm;  // alpha = 1/2
+    const ViscosityProperties v = probe_viscosity(p, d, dim, T, 2.0);
+    LatticeSpec spec;
+    spec.kind = reference_lattice(dim);
+    spec.cells = dim == 2 ? std::array<int, 3>{6, 4, 1} : std::array<int, 3>{4, 4, 4};
+    spec.spacing = probe_potential(p, dim, T).spacing;
+    const Lattice crystal = make_lattice(spec);
+    const ConservativePotential potential(p, dim);
+    NeighborList list(potential.cutoff(), 0.1);
+    list.build(crystal.box, crystal.positions);
+    const Vector temperatures = Vector::Constant(crystal.positions.cols(), T);
+    const double share = potential.evaluate(crystal.box, list, crystal.positions, temperatures).particle_energy[0];
+    const double density = crystal.positions.cols() / crystal.box.volume();
+    EXPECT_NEAR(v.weight, std::abs(share), 1e-10);
+    EXPECT_NEAR(v.shear, density * std::abs(share) * 3.0, 1e-9);
+    EXPECT_NEAR(v.bulk, density * std::abs(share) * 0.5, 1e-9);
+    EXPECT_NEAR(v.kinematic, std::abs(share) * 3.0 / 2.0, 1e-10);
+    d.weight = DissipationWeight::Unit;
+    EXPECT_DOUBLE_EQ(probe_viscosity(p, d, dim, T, 2.0).kinematic, 1.5);  // V0 eta / m
+}
+
 }  // namespace
 }  // namespace mesotherm

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "mesotherm/physics/dissipation_params.hpp"
 #include "mesotherm/physics/heat_params.hpp"
 #include "mesotherm/physics/potential_params.hpp"
 
@@ -78,5 +79,21 @@ struct ThermalProperties {
 /// The heat equation's constants for @p heat (capacity c, bond conductance kappa, radius)
 /// on the reference lattice of dimension @p dim at nearest-neighbour distance @p spacing.
 ThermalProperties probe_thermal(const HeatParams& heat, double r0, int dim, double spacing);
+
+/// Continuum viscosities of the dissipation on the perfect reference lattice (docs/theory.md,
+/// Part II section 3): every particle has the same strain rate in a homogeneous flow, so the
+/// stress is n w (2 eta dev S + zeta tr S I).
+struct ViscosityProperties {
+    double weight = 0.0;      ///< w of a lattice particle: |alpha e_pair + beta e_many| or V0 (unit weight)
+    double shear = 0.0;       ///< mu = n w eta (energy time per volume)
+    double bulk = 0.0;        ///< mu_b = n w zeta
+    double kinematic = 0.0;   ///< nu = w eta / m
+};
+
+/// Viscosities of @p dissipation with the potential @p params at uniform @p temperature, on
+/// the reference lattice at the mixed model's zero-pressure spacing, for particles of @p mass.
+/// No bound crystal (infinite spacing): all zero.
+ViscosityProperties probe_viscosity(const PotentialParams& params, const DissipationParams& dissipation, int dim,
+                                    double temperature, double mass);
 
 }  // namespace mesotherm

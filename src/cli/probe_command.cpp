@@ -1,6 +1,6 @@
 // `mesotherm probe CASE.toml`: spacing, energies and affine moduli of the case's potential
 // on its perfect reference lattice, and the material constants the continuum laws need
-// (surface energy, melting temperature and range, latent heat, heat conduction), as a table
+// (surface energy, melting temperature and range, latent heat, heat conduction, viscosities), as a table
 // or as one JSON object.
 #include <cmath>
 #include <iostream>
@@ -31,15 +31,16 @@ std::string json_number(double value) {
     return std::isfinite(value) ? fmt::format("{}", value) : std::string("null");
 }
 
-/// The figures that do not depend on the probed temperature, for the case's material.
+/// The case's material constants: viscosities at the probed temperature, the rest independent of it.
 struct MaterialConstants {
     SurfaceEnergy surface;
     MeltingProperties melting;
     ThermalProperties thermal;
     double mass = 1.0;  ///< mean particle mass of the case's initial state
+    ViscosityProperties viscosity;  ///< at the probed temperature; zero without [dissipation]
 };
 
-MaterialConstants material_constants(const Case& probed, const System& system) {
+MaterialConstants material_constants(const Case& probed, const System& system, double temperature) {
     MaterialConstants m;
     const int dim = probed.system.dimension;
     m.surface = probe_surface_energy(probed.potential, dim);
@@ -48,6 +49,8 @@ MaterialConstants material_constants(const Case& probed, const System& system) {
     m.thermal = probe_thermal(probed.model.heat, probed.potential.r0, dim,
                               std::isfinite(spacing) ? spacing : probed.potential.r0);
     m.mass = system.size() > 0 ? system.masses().mean() : probed.system.mass;
+    if (probed.model.dissipation_enabled)
+        m.viscosity = probe_viscosity(probed.potential, probed.model.dissipation, dim, temperature, m.mass);
     return m;
 }
 
@@ -65,6 +68,8 @@ std::string format_json(const ProbeResult& result, const MaterialConstants& m) {
         {"latent_heat_per_mass", m.melting.latent_heat / m.mass},
         {"heat_capacity_per_volume", m.thermal.capacity_per_volume},
         {"conductivity", m.thermal.conductivity}, {"thermal_diffusivity", m.thermal.diffusivity},
+        {"dissipation_weight", m.viscosity.weight}, {"shear_viscosity", m.viscosity.shear},
+        {"bulk_viscosity", m.viscosity.bulk},     {"kinematic_viscosity", m.viscosity.kinematic},
     };
     std::string text = "{";
     for (std::size_t i = 0; i < fields.size(); ++i)
@@ -87,6 +92,9 @@ std::string format_table(const Case& probed, const ProbeResult& result, const Ma
                         result.bulk_pair, result.bulk_many, result.bulk_mix);
     text += fmt::format("  {:<28}{:>16.10g}{:>16.10g}{:>16.10g}\n", "shear modulus (at r0)",
                         result.shear_pair, result.shear_many, result.shear_mix);
+    text += fmt::format("  {:<28}{:>16.10g}  bulk {:.10g}, kinematic {:.10g} (weight w = {:.10g}{})\n",
+                        "shear viscosity (at T)", m.viscosity.shear, m.viscosity.bulk, m.viscosity.kinematic,
+                        m.viscosity.weight, probed.model.dissipation_enabled ? "" : "; no [dissipation]");
     const char* area = dim == 2 ? "length" : "area";
     text += fmt::format("\n  material constants (independent of T)\n");
     text += fmt::format("  {:<28}{:>16.10g}  per unit {}, {}, relaxed ({} particles; unrelaxed {:.10g})\n",
@@ -110,7 +118,7 @@ int run_probe(const ProbeOptions& options) {
     const double temperature = uniform_temperature(
         probed, system, options.temperature_given ? &options.temperature : nullptr, "probe's perfect lattice");
     const ProbeResult result = probe_potential(probed.potential, probed.system.dimension, temperature);
-    const MaterialConstants constants = material_constants(probed, system);
+    const MaterialConstants constants = material_constants(probed, system, temperature);
     std::cout << (options.json ? format_json(result, constants) : format_table(probed, result, constants));
     return exit_success;
 }
@@ -122,7 +130,7 @@ Command add_probe_command(CLI::App& program) {
     CLI::App* probe = program.add_subcommand(
         "probe", "Static properties of the case's potential on its perfect reference lattice "
                  "(hex in 2D, fcc in 3D): zero-pressure spacing, energies, bulk and shear moduli; surface "
-                 "energy, melting temperature and range, latent heat and heat conduction constants");
+                 "energy, melting temperature and range, latent heat, heat conduction constants and viscosities");
     add_case_arguments(probe, options->case_path, options->overrides);
     probe->add_option_function<double>(
         "--temperature,-T",
