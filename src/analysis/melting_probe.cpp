@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "mesotherm/error.hpp"
 #include "mesotherm/lattice.hpp"
@@ -25,16 +26,28 @@ double shear_at(const PotentialParams& params, int dim, double T) {
     return probe_potential(params, dim, T).shear_mix;
 }
 
-/// The first T in [lo, ceiling] where @p below(T) turns true, by a scan of @p steps and a
-/// bisection to 1e-13 of the ceiling; NaN when it never does.
+/// Temperatures to scan: a uniform grid over [0, ceiling] plus a fine one across
+/// [@p lo, @p hi] (the window where alpha changes), sorted, so a narrow window costs no more
+/// than a wide one.
+std::vector<double> scan_temperatures(double ceiling, double lo, double hi) {
+    std::vector<double> T;
+    constexpr int coarse = 400, fine = 100;
+    for (int k = 0; k <= coarse; ++k) T.push_back(ceiling * k / coarse);
+    if (std::isfinite(lo) && std::isfinite(hi) && hi > lo)
+        for (int k = 0; k <= fine; ++k) T.push_back(std::max(0.0, lo + (hi - lo) * k / fine));
+    std::sort(T.begin(), T.end());
+    return T;
+}
+
+/// The first T of the scan where @p below(T) turns true, refined by bisection to 1e-13 of the
+/// scan's range; NaN when it never does.
 template <class Predicate>
-double first_crossing(double lo, double ceiling, int steps, const Predicate& below) {
-    if (below(lo)) return lo;
-    const double step = (ceiling - lo) / steps;
-    for (int k = 1; k <= steps; ++k) {
-        double a = lo + (k - 1) * step, b = lo + k * step;
-        if (!below(b)) continue;
-        while (b - a > 1e-13 * ceiling) {
+double first_crossing(const std::vector<double>& scan, const Predicate& below) {
+    if (below(scan.front())) return scan.front();
+    for (std::size_t k = 1; k < scan.size(); ++k) {
+        double a = scan[k - 1], b = scan[k];
+        if (b <= a || !below(b)) continue;
+        while (b - a > 1e-13 * scan.back()) {
             const double mid = 0.5 * (a + b);
             (below(mid) ? b : a) = mid;
         }
@@ -48,18 +61,7 @@ double first_crossing(double lo, double ceiling, int steps, const Predicate& bel
 MeltingProperties probe_melting(const PotentialParams& params, int dim) {
     params.validate();
     MeltingProperties m;
-    const double ceiling = scan_ceiling(params);
-    // The temperature scale the crossings resolve: the narrowest feature of alpha(T).
-    const int steps = static_cast<int>(std::ceil(ceiling / std::max(0.2 * params.width, 1e-3)));
-    const double shear0 = shear_at(params, dim, 0.0);
-    m.temperature = first_crossing(0.0, ceiling, steps,
-                                   [&](double T) { return shear_at(params, dim, T) < 0.5 * shear0; });
-    m.melts = std::isfinite(m.temperature);
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    if (!m.melts) {
-        m.solidus = m.liquidus = m.spacing = m.latent_heat = nan;
-        return m;
-    }
     // Where alpha(T) leaves 1 and reaches 0, from its definition (docs/theory.md, Part I
     // section 3): a scan would only find them to the rounding of alpha near 1.
     if (params.mixing == MixingMode::FirstOrder) {
@@ -68,6 +70,14 @@ MeltingProperties probe_melting(const PotentialParams& params, int dim) {
     } else {
         m.solidus = params.mixing == MixingMode::Linear ? 0.0 : nan;
         m.liquidus = params.mixing == MixingMode::Linear ? (1.0 + kLinearCornerHalfWidth) * params.Tc : nan;
+    }
+    const double shear0 = shear_at(params, dim, 0.0);
+    const std::vector<double> scan = scan_temperatures(scan_ceiling(params), m.solidus, m.liquidus);
+    m.temperature = first_crossing(scan, [&](double T) { return shear_at(params, dim, T) < 0.5 * shear0; });
+    m.melts = std::isfinite(m.temperature);
+    if (!m.melts) {
+        m.solidus = m.liquidus = m.spacing = m.latent_heat = nan;
+        return m;
     }
     const auto alpha = [&](double T) { return pair_weight(params, T).value; };
     // The consistent closure integrates g = dE/dT = alpha'(T) (pair share - V*) (+ the
