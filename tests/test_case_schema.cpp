@@ -41,7 +41,7 @@ TomlValue parse_value(const std::string& toml_value) {
 }
 
 // A case file setting each `section.key=value` assignment (sections grouped; "group"
-// becomes one [[group]] with a name).
+// becomes one [[group]] with a name, "body" one [[body]] with a name and a shape).
 std::string case_text(const std::vector<std::string>& assignments) {
     std::map<std::string, std::string> sections;
     for (const std::string& assignment : assignments) {
@@ -55,6 +55,11 @@ std::string case_text(const std::vector<std::string>& assignments) {
         if (section == "group") {
             const bool named = body.rfind("name = ", 0) == 0;
             text += "[[group]]\n" + std::string(named ? "" : "name = \"g\"\n") + body;
+        } else if (section == "body") {
+            const bool named = body.find("name = ") != std::string::npos;
+            const bool shaped = body.find("shape = ") != std::string::npos;
+            text += "[[body]]\n" + std::string(named ? "" : "name = \"b\"\n") +
+                    (shaped ? "" : "shape = {kind = \"disc\", center = [5.0, 5.0], radius = 2.0}\n") + body;
         } else {
             text += "[" + section + "]\n" + body;
         }
@@ -73,7 +78,7 @@ bool same_value(const TomlValue& read, const TomlValue& example) {
 std::string shown(const std::optional<TomlValue>& value) { return value ? toml_inline_text(*value) : "(not written)"; }
 
 TEST(CaseSchema, EverySectionReaderAndDocumentedSectionHasOptions) {
-    for (const char* section : {"potential", "system", "dissipation", "heat", "group", "integrator", "run"})
+    for (const char* section : {"potential", "system", "dissipation", "heat", "body", "group", "integrator", "run"})
         EXPECT_TRUE(is_declared_section(section)) << section;
     EXPECT_GE(case_schema().size(), 60u);
 }
@@ -106,16 +111,22 @@ TEST(CaseSchema, EveryOptionRoundTripsFromACaseFile) {
         const std::optional<TomlValue> read = option.value(with, entry);
         ASSERT_TRUE(read.has_value());
         EXPECT_TRUE(same_value(*read, expected)) << "read back as " << shown(read);
-        if (option.section != "group")
+        if (option.section != "group" && option.section != "body")
             EXPECT_FALSE(same_value(option.value(without, 0).value_or(TomlValue()), expected))
                 << "the example must differ from the default";
     }
 }
 
-// The same through `--set section.key=value` ([[group]] entries cannot be overridden).
+// True when @p option's example needs a [[body]] entry, which --set cannot write.
+bool needs_a_body(const OptionSpec& option) {
+    return std::any_of(option.example_context.begin(), option.example_context.end(),
+                       [](const std::string& assignment) { return assignment.rfind("body.", 0) == 0; });
+}
+
+// The same through `--set section.key=value` ([[group]] and [[body]] entries cannot be overridden).
 TEST(CaseSchema, EveryOptionOfATableSectionRoundTripsFromSet) {
     for (const OptionSpec& option : case_schema()) {
-        if (option.section == "group") continue;
+        if (option.section == "group" || option.section == "body" || needs_a_body(option)) continue;
         const std::string name = option.section + "." + option.key;
         SCOPED_TRACE(name + " = " + option.example);
         std::vector<std::string> overrides = option.example_context;
@@ -249,7 +260,7 @@ TEST(CaseSchema, ResolvedTextParsesBackToTheSameCase) {
         const Case c = parse_case(text, case_name);
         const std::string resolved = resolved_case_text(c);
         for (const OptionSpec& option : case_schema()) {
-            if (option.section == "group") continue;
+            if (option.section == "group" || option.section == "body") continue;
             const bool applies = option.value(c, 0).has_value();
             const std::string block = section_block(resolved, option.section);
             EXPECT_EQ(block.find("\n" + option.key + " = ") != std::string::npos, applies)

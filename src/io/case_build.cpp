@@ -1,5 +1,5 @@
-// build_system: the initial System a case describes (lattice or initial_state file), with
-// masses, temperatures, thermal velocities and groups.
+// build_system: the initial System a case describes (lattice or initial_state file, then
+// the bodies), with masses, temperatures, thermal velocities and groups.
 #include <cmath>
 #include <random>
 
@@ -10,8 +10,19 @@
 namespace mesotherm {
 namespace {
 
+// The box given as system.box: no lattice block, the bodies fill it.
+Box explicit_box(const SystemSpec& spec) {
+    Box box;
+    box.dim = spec.dimension;
+    box.lo = spec.box_lo;
+    box.hi = spec.box_hi;
+    box.boundary = spec.lattice.boundary;
+    return box;
+}
+
 System particles_of(const Case& c) {
     const SystemSpec& spec = c.system;
+    if (spec.box_given) return System(explicit_box(spec));
     if (spec.initial_state.empty()) {
         System system = System::from_lattice(spec.lattice);
         system.set_uniform_mass(spec.mass);
@@ -29,13 +40,11 @@ System particles_of(const Case& c) {
 
 // Gaussian velocities, total momentum removed, then scaled to the requested kinetic
 // temperature (1/N) sum m |v|^2 = D T or RMS speed.
-void apply_thermal_velocities(const ThermalVelocitySpec& spec, System& system) {
-    const int n = system.size();
-    const int dim = system.dim();
+void apply_thermal_velocities(const ThermalVelocitySpec& spec, Matrix& v, const Vector& m) {
+    const int n = static_cast<int>(v.cols());
+    const int dim = static_cast<int>(v.rows());
     std::mt19937_64 generator(spec.seed);
     std::normal_distribution<double> normal(0.0, 1.0);
-    Matrix& v = system.velocities();
-    const Vector& m = system.masses();
     for (int i = 0; i < n; ++i)
         for (int a = 0; a < dim; ++a) v(a, i) = normal(generator) / std::sqrt(m[i]);
     const Eigen::VectorXd momentum = v * m;
@@ -50,18 +59,63 @@ void apply_thermal_velocities(const ThermalVelocitySpec& spec, System& system) {
     v *= scale;
 }
 
+// The body's particles get thermal velocities of their own (momentum-free within the
+// body), on top of the body's velocity.
+void apply_body_thermal_velocities(const BodyCaseSpec& body, const BodyPlacement& placement, System& system) {
+    if (!body.thermal_velocity.enabled || placement.members.empty()) return;
+    const Eigen::Index first = placement.members.front(), count = static_cast<Eigen::Index>(placement.members.size());
+    Matrix v = system.velocities().middleCols(first, count);
+    const Vector m = system.masses().segment(first, count);
+    apply_thermal_velocities(body.thermal_velocity, v, m);
+    v.colwise() += body.body.velocity.head(system.dim());
+    system.velocities().middleCols(first, count) = v;
+}
+
+// The group's members: inside its region and, when it names one, of its body.
+std::vector<int> group_members(const Case& c, const GroupSpec& group, const System& system,
+                               const std::vector<BodyPlacement>& placements) {
+    const std::vector<int>* of_body = nullptr;
+    for (std::size_t k = 0; k < c.bodies.size(); ++k)
+        if (c.bodies[k].body.name == group.body) of_body = &placements[k].members;
+    std::vector<int> members;
+    const auto add_if_inside = [&](int i) {
+        if (group.region.contains(system.positions().col(i).data(), system.dim())) members.push_back(i);
+    };
+    if (of_body != nullptr)
+        for (int i : *of_body) add_if_inside(i);
+    else
+        for (int i = 0; i < system.size(); ++i) add_if_inside(i);
+    return members;
+}
+
 }  // namespace
 
-System build_system(const Case& c) {
+Box initial_box(const Case& c) {
+    const SystemSpec& spec = c.system;
+    if (spec.box_given) return explicit_box(spec);
+    if (spec.initial_state.empty()) return make_lattice(spec.lattice).box;
+    return read_state(spec.initial_state, spec.initial_frame).box;
+}
+
+System build_system(const Case& c, std::vector<BodyPlacement>* placements) {
     try {
         System system = particles_of(c);
         if (c.system.thermal_velocity.enabled && system.size() > 0)
-            apply_thermal_velocities(c.system.thermal_velocity, system);
-        for (const GroupSpec& group : c.groups) {
-            const Group& added = system.add_group(group.condition.group, group.region);
-            require(!added.members.empty(),
-                    "group '" + group.condition.group + "': its region selects no particle");
+            apply_thermal_velocities(c.system.thermal_velocity, system.velocities(), system.masses());
+        std::vector<BodyPlacement> placed;
+        for (const BodyCaseSpec& body : c.bodies) {
+            placed.push_back(place_body(system, body.body));
+            apply_body_thermal_velocities(body, placed.back(), system);
         }
+        for (const GroupSpec& group : c.groups) {
+            const std::string& name = group.condition.group;
+            const Group& added = group.body.empty() && c.bodies.empty()
+                                     ? system.add_group(name, group.region)
+                                     : system.add_group(name, group_members(c, group, system, placed));
+            require(!added.members.empty(), "group '" + name + "': its region selects no particle" +
+                                                (group.body.empty() ? "" : " of body '" + group.body + "'"));
+        }
+        if (placements != nullptr) *placements = std::move(placed);
         system.validate(0.5 * c.potential.r0);
         return system;
     } catch (const Error& error) {

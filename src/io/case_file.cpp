@@ -28,6 +28,7 @@ constexpr SectionEntry known_sections[] = {
     {"system", read_system_section, nullptr},
     {"dissipation", read_dissipation_section, nullptr},
     {"heat", read_heat_section, nullptr},
+    {"body", nullptr, read_body_array},
     {"group", nullptr, read_group_array},
     {"integrator", read_integrator_section, nullptr},
     {"run", read_run_section, nullptr},
@@ -65,6 +66,53 @@ void reject_unknown_sections(const CaseDocument& document) {
     }
 }
 
+// The value of @p key in the k-th entry of array section @p section (for a message's line).
+const TomlValue* entry_value(const CaseDocument& document, const std::string& section, std::size_t k,
+                             const std::string& key) {
+    const TomlValue* entries = document.find_section(section);
+    if (entries == nullptr || !entries->is_array() || k >= entries->as_array().size()) return nullptr;
+    const TomlValue& entry = entries->as_array()[k];
+    if (!entry.is_table() || entry.as_table().count(key) == 0) return nullptr;
+    return &entry.as_table().at(key);
+}
+
+// Each body must hold a site of the box, and its kernels must reach its lattice's neighbours.
+void check_bodies(const CaseDocument& document, const Case& result) {
+    if (result.system.box_given && result.bodies.empty()) {
+        const TomlValue* system = document.find_section("system");
+        const TomlValue* box = system != nullptr && system->is_table() && system->as_table().count("box")
+                                   ? &system->as_table().at("box")
+                                   : nullptr;
+        document.fail("system.box", box, "needs at least one [[body]] (the box holds no lattice block)");
+    }
+    if (result.bodies.empty()) return;
+    const Box box = initial_box(result);
+    for (std::size_t k = 0; k < result.bodies.size(); ++k) {
+        const BodySpec& body = result.bodies[k].body;
+        const std::string entry = "body[" + std::to_string(k + 1) + "]";
+        Eigen::Index sites = 0;
+        try {
+            sites = body_sites(body, box).cols();
+        } catch (const Error& error) {
+            document.fail(entry + ".shape", entry_value(document, "body", k, "shape"), error.what());
+        }
+        if (sites == 0)
+            document.fail(entry + ".shape", entry_value(document, "body", k, "shape"),
+                          "body '" + body.name + "' holds no lattice site inside the system box");
+        const double spacing = body.spacing / result.potential.r0;
+        const auto reach = [&](const char* key, double radius) {
+            if (radius <= spacing)
+                document.fail(key, nullptr,
+                              fmt::format("radius {} r0 does not reach the nearest neighbours at "
+                                          "{}.spacing = {} r0",
+                                          radius, entry, spacing));
+        };
+        reach("potential.kernel_radius", result.potential.kernel_radius);
+        if (result.model.dissipation_enabled) reach("dissipation.radius", result.model.dissipation.radius);
+        if (result.model.heat.conductivity > 0.0) reach("heat.radius", result.model.heat.radius);
+    }
+}
+
 // Checks that need several sections, then builds the initial System once so that every
 // problem with the particles is found before a command writes anything.
 void check_relations(CaseDocument& document, Case& result) {
@@ -77,7 +125,7 @@ void check_relations(CaseDocument& document, Case& result) {
     } catch (const Error& error) {
         document.fail("case", nullptr, error.what());
     }
-    if (result.system.initial_state.empty()) {
+    if (result.system.initial_state.empty() && !result.system.box_given) {
         // Kernels are in units of r0 and must reach the nearest neighbours of the crystal.
         const double spacing = result.system.lattice.spacing / result.potential.r0;
         const auto reach = [&](const char* key, double radius) {
@@ -91,6 +139,7 @@ void check_relations(CaseDocument& document, Case& result) {
         if (model.dissipation_enabled) reach("dissipation.radius", model.dissipation.radius);
         if (model.heat.conductivity > 0.0) reach("heat.radius", model.heat.radius);
     }
+    check_bodies(document, result);
     build_system(result);
 }
 

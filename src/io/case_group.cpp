@@ -76,6 +76,21 @@ std::vector<OptionSpec> group_options() {
                           region["hi"] = vector_value(c.groups[k].region.hi, c.system.dimension);
                           return std::optional<TomlValue>(TomlValue(region));
                       }),
+        custom_option(g, "body", "string", "none: any particle", "the name of a [[body]]",
+                      "only that body's particles (those inside `region` when both are given)", "\"b\"",
+                      [](SectionReader& group, Case& c) {
+                          const std::string body = group.text("body", "");
+                          if (!group.has("body")) return;
+                          bool known = false;
+                          for (const BodyCaseSpec& entry : c.bodies) known = known || entry.body.name == body;
+                          if (!known) group.fail("body", "no [[body]] is named '" + body + "'");
+                          current(c).body = body;
+                      },
+                      [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+                          if (c.groups[k].body.empty()) return std::nullopt;
+                          return TomlValue(c.groups[k].body);
+                      })
+            .with_context({"body.name=\"b\"", "system.box={lo = [0.0, 0.0], hi = [12.0, 10.0]}"}),
         custom_option(g, "velocity", "array of D numbers", "not held", "finite",
                       "held velocity: the group moves rigidly at this velocity (a moving wall, or `[0, 0]` to clamp it)",
                       "[0.5, 0.0]",

@@ -18,7 +18,7 @@ namespace {
 
 std::vector<OptionSpec> all_declarations() {
     std::vector<OptionSpec> all;
-    for (auto declare : {potential_options, system_options, dissipation_options, heat_options, group_options,
+    for (auto declare : {potential_options, system_options, dissipation_options, heat_options, body_options, group_options,
                          integrator_options, run_options})
         for (OptionSpec& option : declare()) all.push_back(std::move(option));
     return all;
@@ -137,9 +137,10 @@ std::string with_case_option_tables(const std::string& markdown) {
 std::string resolved_case_text(const Case& c) {
     std::string text;
     for (const std::string& section : sections_in_order()) {
-        if (section == "group") {
-            for (std::size_t k = 0; k < c.groups.size(); ++k)
-                text += (text.empty() ? "" : "\n") + std::string("[[group]]\n") + option_lines(c, section, k);
+        if (section == "group" || section == "body") {
+            const std::size_t entries = section == "group" ? c.groups.size() : c.bodies.size();
+            for (std::size_t k = 0; k < entries; ++k)
+                text += (text.empty() ? "" : "\n") + ("[[" + section + "]]\n") + option_lines(c, section, k);
             continue;
         }
         text += (text.empty() ? "" : "\n") + ("[" + section + "]\n") + option_lines(c, section, 0);

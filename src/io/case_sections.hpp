@@ -18,6 +18,7 @@ std::vector<OptionSpec> potential_options();
 std::vector<OptionSpec> system_options();       ///< see potential_options()
 std::vector<OptionSpec> dissipation_options();  ///< see potential_options()
 std::vector<OptionSpec> heat_options();         ///< see potential_options()
+std::vector<OptionSpec> body_options();         ///< see potential_options()
 std::vector<OptionSpec> group_options();        ///< see potential_options()
 std::vector<OptionSpec> integrator_options();   ///< see potential_options()
 std::vector<OptionSpec> run_options();          ///< see potential_options()
@@ -30,11 +31,19 @@ void read_system_section(SectionReader& section, Case& result);
 void read_dissipation_section(SectionReader& section, Case& result);
 /// `[heat]` into Case::model.heat.
 void read_heat_section(SectionReader& section, Case& result);
+/// Every `[[body]]` into Case::bodies (needs the dimension from `[system]`).
+void read_body_array(const CaseDocument& document, Case& result);
 /// Every `[[group]]` into Case::groups (needs the dimension from `[system]`).
 void read_group_array(const CaseDocument& document, Case& result);
 /// `[integrator]` into Case::integrator, then IntegratorOptions::validate().
 void read_integrator_section(SectionReader& section, Case& result);
 /// `[run]` into Case::run (output defaults to results/<case stem>.h5), then validate().
 void read_run_section(SectionReader& section, Case& result);
+
+/// `key = {temperature = T, seed = s}` or `{speed = u, seed = s}` at key "thermal_velocity"
+/// of @p section (absent: not enabled); shared by `[system]` and `[[body]]`.
+ThermalVelocitySpec read_thermal_velocity_table(SectionReader& section);
+/// The table read_thermal_velocity_table reads, or nothing when @p spec is not enabled.
+std::optional<TomlValue> thermal_velocity_toml(const ThermalVelocitySpec& spec);
 
 }  // namespace mesotherm

@@ -13,6 +13,9 @@ std::string axes_word(int dim) { return dim == 2 ? "2 entries (x, y)" : "3 entri
 
 bool from_file(const Case& c) { return !c.system.initial_state.empty(); }
 
+// A lattice block is built unless the particles come from a file or system.box holds bodies only.
+bool builds_lattice(const Case& c) { return !from_file(c) && !c.system.box_given; }
+
 // The keys the initial_state file replaces.
 constexpr const char* lattice_keys[] = {"lattice", "cells", "spacing", "boundary", "mass"};
 
@@ -59,8 +62,41 @@ void read_dimension(SectionReader& section, Case& result) {
                                       std::to_string(system.dimension) + "-dimensional");
 }
 
+// system.box = {lo = [...], hi = [...]}: a box without a lattice block, for bodies only.
+void read_box(SectionReader& section, Case& result) {
+    if (!section.has("box")) return;
+    SystemSpec& system = result.system;
+    if (from_file(result)) section.fail("box", "not used with system.initial_state (the file gives the box)");
+    for (const char* key : {"lattice", "cells", "spacing"})
+        if (section.has(key))
+            section.fail(key, "not used with system.box (the box holds no lattice block; [[body]] tables fill it)");
+    SectionReader table = section.table("box");
+    const std::vector<double> lo = table.reals("lo", {});
+    const std::vector<double> hi = table.reals("hi", {});
+    table.finish();
+    if (!section.has("dimension") && (lo.size() == 2 || lo.size() == 3)) system.dimension = static_cast<int>(lo.size());
+    const int dim = system.dimension;
+    if (static_cast<int>(lo.size()) != dim) table.fail("lo", "needs " + axes_word(dim) + ", got " + std::to_string(lo.size()));
+    if (static_cast<int>(hi.size()) != dim) table.fail("hi", "needs " + axes_word(dim) + ", got " + std::to_string(hi.size()));
+    system.box_given = true;
+    for (int axis = 0; axis < dim; ++axis) {
+        if (!(lo[axis] < hi[axis])) table.fail("hi", "must be above lo on axis " + std::to_string(axis));
+        system.box_lo[axis] = lo[axis];
+        system.box_hi[axis] = hi[axis];
+    }
+}
+
+std::optional<TomlValue> box_value(const Case& c, std::size_t) {
+    if (!c.system.box_given) return std::nullopt;
+    const std::size_t dim = static_cast<std::size_t>(c.system.dimension);
+    TomlValue::table_type table;
+    table["lo"] = toml_array(c.system.box_lo, dim);
+    table["hi"] = toml_array(c.system.box_hi, dim);
+    return TomlValue(table);
+}
+
 void read_lattice(SectionReader& section, Case& result) {
-    if (from_file(result)) return;
+    if (!builds_lattice(result)) return;
     SystemSpec& system = result.system;
     const LatticeKind lattice =
         section.choice("lattice", to_string(reference_lattice(system.dimension)), parse_lattice_kind);
@@ -73,7 +109,7 @@ void read_lattice(SectionReader& section, Case& result) {
 }
 
 void read_cells(SectionReader& section, Case& result) {
-    if (from_file(result)) return;
+    if (!builds_lattice(result)) return;
     const int dim = result.system.dimension;
     const std::vector<int> cells =
         section.integers("cells", std::vector<int>(dim, dim == 2 ? 10 : 5), Range::at_least(1));
@@ -102,31 +138,12 @@ void read_boundary(SectionReader& section, Case& result) {
     }
 }
 
-// `thermal_velocity = {temperature = T, seed = s}` or `{speed = u, seed = s}`.
 void read_thermal_velocity(SectionReader& section, Case& result) {
-    if (!section.has("thermal_velocity")) return;
-    SectionReader table = section.table("thermal_velocity");
-    ThermalVelocitySpec& spec = result.system.thermal_velocity;
-    spec.enabled = true;
-    const bool by_temperature = table.has("temperature");
-    spec.by_speed = table.has("speed");
-    spec.temperature = table.real("temperature", 0.0, Range::non_negative());
-    spec.speed = table.real("speed", 0.0, Range::non_negative());
-    spec.seed = static_cast<std::uint64_t>(table.integer("seed", 1, Range::non_negative()));
-    table.finish();
-    if (by_temperature == spec.by_speed) section.fail("thermal_velocity", "give exactly one of temperature or speed");
+    result.system.thermal_velocity = read_thermal_velocity_table(section);
 }
 
 std::optional<TomlValue> thermal_velocity_value(const Case& c, std::size_t) {
-    const ThermalVelocitySpec& spec = c.system.thermal_velocity;
-    if (!spec.enabled) return std::nullopt;
-    TomlValue::table_type table;
-    if (spec.by_speed)
-        table["speed"] = TomlValue(spec.speed);
-    else
-        table["temperature"] = TomlValue(spec.temperature);
-    table["seed"] = TomlValue(static_cast<std::int64_t>(spec.seed));
-    return TomlValue(table);
+    return thermal_velocity_toml(c.system.thermal_velocity);
 }
 
 // `"hex"` for the docs.
@@ -156,6 +173,15 @@ template <class Make>
 auto lattice_only(Make make) {
     return [make](const Case& c, std::size_t) -> std::optional<TomlValue> {
         if (from_file(c)) return std::nullopt;
+        return make(c.system);
+    };
+}
+
+// A value written only for a lattice block (neither an initial_state file nor system.box).
+template <class Make>
+auto lattice_block_only(Make make) {
+    return [make](const Case& c, std::size_t) -> std::optional<TomlValue> {
+        if (!builds_lattice(c)) return std::nullopt;
         return make(c.system);
     };
 }
@@ -214,24 +240,30 @@ std::vector<OptionSpec> system_options() {
         custom_option(s, "dimension", "integer", "from `lattice` (or the `initial_state` file), else 2", "2 or 3",
                       "spatial dimension D", "3", read_dimension,
                       [](const Case& c, std::size_t) { return std::optional<TomlValue>(TomlValue(c.system.dimension)); }),
+        custom_option(s, "box", "table `{lo = [...], hi = [...]}`", "none: the lattice block's box",
+                      "D numbers each, lo < hi; not with `initial_state`, `lattice`, `cells`, `spacing`",
+                      "a box with no lattice block: only the [[body]] tables fill it (docs/bodies.md); "
+                      "`boundary` applies to it, `mass` and `temperature` are the bodies' defaults",
+                      "{lo = [0.0, 0.0], hi = [12.0, 10.0]}", read_box, box_value)
+            .with_context({"body.name=\"b\""}),
         custom_option(s, "lattice", "string",
                       quoted(to_string(reference_lattice(2))) + " in 2D, " + quoted(to_string(reference_lattice(3))) +
                           " in 3D",
                       lattice_choices(), "crystal to build; must match `dimension`",
                       "\"square\"", read_lattice,
-                      lattice_only([](const SystemSpec& system) { return TomlValue(to_string(system.lattice.kind)); })),
+                      lattice_block_only([](const SystemSpec& system) { return TomlValue(to_string(system.lattice.kind)); })),
         custom_option(s, "cells", "array of D integers", "10 per axis in 2D, 5 per axis in 3D", "each >= 1",
                       "conventional cells along x, y(, z)", "[6, 4]", read_cells,
-                      lattice_only([](const SystemSpec& system) {
+                      lattice_block_only([](const SystemSpec& system) {
                           return toml_array(system.lattice.cells, static_cast<std::size_t>(system.dimension));
                       })),
         custom_option(s, "spacing", "number", "`potential.r0`", "> 0", "nearest-neighbour distance of the built crystal",
                       "1.05",
                       [](SectionReader& section, Case& c) {
-                          if (!from_file(c))
+                          if (builds_lattice(c))
                               c.system.lattice.spacing = section.real("spacing", c.potential.r0, Range::positive());
                       },
-                      lattice_only([](const SystemSpec& system) { return TomlValue(system.lattice.spacing); })),
+                      lattice_block_only([](const SystemSpec& system) { return TomlValue(system.lattice.spacing); })),
         custom_option(s, "boundary", "array of D strings", "all " + quoted(to_string(Boundary::Periodic)), boundary_choices(),
                       "boundary kind per axis", "[\"free\", \"periodic\"]", read_boundary,
                       lattice_only([](const SystemSpec& system) {
@@ -254,6 +286,33 @@ std::vector<OptionSpec> system_options() {
 void read_system_section(SectionReader& section, Case& result) {
     read_declared_options("system", section, result);
     section.finish();
+}
+
+// `thermal_velocity = {temperature = T, seed = s}` or `{speed = u, seed = s}`.
+ThermalVelocitySpec read_thermal_velocity_table(SectionReader& section) {
+    ThermalVelocitySpec spec;
+    if (!section.has("thermal_velocity")) return spec;
+    SectionReader table = section.table("thermal_velocity");
+    spec.enabled = true;
+    const bool by_temperature = table.has("temperature");
+    spec.by_speed = table.has("speed");
+    spec.temperature = table.real("temperature", 0.0, Range::non_negative());
+    spec.speed = table.real("speed", 0.0, Range::non_negative());
+    spec.seed = static_cast<std::uint64_t>(table.integer("seed", 1, Range::non_negative()));
+    table.finish();
+    if (by_temperature == spec.by_speed) section.fail("thermal_velocity", "give exactly one of temperature or speed");
+    return spec;
+}
+
+std::optional<TomlValue> thermal_velocity_toml(const ThermalVelocitySpec& spec) {
+    if (!spec.enabled) return std::nullopt;
+    TomlValue::table_type table;
+    if (spec.by_speed)
+        table["speed"] = TomlValue(spec.speed);
+    else
+        table["temperature"] = TomlValue(spec.temperature);
+    table["seed"] = TomlValue(static_cast<std::int64_t>(spec.seed));
+    return TomlValue(table);
 }
 
 }  // namespace mesotherm

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "mesotherm/body.hpp"
 #include "mesotherm/integrator.hpp"
 #include "mesotherm/lattice.hpp"
 #include "mesotherm/model_options.hpp"
@@ -42,11 +43,23 @@ struct SystemSpec {
     /// H5MD file of the initial state (absolute path), instead of a lattice; empty: a lattice.
     std::string initial_state;
     std::int64_t initial_frame = -1;  ///< frame of initial_state (negative counts from the end)
+    /// `system.box` was given: the box is box_lo..box_hi (with lattice.boundary) and holds no
+    /// lattice block, only bodies.
+    bool box_given = false;
+    Vec3 box_lo = Vec3::Zero();  ///< lower corner of system.box
+    Vec3 box_hi = Vec3::Zero();  ///< upper corner of system.box
+};
+
+/// One `[[body]]`: a shape filled with a lattice of its own, with its initial state.
+struct BodyCaseSpec {
+    BodySpec body;                         ///< shape, lattice, mass, temperature, velocity, clearance
+    ThermalVelocitySpec thermal_velocity;  ///< random velocities of its own particles, when enabled
 };
 
 /// One `[[group]]`: a named region of the initial state and what is done to it.
 struct GroupSpec {
     Region region;               ///< box coordinates; unbounded where not given
+    std::string body;            ///< a [[body]] name: only its particles (inside region); empty: any
     GroupCondition condition;    ///< condition.group is the name
 };
 
@@ -61,6 +74,7 @@ struct Case {
     std::string run_text;
     SystemSpec system;                    ///< `[system]`
     PotentialParams potential;            ///< `[potential]`, validated (also in model.potential)
+    std::vector<BodyCaseSpec> bodies;     ///< `[[body]]`, in file order
     std::vector<GroupSpec> groups;        ///< `[[group]]`, in file order
     ModelOptions model;                   ///< `[potential]`, `[dissipation]`, `[heat]`, group conditions
     IntegratorOptions integrator;         ///< `[integrator]`, validated
@@ -82,8 +96,13 @@ Case parse_case(const std::string& toml_text, const std::string& name,
                 const std::vector<std::string>& overrides = {});
 
 /// The initial System of @p c: the lattice (or the initial_state frame) with masses,
-/// temperatures, thermal velocities and the groups. Throws mesotherm::Error naming the
-/// case file when a group selects no particle or two particles are closer than 0.5 r0.
-System build_system(const Case& c);
+/// temperatures, thermal velocities, then each body placed in file order (place_body), then
+/// the groups. Throws mesotherm::Error naming the case file when a group selects no particle
+/// or two particles are closer than 0.5 r0. @p placements, when given, receives what
+/// happened to each body's sites (how many were dropped as overlapping).
+System build_system(const Case& c, std::vector<BodyPlacement>* placements = nullptr);
+
+/// The box of @p c's initial System: system.box, the lattice block's or the initial_state file's.
+Box initial_box(const Case& c);
 
 }  // namespace mesotherm

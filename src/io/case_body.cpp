@@ -1,0 +1,322 @@
+// `[[body]]` entries: a shape (an inline table, nested for union and difference) filled with
+// a lattice of its own, with its own mass, temperature and velocities.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "io/case_option_builders.hpp"
+#include "io/case_sections.hpp"
+
+namespace mesotherm {
+namespace {
+
+// The entry being read is the last of Case::bodies.
+BodySpec& current(Case& c) { return c.bodies.back().body; }
+
+const BodySpec* body_at(const Case& c, std::size_t k) { return k < c.bodies.size() ? &c.bodies[k].body : nullptr; }
+
+std::string entries_word(int dim) { return std::to_string(dim) + " entries in " + std::to_string(dim) + "D"; }
+
+// A point or direction given as exactly D numbers.
+Vec3 read_point(SectionReader& table, const std::string& key, int dim, const Vec3& fallback) {
+    if (!table.has(key)) return fallback;
+    const std::vector<double> entries = table.reals(key, {});
+    if (static_cast<int>(entries.size()) != dim)
+        table.fail(key, "needs " + entries_word(dim) + ", got " + std::to_string(entries.size()));
+    Vec3 point = Vec3::Zero();
+    for (int axis = 0; axis < dim; ++axis) point[axis] = entries[axis];
+    return point;
+}
+
+Vec3 required_point(SectionReader& table, const std::string& key, int dim) {
+    if (!table.has(key)) table.fail(key, "is required");
+    return read_point(table, key, dim, Vec3::Zero());
+}
+
+double required_positive(SectionReader& table, const std::string& key) {
+    if (!table.has(key)) table.fail(key, "is required");
+    return table.real(key, 0.0, Range::positive());
+}
+
+// The vertices of a polygon: an array of [x, y] pairs.
+std::vector<Vec3> read_vertices(SectionReader& table) {
+    const TomlValue* given = table.raw("vertices");
+    if (given == nullptr) table.fail("vertices", "is required");
+    if (!given->is_array()) table.fail("vertices", "expected an array of [x, y] pairs");
+    std::vector<Vec3> vertices;
+    for (const TomlValue& vertex : given->as_array()) {
+        const bool pair = vertex.is_array() && vertex.as_array().size() == 2;
+        if (pair)
+            for (const TomlValue& x : vertex.as_array()) {
+                if (!(x.is_floating() || x.is_integer())) table.fail("vertices", "expected an array of [x, y] pairs");
+                if (x.is_floating() && !std::isfinite(x.as_floating()))
+                    table.fail("vertices", "every coordinate must be finite");
+            }
+        if (!pair) table.fail("vertices", "expected an array of [x, y] pairs");
+        const auto number = [](const TomlValue& x) { return x.is_integer() ? double(x.as_integer()) : x.as_floating(); };
+        vertices.emplace_back(number(vertex.as_array()[0]), number(vertex.as_array()[1]), 0.0);
+    }
+    if (vertices.size() < 3)
+        table.fail("vertices", "a polygon needs at least 3 vertices, got " + std::to_string(vertices.size()));
+    return vertices;
+}
+
+Shape read_shape(SectionReader& table, int dim);
+
+// The shapes of a union or difference: `of = [{...}, {...}]`.
+std::vector<Shape> read_parts(SectionReader& table, int dim) {
+    const TomlValue* given = table.raw("of");
+    if (given == nullptr) table.fail("of", "is required: the shapes to combine");
+    if (!given->is_array()) table.fail("of", "expected an array of shape tables");
+    std::vector<Shape> parts;
+    const auto& entries = given->as_array();
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+        if (!entries[k].is_table()) table.fail("of", "expected an array of shape tables");
+        SectionReader part(table.document(), table.section() + ".of[" + std::to_string(k + 1) + "]", &entries[k]);
+        parts.push_back(read_shape(part, dim));
+    }
+    return parts;
+}
+
+Shape shape_of_kind(SectionReader& table, ShapeKind kind, int dim) {
+    switch (kind) {
+    case ShapeKind::Box: return Shape::box(dim, required_point(table, "lo", dim), required_point(table, "hi", dim));
+    case ShapeKind::Ball:
+        return Shape::ball(dim, required_point(table, "center", dim), required_positive(table, "radius"));
+    case ShapeKind::Cylinder: {
+        const Vec3 center = required_point(table, "center", dim);
+        const Vec3 axis = required_point(table, "axis", dim);
+        const double radius = required_positive(table, "radius");
+        return Shape::cylinder(center, axis, radius, table.real("length", 0.0, Range::positive()));
+    }
+    case ShapeKind::HalfSpace:
+        return Shape::half_space(dim, required_point(table, "point", dim), required_point(table, "normal", dim));
+    case ShapeKind::Polygon: return Shape::polygon(read_vertices(table));
+    case ShapeKind::Union: return Shape::union_of(read_parts(table, dim));
+    case ShapeKind::Difference: return Shape::difference_of(read_parts(table, dim));
+    }
+    table.fail("kind", "unknown shape kind");
+}
+
+// A disc is 2D and a sphere 3D; cylinders are 3D, polygons 2D.
+void check_kind_dimension(SectionReader& table, const std::string& name, ShapeKind kind, int dim) {
+    const bool two_d_only = name == "disc" || kind == ShapeKind::Polygon;
+    const bool three_d_only = name == "sphere" || kind == ShapeKind::Cylinder;
+    if ((two_d_only && dim != 2) || (three_d_only && dim != 3))
+        table.fail("kind", "a " + name + " is " + (two_d_only ? "2D" : "3D") + " but system.dimension = " +
+                               std::to_string(dim));
+}
+
+Shape read_shape(SectionReader& table, int dim) {
+    if (!table.has("kind")) table.fail("kind", "every shape needs a kind");
+    const std::string name = table.text("kind", "");
+    const ShapeKind kind = table.choice("kind", "", parse_shape_kind);
+    check_kind_dimension(table, name, kind, dim);
+    Shape shape;
+    try {
+        shape = shape_of_kind(table, kind, dim);
+    } catch (const Error& error) {
+        table.fail("kind", error.what());
+    }
+    table.finish();
+    return shape;
+}
+
+TomlValue vector_value(const Vec3& x, int dim) { return toml_array(x, static_cast<std::size_t>(dim)); }
+
+TomlValue shape_value(const Shape& s) {
+    TomlValue::table_type table;
+    table["kind"] = TomlValue(shape_kind_name(s.kind, s.dim));
+    switch (s.kind) {
+    case ShapeKind::Box:
+        table["lo"] = vector_value(s.lo, s.dim);
+        table["hi"] = vector_value(s.hi, s.dim);
+        break;
+    case ShapeKind::Ball:
+        table["center"] = vector_value(s.center, s.dim);
+        table["radius"] = TomlValue(s.radius);
+        break;
+    case ShapeKind::Cylinder:
+        table["center"] = vector_value(s.center, s.dim);
+        table["axis"] = vector_value(s.axis, s.dim);
+        table["radius"] = TomlValue(s.radius);
+        if (s.length > 0.0) table["length"] = TomlValue(s.length);
+        break;
+    case ShapeKind::HalfSpace:
+        table["point"] = vector_value(s.point, s.dim);
+        table["normal"] = vector_value(s.normal, s.dim);
+        break;
+    case ShapeKind::Polygon: {
+        TomlValue::array_type vertices;
+        for (const Vec3& v : s.vertices) vertices.push_back(vector_value(v, 2));
+        table["vertices"] = TomlValue(vertices);
+        break;
+    }
+    case ShapeKind::Union:
+    case ShapeKind::Difference: {
+        TomlValue::array_type parts;
+        for (const Shape& part : s.parts) parts.push_back(shape_value(part));
+        table["of"] = TomlValue(parts);
+        break;
+    }
+    }
+    return TomlValue(table);
+}
+
+// A value of the body being written, or nothing when @p k names no body.
+template <class Make>
+auto of_body(Make make) {
+    return [make](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+        const BodySpec* body = body_at(c, k);
+        if (body == nullptr) return std::nullopt;
+        return make(c, *body);
+    };
+}
+
+// The lattices of dimension @p dim, for messages.
+void read_lattice(SectionReader& body, Case& c) {
+    const int dim = c.system.dimension;
+    BodySpec& spec = current(c);
+    spec.lattice = body.choice("lattice", to_string(reference_lattice(dim)), parse_lattice_kind);
+    if (lattice_dimension(spec.lattice) != dim)
+        body.fail("lattice", "lattice '" + to_string(spec.lattice) + "' is " +
+                                 std::to_string(lattice_dimension(spec.lattice)) + "-dimensional but system.dimension = " +
+                                 std::to_string(dim));
+}
+
+// Below 0.5 r0 the initial state's overlap check would reject what the rule kept; at or
+// above the spacing the body would drop its own neighbours.
+void read_clearance(SectionReader& body, Case& c) {
+    BodySpec& spec = current(c);
+    spec.clearance = body.real("clearance", 0.9 * spec.spacing, Range::positive());
+    if (spec.clearance < 0.5 * c.potential.r0)
+        body.fail("clearance", "must be >= 0.5 potential.r0 (the overlap check of the initial state), got " +
+                                   doc_number(spec.clearance));
+    if (spec.clearance >= spec.spacing)
+        body.fail("clearance", "must be below the body's spacing " + doc_number(spec.spacing) +
+                                   " (or it drops its own neighbours), got " + doc_number(spec.clearance));
+}
+
+void read_thermal(SectionReader& body, Case& c) {
+    c.bodies.back().thermal_velocity = read_thermal_velocity_table(body);
+}
+
+}  // namespace
+
+std::vector<OptionSpec> body_options() {
+    const std::string b = "body";
+    OptionSpec name = custom_option(
+        b, "name", "string", "required", "unique", "body name (a [[group]] may name it with `body`)", "\"billet\"",
+        [](SectionReader& body, Case& c) { current(c).name = body.text("name", ""); },
+        of_body([](const Case&, const BodySpec& body) { return TomlValue(body.name); }));
+    name.takes_text = true;
+    OptionSpec lattice = custom_option(
+        b, "lattice", "string", "`\"hex\"` in 2D, `\"fcc\"` in 3D", "as `system.lattice`, of the system's dimension",
+        "crystal the body is filled with", "\"square\"", read_lattice,
+        of_body([](const Case&, const BodySpec& body) { return TomlValue(to_string(body.lattice)); }));
+    lattice.takes_text = true;
+    return {
+        std::move(name),
+        custom_option(b, "shape", "table `{kind = ..., ...}`", "required",
+                      "`kind` one of `\"box\"` (`lo`, `hi`), `\"disc\"` 2D / `\"sphere\"` 3D (`center`, `radius`), "
+                      "`\"cylinder\"` 3D (`center`, `axis`, `radius`, optional `length`), `\"half_space\"` "
+                      "(`point`, outward `normal`), `\"polygon\"` 2D (`vertices`), `\"union\"` / `\"difference\"` "
+                      "(`of = [shapes]`)",
+                      "the solid the body fills (docs/bodies.md); its lattice sites inside it and inside the "
+                      "box become particles. Must hold at least one site of the box",
+                      "{kind = \"disc\", center = [4.0, 5.0], radius = 3.0}",
+                      [](SectionReader& body, Case& c) {
+                          if (!body.has("shape")) body.fail("shape", "every [[body]] needs a shape");
+                          SectionReader table = body.table("shape");
+                          current(c).shape = read_shape(table, c.system.dimension);
+                      },
+                      of_body([](const Case&, const BodySpec& body) { return shape_value(body.shape); })),
+        std::move(lattice),
+        custom_option(b, "spacing", "number", "`potential.r0`", "> 0", "nearest-neighbour distance of its lattice",
+                      "1.1",
+                      [](SectionReader& body, Case& c) {
+                          current(c).spacing = body.real("spacing", c.potential.r0, Range::positive());
+                      },
+                      of_body([](const Case&, const BodySpec& body) { return TomlValue(body.spacing); })),
+        custom_option(b, "orientation", "number (degrees)", "0", "finite",
+                      "rotation of its lattice, counter-clockwise (3D: about `orientation_axis`)", "30.0",
+                      [](SectionReader& body, Case& c) { current(c).orientation = body.real("orientation", 0.0); },
+                      of_body([](const Case&, const BodySpec& body) { return TomlValue(body.orientation); })),
+        custom_option(b, "orientation_axis", "array of 3 numbers", "[0, 0, 1]", "non-zero; 3D only",
+                      "axis the lattice is rotated about", "[1.0, 0.0, 0.0]",
+                      [](SectionReader& body, Case& c) {
+                          if (body.has("orientation_axis") && c.system.dimension != 3)
+                              body.fail("orientation_axis", "only in 3D (a 2D lattice turns about z)");
+                          const Vec3 axis = read_point(body, "orientation_axis", 3, Vec3::UnitZ());
+                          if (axis.norm() == 0.0) body.fail("orientation_axis", "must be a non-zero vector");
+                          current(c).orientation_axis = axis;
+                      },
+                      [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+                          const BodySpec* body = body_at(c, k);
+                          if (body == nullptr || c.system.dimension != 3) return std::nullopt;
+                          return vector_value(body->orientation_axis, 3);
+                      })
+            .with_context({"system.dimension=3", "body.shape={kind = \"sphere\", center = [2.0, 2.0, 2.0], radius = 2.0}"}),
+        custom_option(b, "offset", "array of D numbers", "the origin", "finite",
+                      "where its lattice's origin site sits (shifts the lattice inside the shape)", "[0.25, 0.5]",
+                      [](SectionReader& body, Case& c) {
+                          current(c).offset = read_point(body, "offset", c.system.dimension, Vec3::Zero());
+                      },
+                      of_body([](const Case& c, const BodySpec& body) {
+                          return vector_value(body.offset, c.system.dimension);
+                      })),
+        custom_option(b, "mass", "number", "`system.mass`", "> 0", "mass of each of its particles", "3.0",
+                      [](SectionReader& body, Case& c) {
+                          current(c).mass = body.real("mass", c.system.mass, Range::positive());
+                      },
+                      of_body([](const Case&, const BodySpec& body) { return TomlValue(body.mass); })),
+        custom_option(b, "temperature", "number", "`system.temperature`", ">= 0",
+                      "initial temperature of its particles", "0.45",
+                      [](SectionReader& body, Case& c) {
+                          current(c).temperature =
+                              body.real("temperature", c.system.temperature, Range::non_negative());
+                      },
+                      of_body([](const Case&, const BodySpec& body) { return TomlValue(body.temperature); })),
+        custom_option(b, "velocity", "array of D numbers", "at rest", "finite",
+                      "initial velocity of its particles (thermal velocities are added to it)", "[0.1, 0.0]",
+                      [](SectionReader& body, Case& c) {
+                          current(c).velocity = read_point(body, "velocity", c.system.dimension, Vec3::Zero());
+                      },
+                      of_body([](const Case& c, const BodySpec& body) {
+                          return vector_value(body.velocity, c.system.dimension);
+                      })),
+        custom_option(b, "thermal_velocity", "table `{temperature = T}` or `{speed = u}`, plus `seed`", "none",
+                      "as `system.thermal_velocity`",
+                      "random velocities of its own particles as `system.thermal_velocity` (momentum-free "
+                      "within the body), added to `velocity`",
+                      "{temperature = 0.1, seed = 3}", read_thermal,
+                      [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+                          if (k >= c.bodies.size()) return std::nullopt;
+                          return thermal_velocity_toml(c.bodies[k].thermal_velocity);
+                      }),
+        custom_option(b, "clearance", "number", "0.9 `spacing`", ">= 0.5 `potential.r0`, below `spacing`",
+                      "a site closer than this to a particle placed before it (lattice block, initial_state, "
+                      "an earlier body, its own earlier sites) is dropped",
+                      "0.8", read_clearance,
+                      of_body([](const Case&, const BodySpec& body) { return TomlValue(body.clearance); })),
+    };
+}
+
+void read_body_array(const CaseDocument& document, Case& result) {
+    const TomlValue* bodies = document.find_section("body");
+    if (bodies == nullptr) return;
+    if (!bodies->is_array()) document.fail("body", bodies, "expected [[body]] tables (an array of tables)");
+    const auto& entries = bodies->as_array();
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+        SectionReader body(document, "body[" + std::to_string(k + 1) + "]", &entries[k], "body");
+        result.bodies.emplace_back();
+        read_declared_options("body", body, result);
+        body.finish();
+        const std::string& name = result.bodies.back().body.name;
+        if (name.empty()) body.fail("name", "every [[body]] needs a name");
+        for (std::size_t other = 0; other + 1 < result.bodies.size(); ++other)
+            if (result.bodies[other].body.name == name) body.fail("name", "body '" + name + "' is defined twice");
+    }
+}
+
+}  // namespace mesotherm
