@@ -38,13 +38,25 @@ void perturb_positions(Vector& y, const StateLayout& layout, double amount, unsi
         for (int a = 0; a < layout.dim; ++a) x(a, i) += uniform(generator);
 }
 
+// One line per [[body]]: its particles and the sites the clearance rule dropped.
+std::string body_lines(const Case& c, const std::vector<BodyPlacement>& placements) {
+    std::string text;
+    for (std::size_t k = 0; k < placements.size(); ++k)
+        text += fmt::format("  body '{}': {} particles ({} of its {} sites dropped: closer than clearance {:g} to one "
+                            "placed before)\n",
+                            c.bodies[k].body.name, placements[k].members.size(), placements[k].dropped,
+                            placements[k].sites, c.bodies[k].body.clearance);
+    return text;
+}
+
 int run_check(const CheckOptions& options) {
     if (!std::isfinite(options.perturb) || options.perturb < 0.0 || options.perturb > 0.2)
         throw InputError(fmt::format("--perturb: must be in [0, 0.2] (times the spacing), got {}", options.perturb));
     const Case checked = load_case_input(options.case_path, options.overrides);
     std::unique_ptr<Model> model;
+    std::vector<BodyPlacement> placements;
     try {
-        model = std::make_unique<Model>(build_system(checked), checked.model);
+        model = std::make_unique<Model>(build_system(checked, &placements), checked.model);
     } catch (const Error& error) {
         throw InputError(checked.name + ": " + error.what());
     }
@@ -87,6 +99,7 @@ int run_check(const CheckOptions& options) {
     } else {
         std::string text = fmt::format("mesotherm check: {} ({} particles, perturbation {} x spacing)\n",
                                        checked.name, model->layout().particles, options.perturb);
+        text += body_lines(checked, placements);
         text += fmt::format("  {:<20}{:>14}\n", "block", "rel. error");
         for (const auto& [block, error] : blocks) text += fmt::format("  {:<20}{:>14.3e}\n", block, error);
         text += fmt::format("  largest: {:.3e} in {} ({} the tolerance {:.0e})\n", max_error, worst,

@@ -78,22 +78,49 @@ std::vector<Shape> read_parts(SectionReader& table, int dim) {
     return parts;
 }
 
+// Reads the keys of @p kind, then builds the shape; a problem the constructor finds (lo not
+// below hi, a zero normal) is reported at @p key.
 Shape shape_of_kind(SectionReader& table, ShapeKind kind, int dim) {
+    const auto build = [&table](const char* key, auto make) -> Shape {
+        try {
+            return make();
+        } catch (const Error& error) {
+            table.fail(key, error.what());
+        }
+    };
     switch (kind) {
-    case ShapeKind::Box: return Shape::box(dim, required_point(table, "lo", dim), required_point(table, "hi", dim));
-    case ShapeKind::Ball:
-        return Shape::ball(dim, required_point(table, "center", dim), required_positive(table, "radius"));
+    case ShapeKind::Box: {
+        const Vec3 lo = required_point(table, "lo", dim), hi = required_point(table, "hi", dim);
+        return build("hi", [&] { return Shape::box(dim, lo, hi); });
+    }
+    case ShapeKind::Ball: {
+        const Vec3 center = required_point(table, "center", dim);
+        const double radius = required_positive(table, "radius");
+        return build("radius", [&] { return Shape::ball(dim, center, radius); });
+    }
     case ShapeKind::Cylinder: {
         const Vec3 center = required_point(table, "center", dim);
         const Vec3 axis = required_point(table, "axis", dim);
         const double radius = required_positive(table, "radius");
-        return Shape::cylinder(center, axis, radius, table.real("length", 0.0, Range::positive()));
+        const double length = table.real("length", 0.0, Range::positive());
+        return build("axis", [&] { return Shape::cylinder(center, axis, radius, length); });
     }
-    case ShapeKind::HalfSpace:
-        return Shape::half_space(dim, required_point(table, "point", dim), required_point(table, "normal", dim));
-    case ShapeKind::Polygon: return Shape::polygon(read_vertices(table));
-    case ShapeKind::Union: return Shape::union_of(read_parts(table, dim));
-    case ShapeKind::Difference: return Shape::difference_of(read_parts(table, dim));
+    case ShapeKind::HalfSpace: {
+        const Vec3 point = required_point(table, "point", dim), normal = required_point(table, "normal", dim);
+        return build("normal", [&] { return Shape::half_space(dim, point, normal); });
+    }
+    case ShapeKind::Polygon: {
+        std::vector<Vec3> vertices = read_vertices(table);
+        return build("vertices", [&] { return Shape::polygon(std::move(vertices)); });
+    }
+    case ShapeKind::Union: {
+        std::vector<Shape> parts = read_parts(table, dim);
+        return build("of", [&] { return Shape::union_of(std::move(parts)); });
+    }
+    case ShapeKind::Difference: {
+        std::vector<Shape> parts = read_parts(table, dim);
+        return build("of", [&] { return Shape::difference_of(std::move(parts)); });
+    }
     }
     table.fail("kind", "unknown shape kind");
 }
@@ -112,12 +139,7 @@ Shape read_shape(SectionReader& table, int dim) {
     const std::string name = table.text("kind", "");
     const ShapeKind kind = table.choice("kind", "", parse_shape_kind);
     check_kind_dimension(table, name, kind, dim);
-    Shape shape;
-    try {
-        shape = shape_of_kind(table, kind, dim);
-    } catch (const Error& error) {
-        table.fail("kind", error.what());
-    }
+    Shape shape = shape_of_kind(table, kind, dim);
     table.finish();
     return shape;
 }
