@@ -5,6 +5,7 @@
 /// Finer-grained headers (physics terms, neighbour lists, state layout) can be included on
 /// their own; see docs/library.md.
 
+#include "mesotherm/body.hpp"
 #include "mesotherm/compare.hpp"
 #include "mesotherm/error.hpp"
 #include "mesotherm/integrator.hpp"
@@ -17,6 +18,7 @@
 #include "mesotherm/model.hpp"
 #include "mesotherm/probe.hpp"
 #include "mesotherm/run.hpp"
+#include "mesotherm/shape.hpp"
 #include "mesotherm/simulation.hpp"
 #include "mesotherm/system.hpp"
 #include "mesotherm/version.hpp"
