@@ -322,6 +322,33 @@ TEST(BodyCases, ACaseWithoutBodiesBuildsTheLatticeAsBefore) {
     EXPECT_EQ(capped.velocities().leftCols(block.size()), block.velocities());
 }
 
+// Bodies after an initial_state file: the file's particles come first, unchanged, and the
+// body's sites overlapping them are dropped. The file is a 2 x 2-cell hex crystal at rest of
+// spacing r0 whose box reaches half a cell past it; the body is the same lattice over the
+// whole box, so each of the file's 8 particles sits on one site (dropped), its neighbours at
+// r0 > clearance are not, and the sites in the margin are kept.
+TEST(BodyCases, BodiesFollowTheInitialStateFile) {
+    const std::string name = (fs::path(MESOTHERM_SOURCE_DIR) / "tests" / "data" / "h5md" / "bodies.toml").string();
+    const Case from_file = parse_case("[system]\ninitial_state = \"small-run.h5\"\n", name);
+    const System file = build_system(from_file);
+    const Box box = file.box();
+    const Vec3 middle = 0.5 * (box.lo + box.hi);
+    const std::string body = "[[body]]\nname = \"cap\"\nshape = {kind = \"disc\", center = [" +
+                             std::to_string(middle[0]) + ", " + std::to_string(middle[1]) + "], radius = 3.0}\n";
+    ASSERT_EQ(box.dim, 2);
+    std::vector<BodyPlacement> placed;
+    const System both = build_system(parse_case("[system]\ninitial_state = \"small-run.h5\"\n" + body, name), &placed);
+    ASSERT_EQ(placed.size(), 1u);
+    EXPECT_EQ(placed[0].dropped, file.size());
+    EXPECT_GT(placed[0].members.size(), 0u);
+    EXPECT_EQ(both.size(), file.size() + int(placed[0].members.size()));
+    EXPECT_EQ(placed[0].sites - placed[0].dropped, int(placed[0].members.size()));
+    EXPECT_EQ(both.positions().leftCols(file.size()), file.positions());
+    EXPECT_EQ(both.velocities().leftCols(file.size()), file.velocities());
+    EXPECT_EQ(both.temperatures().head(file.size()), file.temperatures());
+    EXPECT_NO_THROW(both.validate(0.5));
+}
+
 // `mesotherm resolve` prints the case as run; read again, it is the same case and builds the
 // same particles.
 TEST(BodyCases, ResolveRoundTripsACaseWithBodies) {

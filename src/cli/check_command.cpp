@@ -61,8 +61,8 @@ int run_check(const CheckOptions& options) {
         throw InputError(checked.name + ": " + error.what());
     }
     Vector y = model->initial_state();
-    const double spacing =
-        checked.system.initial_state.empty() ? checked.system.lattice.spacing : checked.potential.r0;
+    const bool lattice_block = checked.system.initial_state.empty() && !checked.system.box_given;
+    const double spacing = lattice_block ? checked.system.lattice.spacing : checked.potential.r0;
     if (options.perturb > 0.0) perturb_positions(y, model->layout(), options.perturb * spacing, options.seed);
     model->prepare_state(y.data());  // the perturbed state may lie beyond the neighbour skin
 

@@ -49,21 +49,30 @@ bool inside_box(const Box& box, const Vec3& x) {
     return true;
 }
 
-/// Cell index range [first, last] per axis of the lattice frame covering the corners of @p region.
-std::array<std::array<long, 2>, 3> covering_cells(const Bounds& region, const Eigen::Matrix3d& rotation,
-                                                  const Vec3& offset, const Vec3& edges, int dim) {
+/// Cell index range [first, last] per axis of the lattice frame covering the corners of
+/// @p region; throws when it spans more than max_body_sites cells (checked in floating point,
+/// before any index is cast).
+std::array<std::array<long, 2>, 3> covering_cells(const BodySpec& body, const Bounds& region,
+                                                  const Eigen::Matrix3d& rotation, const Cell& cell, int dim) {
     Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
     for (int corner = 0; corner < (1 << dim); ++corner) {
         Vec3 p = Vec3::Zero();
         for (int a = 0; a < dim; ++a) p[a] = (corner >> a) & 1 ? region.hi[a] : region.lo[a];
-        const Vec3 q = rotation.transpose() * (p - offset);
+        const Vec3 q = rotation.transpose() * (p - body.offset);
         lo = lo.cwiseMin(q);
         hi = hi.cwiseMax(q);
     }
+    double cells = double(cell.basis.cols());
+    Vec3 first = Vec3::Zero(), last = Vec3::Zero();
+    for (int a = 0; a < dim; ++a) {
+        first[a] = std::floor(lo[a] / cell.edges[a]) - 1.0;
+        last[a] = std::floor(hi[a] / cell.edges[a]) + 1.0;
+        cells *= last[a] - first[a] + 1.0;
+    }
+    require(std::isfinite(cells) && cells <= max_body_sites,
+            "body '" + body.name + "': filling it would take more than 10 million lattice sites");
     std::array<std::array<long, 2>, 3> range{{{0, 0}, {0, 0}, {0, 0}}};
-    for (int a = 0; a < dim; ++a)
-        range[a] = {static_cast<long>(std::floor(lo[a] / edges[a])) - 1,
-                    static_cast<long>(std::floor(hi[a] / edges[a])) + 1};
+    for (int a = 0; a < dim; ++a) range[a] = {static_cast<long>(first[a]), static_cast<long>(last[a])};
     return range;
 }
 
@@ -73,7 +82,7 @@ class ClearanceGrid {
 public:
     ClearanceGrid(const Box& box, double clearance) : box_(box), clearance_(clearance) {
         for (int a = 0; a < box.dim; ++a) {
-            counts_[a] = std::max(1L, static_cast<long>(std::floor(box.length(a) / clearance)));
+            counts_[a] = static_cast<long>(std::clamp(std::floor(box.length(a) / clearance), 1.0, max_index));
             edges_[a] = box.periodic(a) ? box.length(a) / double(counts_[a]) : clearance;
         }
     }
@@ -103,7 +112,9 @@ public:
 private:
     std::array<long, 3> cell_of(const double* x) const {
         std::array<long, 3> c{0, 0, 0};
-        for (int a = 0; a < box_.dim; ++a) c[a] = static_cast<long>(std::floor((x[a] - box_.lo[a]) / edges_[a]));
+        // Clamped: cubes beyond +-max_index merge, which only joins particles far apart.
+        for (int a = 0; a < box_.dim; ++a)
+            c[a] = static_cast<long>(std::clamp(std::floor((x[a] - box_.lo[a]) / edges_[a]), -max_index, max_index));
         wrap(c);
         return c;
     }
@@ -111,8 +122,9 @@ private:
         for (int a = 0; a < box_.dim; ++a)
             if (box_.periodic(a)) c[a] = ((c[a] % counts_[a]) + counts_[a]) % counts_[a];
     }
+    static constexpr double max_index = double((1L << 20) - 2);
     static long key(const std::array<long, 3>& c) {
-        // Distinct for cell indices within +-2^20, far beyond any box in cubes of the clearance.
+        // Distinct for cell indices within +-2^20 (clamped to it), far beyond any body.
         return ((c[0] + (1L << 20)) << 42) ^ ((c[1] + (1L << 20)) << 21) ^ (c[2] + (1L << 20));
     }
 
@@ -154,11 +166,7 @@ Matrix body_sites(const BodySpec& body, const Box& box) {
         region.hi[a] = std::min(region.hi[a], box.hi[a]);
         if (region.lo[a] > region.hi[a]) return Matrix(dim, 0);
     }
-    const auto range = covering_cells(region, rotation, body.offset, cell.edges, dim);
-    double cells = 1.0;
-    for (int a = 0; a < dim; ++a) cells *= double(range[a][1] - range[a][0] + 1);
-    require(cells * double(cell.basis.cols()) <= max_body_sites,
-            "body '" + body.name + "': filling it would take more than 10 million lattice sites");
+    const auto range = covering_cells(body, region, rotation, cell, dim);
 
     std::vector<Vec3> sites;
     for (long k = range[2][0]; k <= range[2][1]; ++k)
