@@ -374,6 +374,62 @@ TEST(BodyCases, ResolveRoundTripsACaseWithBodies) {
     EXPECT_EQ(a.group("billet_front").members, b.group("billet_front").members);
 }
 
+// Every shape kind read from a case file: a 2D bar with a polygon notch carved out, and a 3D
+// cylinder minus a sphere joined with a half-space slab. The particles are exactly the
+// lattice sites the shapes hold, and the resolved text reads back to the same particles.
+TEST(BodyCases, EveryShapeKindReadsFromACaseFile) {
+    const std::string notched = R"(
+[system]
+box = {lo = [0.0, 0.0], hi = [20.0, 6.0]}
+boundary = ["free", "free"]
+[[body]]
+name = "bar"
+shape = {kind = "difference", of = [{kind = "box", lo = [1.0, 1.0], hi = [19.0, 5.0]},
+                                    {kind = "polygon", vertices = [[9.0, 5.5], [11.0, 5.5], [10.0, 3.0]]}]}
+)";
+    const std::string rod = R"(
+[system]
+box = {lo = [-6.0, -6.0, -6.0], hi = [6.0, 6.0, 6.0]}
+boundary = ["free", "free", "free"]
+[[body]]
+name = "rod"
+lattice = "sc"
+orientation = 10.0
+orientation_axis = [0.0, 1.0, 0.0]
+shape = {kind = "union", of = [{kind = "difference", of = [
+            {kind = "cylinder", center = [0.0, 0.0, 0.0], axis = [0.0, 0.0, 1.0], radius = 3.0, length = 8.0},
+            {kind = "sphere", center = [0.0, 0.0, 4.0], radius = 2.0}]},
+         {kind = "half_space", point = [0.0, 0.0, -5.0], normal = [0.0, 0.0, 1.0]}]}
+)";
+    for (const std::string& text : {notched, rod}) {
+        SCOPED_TRACE(text);
+        const Case c = parse_case(text, "shapes.toml");
+        ASSERT_EQ(c.bodies.size(), 1u);
+        const BodySpec& body = c.bodies[0].body;
+        const System system = build_system(c);
+        const Matrix sites = body_sites(body, system.box());
+        EXPECT_EQ(system.positions(), sites);
+        for (int i = 0; i < system.size(); ++i) {
+            Vec3 x = Vec3::Zero();
+            x.head(system.dim()) = system.positions().col(i);
+            EXPECT_TRUE(body.shape.contains(x));
+        }
+        const Case again = parse_case(c.run_text, "shapes.toml");
+        EXPECT_EQ(again.run_text, c.run_text);
+        EXPECT_EQ(build_system(again).positions(), system.positions());
+    }
+    // The notch: no particle of the bar inside the triangle, and the bar's sites outside it all there.
+    const System bar = build_system(parse_case(notched, "bar.toml"));
+    const Shape notch = Shape::polygon({p2(9.0, 5.5), p2(11.0, 5.5), p2(10.0, 3.0)});
+    BodySpec plain;
+    plain.shape = Shape::box(2, p2(1, 1), p2(19, 5));
+    const Matrix all = body_sites(plain, bar.box());
+    int outside = 0, inside = 0;
+    for (int i = 0; i < all.cols(); ++i) (notch.contains(p2(all(0, i), all(1, i))) ? inside : outside)++;
+    EXPECT_GT(inside, 0);
+    EXPECT_EQ(bar.size(), outside);
+}
+
 // The example of docs/bodies.md and examples/die-geometry.toml read and keep every site:
 // the die and the billet do not touch.
 TEST(BodyCases, TheDieExampleReadsAndKeepsEverySite) {

@@ -195,7 +195,7 @@ auto of_body(Make make) {
     };
 }
 
-// The lattices of dimension @p dim, for messages.
+// The body's lattice kind, which must be of the system's dimension.
 void read_lattice(SectionReader& body, Case& c) {
     const int dim = c.system.dimension;
     BodySpec& spec = current(c);

@@ -79,6 +79,7 @@ void read_box(SectionReader& section, Case& result) {
     if (static_cast<int>(lo.size()) != dim) table.fail("lo", "needs " + axes_word(dim) + ", got " + std::to_string(lo.size()));
     if (static_cast<int>(hi.size()) != dim) table.fail("hi", "needs " + axes_word(dim) + ", got " + std::to_string(hi.size()));
     system.box_given = true;
+    system.lattice.kind = reference_lattice(dim);  // unused without a block; kept consistent with D
     for (int axis = 0; axis < dim; ++axis) {
         if (!(lo[axis] < hi[axis])) table.fail("hi", "must be above lo on axis " + std::to_string(axis));
         system.box_lo[axis] = lo[axis];
