@@ -200,7 +200,7 @@ TEST_P(ExampleRun, WritesTheH5mdLayoutAndASummary) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, ExampleRun,
-                         ::testing::Values("melting-slab", "viscous-squeeze", "shear-heating"),
+                         ::testing::Values("melting-slab", "viscous-squeeze", "shear-heating", "die-geometry"),
                          [](const auto& info) {
                              std::string name = info.param;
                              std::replace(name.begin(), name.end(), '-', '_');
