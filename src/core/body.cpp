@@ -71,6 +71,9 @@ std::array<std::array<long, 2>, 3> covering_cells(const BodySpec& body, const Bo
     }
     require(std::isfinite(cells) && cells <= max_body_sites,
             "body '" + body.name + "': filling it would take more than 10 million lattice sites");
+    for (int a = 0; a < dim; ++a)
+        require(std::abs(first[a]) < 1e15 && std::abs(last[a]) < 1e15,
+                "body '" + body.name + "': lies too far from its lattice's origin (offset) to be filled");
     std::array<std::array<long, 2>, 3> range{{{0, 0}, {0, 0}, {0, 0}}};
     for (int a = 0; a < dim; ++a) range[a] = {static_cast<long>(first[a]), static_cast<long>(last[a])};
     return range;
