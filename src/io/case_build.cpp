@@ -71,20 +71,15 @@ void apply_body_thermal_velocities(const BodyCaseSpec& body, const BodyPlacement
     system.velocities().middleCols(first, count) = v;
 }
 
-// The group's members: inside its region and, when it names one, of its body.
-std::vector<int> group_members(const Case& c, const GroupSpec& group, const System& system,
-                               const std::vector<BodyPlacement>& placements) {
-    const std::vector<int>* of_body = nullptr;
-    for (std::size_t k = 0; k < c.bodies.size(); ++k)
-        if (c.bodies[k].body.name == group.body) of_body = &placements[k].members;
+// The members of a group that names a body: that body's particles inside the group's region.
+std::vector<int> body_members_in_region(const Case& c, const GroupSpec& group, const System& system,
+                                        const std::vector<BodyPlacement>& placements) {
     std::vector<int> members;
-    const auto add_if_inside = [&](int i) {
-        if (group.region.contains(system.positions().col(i).data(), system.dim())) members.push_back(i);
-    };
-    if (of_body != nullptr)
-        for (int i : *of_body) add_if_inside(i);
-    else
-        for (int i = 0; i < system.size(); ++i) add_if_inside(i);
+    for (std::size_t k = 0; k < c.bodies.size(); ++k) {
+        if (c.bodies[k].body.name != group.body) continue;
+        for (int i : placements[k].members)
+            if (group.region.contains(system.positions().col(i).data(), system.dim())) members.push_back(i);
+    }
     return members;
 }
 
@@ -109,9 +104,9 @@ System build_system(const Case& c, std::vector<BodyPlacement>* placements) {
         }
         for (const GroupSpec& group : c.groups) {
             const std::string& name = group.condition.group;
-            const Group& added = group.body.empty() && c.bodies.empty()
+            const Group& added = group.body.empty()
                                      ? system.add_group(name, group.region)
-                                     : system.add_group(name, group_members(c, group, system, placed));
+                                     : system.add_group(name, body_members_in_region(c, group, system, placed));
             require(!added.members.empty(), "group '" + name + "': its region selects no particle" +
                                                 (group.body.empty() ? "" : " of body '" + group.body + "'"));
         }
