@@ -164,6 +164,7 @@ TEST(CliProbe, JsonHasEveryKeyAndTheCaseTemperature) {
                                            "kernel_exponent", "bulk_pair", "bulk_many", "bulk_mix",
                                            "shear_pair", "shear_many", "shear_mix",
                                            "surface_energy", "surface_energy_unrelaxed",
+                                           "liquid_surface_energy", "liquid_surface_energy_unrelaxed",
                                            "melting_temperature", "solidus", "liquidus", "latent_heat",
                                            "latent_heat_per_mass", "heat_capacity_per_volume", "conductivity",
                                            "thermal_diffusivity", "dissipation_weight", "shear_viscosity",

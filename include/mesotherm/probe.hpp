@@ -55,6 +55,12 @@ struct SurfaceEnergy {
 /// surface of fcc in 3D, for the pair potential of @p params at T = 0.
 SurfaceEnergy probe_surface_energy(const PotentialParams& params, int dim);
 
+/// The same for the liquid branch: the many-body energy alone (alpha = 0, what first-order
+/// mixing leaves above the liquidus), on the same lattice plane at its zero-pressure spacing.
+/// V* depends on the local density only and every particle of the relaxed slab can reach
+/// V*(n0), so the relaxed figure is zero (docs/applications.md, "Sintering of two grains").
+SurfaceEnergy probe_liquid_surface_energy(const PotentialParams& params, int dim);
+
 /// Where and how the model melts, from its energy and its shear stiffness (docs/theory.md,
 /// Part I section 5, "Melting"). Temperatures in V0 / k_B, energies per particle in V0.
 struct MeltingProperties {

@@ -1,5 +1,6 @@
-// probe_surface_energy: the energy of a free surface of the pure pair solid at T = 0, from a
-// slab relaxed by damped Newton steps on the exact Hessian (docs/theory.md, Part I section 5).
+// probe_surface_energy / probe_liquid_surface_energy: the energy of a free surface of the pure
+// pair solid at T = 0, and of the liquid branch (the many-body energy alone), from a slab relaxed
+// by damped Newton steps on the exact Hessian (docs/theory.md, Part I section 5).
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -40,10 +41,11 @@ private:
     std::vector<Eigen::Triplet<double>> triplets_;
 };
 
-/// Energy, forces and Hessian of one configuration of the pure pair solid at T = 0.
-class PairSolid {
+/// Energy, forces and Hessian of one configuration at one fixed pair weight (constant mixing),
+/// at T = 0: the pure pair solid (alpha = 1) or the liquid branch (alpha = 0).
+class FixedWeightSlab {
 public:
-    PairSolid(const PotentialParams& params, int dim) : potential_(params, dim), list_(potential_.cutoff(), kSkin) {}
+    FixedWeightSlab(const PotentialParams& params, int dim) : potential_(params, dim), list_(potential_.cutoff(), kSkin) {}
     double range() const { return potential_.cutoff(); }
 
     PotentialEvaluation evaluate(const Box& box, const Matrix& x) {
@@ -67,7 +69,7 @@ double largest_force(const Matrix& forces) { return forces.colwise().norm().maxC
 /// Damped Newton (Levenberg-Marquardt on the Hessian): solve (H + mu I) dx = F, keep the step
 /// when the energy drops, else raise mu. The shift also removes the zero modes (translations).
 /// Returns the relaxed energy; @p x is updated in place, @p force_left the largest |F| left.
-double relax(PairSolid& solid, const Box& box, Matrix& x, double& force_left) {
+double relax(FixedWeightSlab& solid, const Box& box, Matrix& x, double& force_left) {
     PotentialEvaluation e = solid.evaluate(box, x);
     double mu = 1e-8;
     for (int iteration = 0; iteration < 200 && largest_force(e.forces) > 1e-11; ++iteration) {
@@ -102,19 +104,14 @@ int cells_for(double cell_edge, double range, int fewest) {
     return std::max(fewest, static_cast<int>(std::ceil(2.0 * (range + kSkin) / cell_edge)));
 }
 
-}  // namespace
-
-SurfaceEnergy probe_surface_energy(const PotentialParams& params, int dim) {
-    params.validate();
-    require(dim == 2 || dim == 3, "probe needs dimension 2 or 3, got " + std::to_string(dim));
-    PotentialParams pair_only = params;
-    pair_only.mixing = MixingMode::Constant;
-    pair_only.alpha = 1.0;
+/// Relaxed and unrelaxed surface energy of @p fixed (constant mixing) on the reference
+/// lattice at its zero-pressure spacing at T = 0.
+SurfaceEnergy slab_surface_energy(const PotentialParams& fixed, int dim, const char* what) {
     SurfaceEnergy s;
-    s.spacing = probe_potential(pair_only, dim, 0.0).spacing;
-    require(std::isfinite(s.spacing), "probe: the pair solid has no zero-pressure spacing at T = 0");
+    s.spacing = probe_potential(fixed, dim, 0.0).spacing;
+    require(std::isfinite(s.spacing), std::string("probe: ") + what + " has no zero-pressure spacing at T = 0");
 
-    PairSolid solid(pair_only, dim);
+    FixedWeightSlab solid(fixed, dim);
     LatticeSpec spec;
     spec.kind = reference_lattice(dim);
     spec.spacing = s.spacing;
@@ -136,6 +133,32 @@ SurfaceEnergy probe_surface_energy(const PotentialParams& params, int dim) {
     s.unrelaxed = (solid.evaluate(slab.box, slab.positions).energy - bulk_energy) / (2.0 * area);
     s.energy = (relax(solid, slab.box, slab.positions, s.largest_force) - bulk_energy) / (2.0 * area);
     return s;
+}
+
+/// @p params with the pair weight held at @p alpha.
+PotentialParams with_fixed_weight(const PotentialParams& params, double alpha) {
+    PotentialParams fixed = params;
+    fixed.mixing = MixingMode::Constant;
+    fixed.alpha = alpha;
+    return fixed;
+}
+
+void require_dimension(int dim) {
+    require(dim == 2 || dim == 3, "probe needs dimension 2 or 3, got " + std::to_string(dim));
+}
+
+}  // namespace
+
+SurfaceEnergy probe_surface_energy(const PotentialParams& params, int dim) {
+    params.validate();
+    require_dimension(dim);
+    return slab_surface_energy(with_fixed_weight(params, 1.0), dim, "the pair solid");
+}
+
+SurfaceEnergy probe_liquid_surface_energy(const PotentialParams& params, int dim) {
+    params.validate();
+    require_dimension(dim);
+    return slab_surface_energy(with_fixed_weight(params, 0.0), dim, "the liquid branch");
 }
 
 }  // namespace mesotherm

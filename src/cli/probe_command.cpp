@@ -34,6 +34,7 @@ std::string json_number(double value) {
 /// The case's material constants: viscosities at the probed temperature, the rest independent of it.
 struct MaterialConstants {
     SurfaceEnergy surface;
+    SurfaceEnergy liquid_surface;  ///< the liquid branch's (many-body energy alone)
     MeltingProperties melting;
     ThermalProperties thermal;
     double mass = 1.0;  ///< mean particle mass of the case's initial state
@@ -44,6 +45,7 @@ MaterialConstants material_constants(const Case& probed, const System& system, d
     MaterialConstants m;
     const int dim = probed.system.dimension;
     m.surface = probe_surface_energy(probed.potential, dim);
+    m.liquid_surface = probe_liquid_surface_energy(probed.potential, dim);
     m.melting = probe_melting(probed.potential, dim);
     const double spacing = m.melting.melts ? m.melting.spacing : probe_potential(probed.potential, dim, 0.0).spacing;
     m.thermal = probe_thermal(probed.model.heat, probed.potential.r0, dim,
@@ -63,6 +65,8 @@ std::string format_json(const ProbeResult& result, const MaterialConstants& m) {
         {"bulk_mix", result.bulk_mix},       {"shear_pair", result.shear_pair},
         {"shear_many", result.shear_many},   {"shear_mix", result.shear_mix},
         {"surface_energy", m.surface.energy}, {"surface_energy_unrelaxed", m.surface.unrelaxed},
+        {"liquid_surface_energy", m.liquid_surface.energy},
+        {"liquid_surface_energy_unrelaxed", m.liquid_surface.unrelaxed},
         {"melting_temperature", m.melting.temperature}, {"solidus", m.melting.solidus},
         {"liquidus", m.melting.liquidus},    {"latent_heat", m.melting.latent_heat},
         {"latent_heat_per_mass", m.melting.latent_heat / m.mass},
@@ -100,6 +104,8 @@ std::string format_table(const Case& probed, const ProbeResult& result, const Ma
     text += fmt::format("  {:<28}{:>16.10g}  per unit {}, {}, relaxed ({} particles; unrelaxed {:.10g})\n",
                         "surface energy (T = 0)", m.surface.energy, area, m.surface.plane, m.surface.particles,
                         m.surface.unrelaxed);
+    text += fmt::format("  {:<28}{:>16.10g}  the many-body energy alone (alpha = 0), relaxed (unrelaxed {:.10g})\n",
+                        "surface energy, liquid", m.liquid_surface.energy, m.liquid_surface.unrelaxed);
     text += fmt::format("  {:<28}{:>16.10g}  shear modulus at half its T = 0 value\n", "melting temperature",
                         m.melting.temperature);
     text += fmt::format("  {:<28}{:>16.10g}  to {:.10g}\n", "melting range (alpha 1 -> 0)", m.melting.solidus,
