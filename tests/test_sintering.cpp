@@ -99,6 +99,15 @@ TEST(Sintering, LiquidBranchHasNoSurfaceEnergy) {
     EXPECT_GT(liquid.unrelaxed, 0.9);          // the cut liquid does lose kernel weight at its faces
     EXPECT_NEAR(liquid.energy, 0.0, 1e-9);     // but its faces close up until every particle has n0
     EXPECT_LT(liquid.largest_force, 1e-10);
+
+    // In 3D the fcc (100) faces cannot all close up to n0: a small remainder, under 1% of the solid's.
+    const SurfaceEnergy pair3 = probe_surface_energy(c.potential, 3);
+    const SurfaceEnergy liquid3 = probe_liquid_surface_energy(c.potential, 3);
+    std::printf("3D: pair solid %.6f, liquid branch %.6f (unrelaxed %.6f, largest force left %.2g)\n", pair3.energy,
+                liquid3.energy, liquid3.unrelaxed, liquid3.largest_force);
+    EXPECT_LT(liquid3.largest_force, 1e-10);
+    EXPECT_GT(liquid3.energy, 0.0);
+    EXPECT_LT(liquid3.energy, 0.01 * pair3.energy);
 }
 
 TEST(Sintering, MoltenGrainsStopOnceTheirCutSurfacesHaveRelaxed) {
