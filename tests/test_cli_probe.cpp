@@ -153,6 +153,7 @@ TEST(CliProbe, TableNamesEveryQuantity) {
     EXPECT_EQ(outcome.err, "");
     for (const char* word : {"spacing", "kernel exponent", "energy", "bulk modulus", "shear modulus",
                              "pair", "many-body", "mixed", "surface energy", "close-packed row (10)",
+                             "surface energy, liquid",
                              "melting temperature", "melting range", "latent heat", "heat conductivity",
                              "diffusivity", "shear viscosity"})
         EXPECT_NE(outcome.out.find(word), std::string::npos) << word << " missing from:\n" << outcome.out;

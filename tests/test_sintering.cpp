@@ -150,10 +150,11 @@ TEST(Sintering, MoltenGrainsStopOnceTheirCutSurfacesHaveRelaxed) {
     const double measured = necks.back() - necks[relaxed];
     const HopperCoalescence hopper_pair(grain_radius, gamma_pair, eta_s);
     const double law_pair = hopper_pair.neck_after(necks[relaxed], window) - necks[relaxed];
-    const double law_liquid = gamma_liquid > 0.0
-                                  ? HopperCoalescence(grain_radius, gamma_liquid, eta_s).neck_after(necks[relaxed], window) -
-                                        necks[relaxed]
-                                  : 0.0;
+    // Hopper with gamma = 0 is no flow at all: the neck stays.
+    const double law_liquid =
+        gamma_liquid > 0.0
+            ? HopperCoalescence(grain_radius, gamma_liquid, eta_s).neck_after(necks[relaxed], window) - necks[relaxed]
+            : 0.0;
     const double tolerance = 0.5 * area_per_particle / 2.0;  // one particle in the estimator's slab
     std::printf("Hopper's 2D law: x = R (1 - m) / sqrt(1 + m^2), t(m) = (pi eta R / 2 gamma) int_m^1 dk / "
                 "(k sqrt(1 + k^2) K(k)), R = sqrt(2) a = %.4f, eta_s = %.6f (probe, T = %.3f)\n",

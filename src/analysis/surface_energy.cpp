@@ -45,7 +45,8 @@ private:
 /// at T = 0: the pure pair solid (alpha = 1) or the liquid branch (alpha = 0).
 class FixedWeightSlab {
 public:
-    FixedWeightSlab(const PotentialParams& params, int dim) : potential_(params, dim), list_(potential_.cutoff(), kSkin) {}
+    FixedWeightSlab(const PotentialParams& params, int dim)
+        : potential_(params, dim), list_(potential_.cutoff(), kSkin) {}
     double range() const { return potential_.cutoff(); }
 
     PotentialEvaluation evaluate(const Box& box, const Matrix& x) {
