@@ -33,19 +33,18 @@ public:
 
     double neck(double m) const { return R_ * (1.0 - m) / std::sqrt(1.0 + m * m); }
 
-    /// Time from contact to parameter @p m: Simpson's rule in s = sqrt(1 - k), which takes the
-    /// integrand's 1 / ln(1 - k) fall to zero at k = 1 gently.
+    /// Time from contact to parameter @p m by Simpson's rule: in u = ln k below k = 1/2 (the
+    /// integrand's 1/k), in s = sqrt(1 - k) above (its 1 / ln(1 - k) fall to zero at k = 1).
     double time(double m) const {
-        const auto f = [](double s) {
+        const auto g = [](double k) { return 1.0 / (std::sqrt(1.0 + k * k) * std::comp_ellint_1(k)); };
+        const auto in_log = [&](double u) { return g(std::exp(u)); };
+        const auto in_root = [&](double s) {
             const double k = 1.0 - s * s;
-            return s >= 1.0 || s <= 0.0 ? 0.0 : 2.0 * s / (k * std::sqrt(1.0 + k * k) * std::comp_ellint_1(k));
+            return s <= 0.0 ? 0.0 : 2.0 * s * g(k) / k;
         };
-        const double top = std::sqrt(1.0 - m);
-        const int n = 2000;
-        const double h = top / n;
-        double sum = f(0.0) + f(top);
-        for (int i = 1; i < n; ++i) sum += (i % 2 ? 4.0 : 2.0) * f(i * h);
-        return scale_ * sum * h / 3.0;
+        const double split = 0.5;
+        if (m >= split) return scale_ * simpson(in_root, 0.0, std::sqrt(1.0 - m));
+        return scale_ * (simpson(in_log, std::log(m), std::log(split)) + simpson(in_root, 0.0, std::sqrt(1.0 - split)));
     }
 
     /// The neck half-width @p dt after the neck was @p x (bisection on m; neck falls with m).
@@ -58,6 +57,14 @@ public:
     }
 
 private:
+    template <class F>
+    static double simpson(const F& f, double lo, double hi) {
+        const int n = 2000;
+        const double h = (hi - lo) / n;
+        double sum = f(lo) + f(hi);
+        for (int i = 1; i < n; ++i) sum += (i % 2 ? 4.0 : 2.0) * f(lo + i * h);
+        return sum * h / 3.0;
+    }
     double parameter_of_neck(double x) const {
         double lo = 0.0, hi = 1.0;
         for (int it = 0; it < 100; ++it) (neck(0.5 * (lo + hi)) > x ? lo : hi) = 0.5 * (lo + hi);
@@ -86,6 +93,23 @@ double neck_half_width(const Matrix& x, const std::vector<int>& left, const std:
         fewest = std::min(fewest, count);
     }
     return 0.5 * fewest * area_per_particle / slab;
+}
+
+// Late in Hopper's solution the section is a circle of radius R with a cos(2 theta) ripple of
+// amplitude m R, and linear Stokes flow damps mode n of a free viscous disc at n gamma / (2 eta R)
+// (docs/applications.md derives it): d ln m / dt = -gamma / (eta R) for n = 2. An independent
+// check of t(m)'s prefactor and of the quadrature, at small m where K(m) -> pi / 2.
+TEST(Sintering, HopperLawEndsAsTheDecayOfAStokesModeTwo) {
+    const double a = 10.0, gamma = 1.0, eta = 6.9282;
+    const HopperCoalescence hopper(a, gamma, eta);
+    const double R = std::sqrt(2.0) * a;
+    const double m1 = 1e-3, m2 = 2e-3;
+    const double rate = std::log(m2 / m1) / (hopper.time(m1) - hopper.time(m2));
+    std::printf("Hopper late rate %.6f, Stokes mode 2 gamma / (eta R) = %.6f\n", rate, gamma / (eta * R));
+    EXPECT_NEAR(rate * eta * R / gamma, 1.0, 1e-3);
+    EXPECT_NEAR(hopper.neck(1.0), 0.0, 1e-15);             // touching
+    EXPECT_NEAR(hopper.neck(0.0), R, 1e-12);               // one circle of the same area
+    EXPECT_NEAR(hopper.time(1.0), 0.0, 1e-12);
 }
 
 TEST(Sintering, LiquidBranchHasNoSurfaceEnergy) {
