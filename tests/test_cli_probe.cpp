@@ -153,6 +153,7 @@ TEST(CliProbe, TableNamesEveryQuantity) {
     EXPECT_EQ(outcome.err, "");
     for (const char* word : {"spacing", "kernel exponent", "energy", "bulk modulus", "shear modulus",
                              "pair", "many-body", "mixed", "surface energy", "close-packed row (10)",
+                             "surface energy, liquid",
                              "melting temperature", "melting range", "latent heat", "heat conductivity",
                              "diffusivity", "shear viscosity"})
         EXPECT_NE(outcome.out.find(word), std::string::npos) << word << " missing from:\n" << outcome.out;
@@ -164,6 +165,7 @@ TEST(CliProbe, JsonHasEveryKeyAndTheCaseTemperature) {
                                            "kernel_exponent", "bulk_pair", "bulk_many", "bulk_mix",
                                            "shear_pair", "shear_many", "shear_mix",
                                            "surface_energy", "surface_energy_unrelaxed",
+                                           "liquid_surface_energy", "liquid_surface_energy_unrelaxed",
                                            "melting_temperature", "solidus", "liquidus", "latent_heat",
                                            "latent_heat_per_mass", "heat_capacity_per_volume", "conductivity",
                                            "thermal_diffusivity", "dissipation_weight", "shear_viscosity",
