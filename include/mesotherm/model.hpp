@@ -145,6 +145,10 @@ public:
     ParticleFields particle_fields(const double* y, double t = 0.0) override;
     /// Forces (conservative + dissipative + external) on every particle at (t, y), D x N.
     Matrix total_forces(const double* y, double t = 0.0) override;
+    /// Forces and heating power of the owned particles [0, owned_particles()) at (t, y).
+    ParticleLoads local_loads(const double* y, double t = 0.0) override;
+    /// Leaves @p values as they are: one process holds every particle.
+    void sum_over_processes(double* values, int count) const override;
 
 private:
     struct Impl;

@@ -45,6 +45,12 @@ struct EnergyFlows {
     double supplied() const { return reservoir_heat + prescribed_work + external_work; }
 };
 
+/// Total force and heating power on this process's particles (no gather; see local_loads).
+struct ParticleLoads {
+    Matrix force;      ///< D x n: the total force on each particle from the rest of the system
+    Vector heating;    ///< n: heat flowing into each particle per unit time (its heating_power)
+};
+
 /// The model of a whole System on the processes of a communicator (one process: the serial
 /// Model). This process's part of the state holds the particles of particle_ids(), in that
 /// order; methods that say "collective" must be called by every process in the same order.
@@ -90,6 +96,13 @@ public:
     virtual ParticleFields particle_fields(const double* y, double t = 0.0) = 0;
     /// Total forces on every particle (D x N, id order) on the root. Collective.
     virtual Matrix total_forces(const double* y, double t = 0.0) = 0;
+    /// Forces and heating power of the particles this process owns (particle_ids() order),
+    /// without gathering: for sums over groups (observables) that each process adds up over
+    /// what it owns. Collective.
+    virtual ParticleLoads local_loads(const double* y, double t = 0.0) = 0;
+    /// Replaces @p values (@p count entries) by their sums over the processes, on every
+    /// process (one process: unchanged). Collective.
+    virtual void sum_over_processes(double* values, int count) const = 0;
 
     /// Watches @p flag (null: none) inside evaluations, where the model can stop alone
     /// (stops_within_steps()); see Model::set_stop_flag.

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "mesotherm/observables.hpp"
+
 namespace mesotherm {
 
 /// The `[run]` section: how long, how often to write, and where.
@@ -18,6 +20,9 @@ struct RunOptions {
     /// Per-particle fields added to every frame as /particles/all/<name> (names of
     /// particle_field_catalog(): phase, potential_energy, density, heating_power, strain_rate).
     std::vector<std::string> fields;
+    /// Planes and regions measured with every frame (`run.observables`), beside the energies and
+    /// the per-group observables every run writes (mesotherm/observables.hpp).
+    std::vector<ObservableSpec> observables;
     std::string author;                 ///< H5MD author of outputs and checkpoints; empty: the login name
     int progress_reports_per_frame = 4; ///< how often between frames hooks.on_progress is called
 

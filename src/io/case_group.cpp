@@ -20,6 +20,11 @@ Vec3 read_vector(SectionReader& group, const std::string& key, int dim) {
     return vector;
 }
 
+// The entry being read is the last of Case::groups.
+GroupSpec& current(Case& c) { return c.groups.back(); }
+
+}  // namespace
+
 // region = {lo = [...], hi = [...]}: missing keys or trailing entries are unbounded, and
 // -inf / inf may stand for an open side.
 Region read_region(SectionReader& group, int dim) {
@@ -38,9 +43,6 @@ Region read_region(SectionReader& group, int dim) {
     return region;
 }
 
-// The entry being read is the last of Case::groups.
-GroupSpec& current(Case& c) { return c.groups.back(); }
-
 // A D-vector as a TOML array; unbounded region sides as -inf / inf.
 TomlValue vector_value(const Vec3& vector, int dim) {
     TomlValue::array_type entries;
@@ -50,8 +52,6 @@ TomlValue vector_value(const Vec3& vector, int dim) {
     }
     return TomlValue(entries);
 }
-
-}  // namespace
 
 std::vector<OptionSpec> group_options() {
     const std::string g = "group";

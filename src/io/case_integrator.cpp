@@ -183,6 +183,7 @@ std::vector<OptionSpec> run_options() {
         boolean_option(r, "forces", MESOTHERM_CASE_FIELD(run.write_forces),
                        "also store the force on every particle in each frame"),
         std::move(fields),
+        observables_option(),
         std::move(author),
         integer_option(r, "progress_reports_per_frame", MESOTHERM_CASE_FIELD(run.progress_reports_per_frame),
                        Range::at_least(1),

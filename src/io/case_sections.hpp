@@ -22,6 +22,14 @@ std::vector<OptionSpec> group_options();        ///< see potential_options()
 std::vector<OptionSpec> integrator_options();   ///< see potential_options()
 std::vector<OptionSpec> run_options();          ///< see potential_options()
 
+/// `run.observables`: the planes and regions measured with every frame (case_observables.cpp).
+OptionSpec observables_option();
+/// A `region = {lo = [...], hi = [...]}` table at key "region" of @p section (D = @p dim):
+/// missing keys or trailing entries unbounded, -inf / inf allowed, lo <= hi.
+Region read_region(SectionReader& section, int dim);
+/// A D-vector as a TOML array; unbounded region sides as -inf / inf.
+TomlValue vector_value(const Vec3& vector, int dim);
+
 /// `[potential]` into Case::potential, then PotentialParams::validate().
 void read_potential_section(SectionReader& section, Case& result);
 /// `[system]` into Case::system; the default spacing is potential.r0, so read it second.

@@ -558,6 +558,18 @@ Matrix DistributedModel::total_forces(const double* y, double t) {
     return gather_columns(local.leftCols(m.owned_layout.particles));
 }
 
+ParticleLoads DistributedModel::local_loads(const double* y, double t) {
+    Impl& m = *impl_;
+    m.fill(y, m.y);
+    ParticleLoads loads;
+    mesotherm::agree_on_failure(m.comm, [&] { loads = m.local->local_loads(m.y.data(), t); });
+    return loads;  // the local model owns exactly this process's particles
+}
+
+void DistributedModel::sum_over_processes(double* values, int count) const {
+    sum_over_ranks(impl_->comm, values, count);
+}
+
 const ModelOptions& DistributedModel::options() const { return impl_->options; }
 const std::vector<int>& DistributedModel::particle_ids() const { return impl_->owned_ids; }
 

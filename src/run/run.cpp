@@ -17,6 +17,7 @@
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_writer.hpp"
+#include "mesotherm/observables.hpp"
 #include "run/output_lock.hpp"
 #include "run/stop_watchdog.hpp"
 
@@ -94,9 +95,15 @@ struct FileIdentity {
 /// stop between advances (Simulation::set_stop_flag).
 class IntegratorWatch {
 public:
-    IntegratorWatch(Simulation& sim, const std::atomic<bool>* stop, BlowUpDetector& detector) : sim_(sim) {
+    IntegratorWatch(Simulation& sim, const std::atomic<bool>* stop, BlowUpDetector& detector,
+                    RunObservables& measures)
+        : sim_(sim) {
         sim_.set_stop_flag(stop);
-        sim_.set_step_check([&detector](double t, const double* y) { detector.check(t, y); });
+        // The blow-up check first: it fails on every process alike before the sums evaluate a bad state.
+        sim_.set_step_check([&detector, &measures, &sim](double t, const double* y) {
+            detector.check(t, y);
+            measures.step_accepted(sim.model(), t, y);
+        });
     }
     ~IntegratorWatch() {
         sim_.set_stop_flag(nullptr);
@@ -112,8 +119,9 @@ private:
 /// Writes frames and checkpoints for one run.
 class RunRecorder {
 public:
-    RunRecorder(Simulation& sim, const RunOptions& options, const std::string& case_text, std::int64_t first_step)
-        : sim_(sim), options_(options), case_text_(case_text), first_step_(first_step) {
+    RunRecorder(Simulation& sim, const RunOptions& options, const std::string& case_text, std::int64_t first_step,
+                const RunObservables& measures)
+        : sim_(sim), options_(options), case_text_(case_text), measures_(measures), first_step_(first_step) {
         on_root(sim_, [&] {
             writer_.emplace(options.output, sim.system().box(), sim.system().masses(),
                             writer_options(case_text, options.author));
@@ -132,13 +140,14 @@ public:
         const std::vector<ParticleScalarField> fields = particle_scalars();
         const EnergyParts energy = sim_.energy();
         const EnergyFlows flows = sim_.flows();
+        const std::map<std::string, double> values = all_observables(energy, flows);
         on_root(sim_, [&] {
             const StateLayout layout{sim_.system().dim(), sim_.system().size()};
             const Matrix x = layout.positions(whole.data()), v = layout.velocities(whole.data());
             const Vector T = layout.temperatures(whole.data());
             writer_->append_frame(step_number(), sim_.time(), x, v, T, options_.write_forces ? &forces : nullptr,
                                   &fields);
-            writer_->append_observables(step_number(), sim_.time(), observables(energy, flows));
+            writer_->append_observables(step_number(), sim_.time(), values);
             writer_->flush();
             require_output_in_place();
         });
@@ -185,7 +194,7 @@ public:
         const std::lock_guard<std::mutex> io(io_mutex_);
         CheckpointData data = make_checkpoint(sim_, case_text_, step_number());
         data.author = options_.author;
-        data.observables = observables(sim_.energy(), sim_.flows());
+        data.observables = all_observables(sim_.energy(), sim_.flows());
         on_root(sim_, [&] {
             try {
                 write_checkpoint(options_.checkpoint_path(), data);
@@ -225,6 +234,13 @@ public:
     std::int64_t frames() const { return frames_; }
 
 private:
+    /// The energies and flows with the run's measures (groups, planes, regions) now. Collective.
+    std::map<std::string, double> all_observables(const EnergyParts& energy, const EnergyFlows& flows) {
+        std::map<std::string, double> values = observables(energy, flows);
+        values.merge(measures_.values(sim_.model(), sim_.time(), sim_.state()));
+        return values;
+    }
+
     /// Checkpoints @p good (the caller holds io_mutex_).
     void checkpoint_good_state(const GoodState& good) {
         const CheckpointData data = checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step);
@@ -268,6 +284,7 @@ private:
     Simulation& sim_;
     const RunOptions& options_;
     const std::string& case_text_;
+    const RunObservables& measures_;
     std::mutex io_mutex_;  // the stop watchdog's thread may take the output over
     SolverStatistics stats_at_last_frame_;
     std::int64_t first_step_;
@@ -305,9 +322,11 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
     const auto wall_start = std::chrono::steady_clock::now();
     std::optional<OutputLock> lock;
     on_root(sim, [&] { lock.emplace(options.output); });  // before the writer truncates anything
-    RunRecorder recorder(sim, options, case_text, continuation.first_step);
+    RunObservables measures(sim.model(), options.observables);
+    measures.start(sim.model(), sim.time(), sim.state());
+    RunRecorder recorder(sim, options, case_text, continuation.first_step, measures);
     BlowUpDetector detector(sim, recorder.step_number());
-    const IntegratorWatch watch(sim, hooks.stop_requested, detector);
+    const IntegratorWatch watch(sim, hooks.stop_requested, detector, measures);
     StopArbiter arbiter;
     // Declared after what it uses, so it stops before they go.
     std::unique_ptr<StopWatchdog> watchdog;

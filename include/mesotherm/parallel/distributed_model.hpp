@@ -128,6 +128,10 @@ public:
     ParticleFields particle_fields(const double* y, double t = 0.0) override;
     /// Total forces on every particle (D x N, id order) on rank 0 (empty elsewhere). Collective.
     Matrix total_forces(const double* y, double t = 0.0) override;
+    /// Forces and heating power of the owned particles (owned_ids() order). Collective.
+    ParticleLoads local_loads(const double* y, double t = 0.0) override;
+    /// Sums @p values over the processes (MPI_Allreduce). Collective.
+    void sum_over_processes(double* values, int count) const override;
 
 private:
     struct Impl;
