@@ -5,14 +5,16 @@
 
 np2, np3: the hot-floor case (tests/mpi/hot-floor.toml: viscous, conducting, held hot floor)
 on 1 process and on 2 or 3; the final positions and temperatures agree to an RMS below 1e-6
-of their spread, and the energy budget (H(t) - H(0) minus the energy supplied through the
-boundaries) closes the same. np2 also runs twice: the same process count gives the same bits. restart: the run stops at t = 1 on 2 processes and its
+of their spread, the energy budget (H(t) - H(0) minus the energy supplied through the
+boundaries) closes the same, and every observable of every frame (the groups' force, work,
+heat, means and counts, the mass flux and the molten fraction) is the serial one to 1e-5. np2 also runs twice: the same process count gives the same bits. restart: the run stops at t = 1 on 2 processes and its
 checkpoint is continued on 3 to t = 2; the result is the serial run's to t = 2.
 stop: SIGTERM to mpirun during a long run on 2 processes reaches both; they stop together at
 the next progress point, write the checkpoint of that state and finish the file.
 migrate: a flowing liquid slab (tests/mpi/flowing-slab.toml) on 2 processes, whose particles
 migrate between them (the run reports its re-cuts), gives the serial answer in every frame, in
-particle-id order; so does the same run with migration off; its checkpoint, written after the
+particle-id order, and the same observables (its mass flux counts particles that change owner); so
+does the same run with migration off; its checkpoint, written after the
 re-cuts, continues on 2 processes to the serial answer at a later time.
 """
 import os
@@ -49,6 +51,24 @@ def final_state(path):
         H = value("total_energy")
         supplied = value("reservoir_heat") + value("prescribed_work") + value("external_work")
         return x, T, (H[-1] - H[0]) - (supplied[-1] - supplied[0]), H[-1] - H[0]
+
+
+def observable_differences(serial, distributed):
+    """Observables of the two files that differ beyond 1e-5 of their scale (every frame). The states
+    agree to 1e-9 of their spread; a group's force sums contributions that nearly cancel (push.force_y
+    differs by 1.05e-6 of its scale on 2 processes), the integrals follow the same steps."""
+    differences = []
+    with h5py.File(serial, "r") as s, h5py.File(distributed, "r") as d:
+        names = sorted(s["observables"])
+        if names != sorted(d["observables"]):
+            return [f"observable names differ: {names} against {sorted(d['observables'])}"]
+        for name in names:
+            b = d["observables"][name]["value"][()]
+            a = s["observables"][name]["value"][: len(b)]  # the serial run may go on longer
+            scale = max(np.max(np.abs(a)), 1e-3)
+            if a.shape != b.shape or not np.max(np.abs(a - b)) <= 1e-5 * scale:
+                differences.append(f"observable {name}: {a[-1]!r} serial, {b[-1]!r} distributed")
+    return differences
 
 
 def relative_rms(a, b):
@@ -121,6 +141,7 @@ def check_migration(mesotherm, mpiexec, work):
             errors = relative_rms(xs[k], x[k]), relative_rms(Ts[k], T[k])
             if not max(errors) < 1e-6:
                 failures.append(f"{name}, frame {k}: positions {errors[0]:.3g}, temperatures {errors[1]:.3g} of the spread")
+        failures += [f"{name}: {difference}" for difference in observable_differences(serial, path)]
     continued = os.path.join(work, "continued.h5")
     mpirun(mpiexec, 2, mesotherm, "restart", migrating.replace(".h5", ".checkpoint.h5"), "--t-end", "12",
            "-o", continued, "--quiet")
@@ -175,6 +196,8 @@ def main():
                 if not value < 1e-6]
     if not abs(budget_d - budget_s) < 1e-6 * abs(change_s):
         failures.append(f"the energy budget closes differently: residual {budget_d} against {budget_s}")
+    if mode in ("np2", "np3"):
+        failures += observable_differences(serial, distributed)
     if failures:
         sys.exit("; ".join(failures))
 

@@ -1,0 +1,237 @@
+// Observables written with every frame (mesotherm/observables.hpp) against physics: a held wall
+// carries the load pressing on it, a reservoir's heat is what the rest of a closed system gained,
+// a rigidly sliding crystal carries rho v A t through a plane, and the molten fraction follows the
+// model's own alpha(T). Also the strictness of `run.observables` in case files.
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+
+#include "mesotherm/error.hpp"
+#include "mesotherm/io/case_file.hpp"
+#include "mesotherm/io/h5md_reader.hpp"
+#include "mesotherm/run.hpp"
+#include "mesotherm/simulation.hpp"
+#include "support/test_files.hpp"
+
+namespace mesotherm {
+namespace {
+
+using Series = std::map<std::string, H5mdObservable>;
+
+/// Runs the case @p text (output in this process's scratch directory as @p stem.h5) and reads
+/// back every observable.
+Series run_case(const std::string& text, const std::string& stem) {
+    Case c = parse_case(text, stem + ".toml");
+    c.run.output = (testing::process_scratch("observables-") / (stem + ".h5")).string();
+    c.run.checkpoint.clear();
+    Simulation sim(build_system(c), c.model, c.integrator);
+    run_simulation(sim, c.run, c.run_text);
+    const H5mdReader reader(c.run.output);
+    Series series;
+    for (const std::string& name : reader.observable_names()) series[name] = reader.observable(name);
+    return series;
+}
+
+double last(const Series& series, const std::string& name) {
+    const auto found = series.find(name);
+    if (found == series.end()) throw Error("no observable " + name);
+    return found->second.values.back();
+}
+
+// 40 particles, 8 rows of 5 along the periodic x axis (edge 5), free along y.
+const std::string crystal = R"(
+[system]
+lattice = "hex"
+cells = [5, 4]
+spacing = 1.0
+boundary = ["periodic", "free"]
+temperature = 0.05
+)";
+
+// A block pushed down (0.2 on each of the 5 particles of its top row) onto a wall held at rest:
+// once the viscous block has settled, the force the wall feels is the load, and the holder's
+// reaction its opposite; the top row, its load included, feels nothing.
+TEST(Observables, HeldWallCarriesTheLoadAtSteadyState) {
+    const Series s = run_case(crystal + R"(
+[potential]
+mixing = "constant"
+alpha = 1.0
+[dissipation]
+eta = 2.0
+zeta = 2.0
+[[group]]
+name = "wall"
+region = {hi = [inf, 0.5]}
+velocity = [0.0, 0.0]
+[[group]]
+name = "top"
+region = {lo = [-inf, 5.5]}
+force = [0.0, -0.2]
+[integrator]
+method = "cvode-bdf"
+rtol = 1e-8
+[run]
+t_end = 60.0
+output_interval = 20.0
+)",
+                              "held-wall");
+    const double load = 5 * -0.2;
+    EXPECT_EQ(last(s, "wall.count"), 5.0);
+    EXPECT_EQ(last(s, "top.count"), 5.0);
+    EXPECT_NEAR(last(s, "wall.force_y"), load, 1e-4 * std::abs(load));
+    EXPECT_NEAR(last(s, "wall.force_x"), 0.0, 1e-9);
+    EXPECT_NEAR(last(s, "top.force_y"), 0.0, 1e-4 * std::abs(load));
+    EXPECT_EQ(last(s, "wall.work"), 0.0);  // held at rest: its force does no work
+    EXPECT_EQ(last(s, "wall.mean_velocity_y"), 0.0);
+    // Early on the block is still falling: the wall does not carry the load yet.
+    EXPECT_GT(std::abs(s.at("wall.force_y").values.front() - load), 0.1);
+}
+
+// Every particle held at rest, the bottom rows a reservoir at 0.5, the rest at 0.05 conducting:
+// the only energy that moves is heat, so the rest's thermal energy rises by what the reservoir
+// gives, -heat (its own thermal energy is fixed).
+TEST(Observables, ReservoirHeatIsTheRestsThermalEnergyGain) {
+    const Series s = run_case(crystal + R"(
+[potential]
+mixing = "constant"
+alpha = 1.0
+[heat]
+conductivity = 0.5
+[[group]]
+name = "frozen"
+velocity = [0.0, 0.0]
+[[group]]
+name = "hot"
+region = {hi = [inf, 1.0]}
+temperature = 0.5
+[integrator]
+method = "cvode-bdf"
+rtol = 1e-9
+[run]
+t_end = 4.0
+output_interval = 1.0
+)",
+                              "reservoir");
+    const std::vector<double>& thermal = s.at("thermal_energy").values;
+    const double gained = thermal.back() - thermal.front();
+    EXPECT_GT(gained, 0.5);  // a real flow, not a rounding error
+    // The trapezoidal rule over the accepted steps, as the energy flows: 4.5e-5 of the gain at
+    // rtol 1e-9 (summing the 5 frame samples instead would miss by about 10%).
+    EXPECT_NEAR(-last(s, "hot.heat"), gained, 1e-4 * gained);
+    EXPECT_NEAR(last(s, "hot.heat"), -last(s, "reservoir_heat"), 1e-12 * gained);
+    EXPECT_NEAR(last(s, "frozen.heat"), 0.0, 1e-9 * gained);  // conduction moves heat, creates none
+    EXPECT_EQ(last(s, "hot.mean_temperature"), 0.5);
+}
+
+// The whole crystal slides at v = 0.25 along the periodic x axis: through a plane across it pass
+// rho v A t = (N m / L) v t particles' mass, exactly (16 at t = 8; 48 at t = 24, once vt exceeds
+// the box edge 5, through the plane and its periodic images); none through a plane along x.
+TEST(Observables, SlidingCrystalCarriesRhoVATThroughAPlane) {
+    const Series s = run_case(crystal + R"(
+[potential]
+mixing = "constant"
+alpha = 1.0
+[[group]]
+name = "all"
+velocity = [0.25, 0.0]
+[integrator]
+method = "cvode-bdf"
+rtol = 1e-8
+[run]
+t_end = 24.0
+output_interval = 8.0
+observables = [{name = "across", kind = "mass_flux", axis = "x", at = 2.3},
+               {name = "along", kind = "mass_flux", axis = "y", at = 2.0}]
+)",
+                              "sliding");
+    const H5mdObservable& across = s.at("across");
+    ASSERT_EQ(across.values.size(), 4u);
+    for (std::size_t k = 0; k < across.values.size(); ++k)
+        EXPECT_EQ(across.values[k], 40.0 / 5.0 * 0.25 * across.times[k]) << "t = " << across.times[k];
+    EXPECT_EQ(last(s, "along"), 0.0);
+    EXPECT_DOUBLE_EQ(last(s, "all.mean_velocity_x"), 0.25);
+}
+
+// The bottom rows held at 0.9, the rest at 0.05, nothing moving: with Tm = 0.45 the hot rows are
+// molten and the cold ones not; with Tm = 1.2 nothing is (the model's alpha, not a fixed Tm).
+TEST(Observables, MoltenFractionFollowsTheModelsPairWeight) {
+    const auto text = [](double melting) {
+        return crystal + R"(
+[potential]
+mixing = "first-order"
+Tm = )" + std::to_string(melting) +
+               R"(
+width = 0.05
+[[group]]
+name = "frozen"
+velocity = [0.0, 0.0]
+[[group]]
+name = "hot"
+region = {hi = [inf, 1.0]}
+temperature = 0.9
+[run]
+t_end = 0.1
+output_interval = 0.1
+observables = [{name = "hot_rows", kind = "molten_fraction", region = {hi = [inf, 1.0]}},
+               {name = "cold_rows", kind = "molten_fraction", region = {lo = [-inf, 1.0]}},
+               {name = "everything", kind = "molten_fraction"}]
+)";
+    };
+    const Series low = run_case(text(0.45), "molten-low");
+    EXPECT_EQ(last(low, "hot_rows"), 1.0);
+    EXPECT_EQ(last(low, "cold_rows"), 0.0);
+    EXPECT_EQ(last(low, "everything"), last(low, "hot.count") / 40.0);
+    EXPECT_GT(last(low, "hot.count"), 0.0);
+    const Series high = run_case(text(1.2), "molten-high");
+    EXPECT_EQ(last(high, "hot_rows"), 0.0);
+    EXPECT_EQ(last(high, "everything"), 0.0);
+}
+
+void expect_case_error(const std::string& observables, const std::string& expected) {
+    const std::string text = crystal + "[[group]]\nname = \"wall\"\nregion = {hi = [inf, 0.5]}\n[run]\nobservables = " +
+                             observables + "\n";
+    try {
+        parse_case(text, "bad.toml");
+        ADD_FAILURE() << "accepted: " << observables;
+    } catch (const Error& error) {
+        const std::string what = error.what();
+        EXPECT_NE(what.find(expected), std::string::npos) << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+}
+
+TEST(Observables, CaseKeysAreStrict) {
+    expect_case_error(R"([{name = "f", kind = "mass_flux", axis = "z", at = 1.0}])",
+                      "run.observables[1].axis: 'z' is not an axis of this 2D case");
+    expect_case_error(R"([{name = "f", kind = "mass_flux", axis = "x"}])", "run.observables[1].at: a mass_flux needs");
+    expect_case_error(R"([{name = "f", kind = "molten_fraction", at = 1.0}])",
+                      "run.observables[1].at: only applies to kind = \"mass_flux\"");
+    expect_case_error(R"([{name = "f", kind = "mass_flux", axis = "x", at = 1.0, region = {}}])",
+                      "run.observables[1].region: only applies");
+    expect_case_error(R"([{name = "wall", kind = "molten_fraction"}])", "run.observables[1].name: 'wall' is a group's name");
+    expect_case_error(R"([{name = "total_energy", kind = "molten_fraction"}])", "every run writes");
+    expect_case_error(R"([{name = "a.b", kind = "molten_fraction"}])", "may not contain '.'");
+    expect_case_error(R"([{name = "f", kind = "molten_fraction"}, {name = "f", kind = "molten_fraction"}])",
+                      "run.observables[2].name: observable 'f' is defined twice");
+    expect_case_error(R"([{name = "f", kind = "flux"}])", "run.observables[1].kind:");
+    expect_case_error(R"([{name = "f", kind = "molten_fraction", colour = 1}])", "run.observables[1].colour: unknown key");
+    expect_case_error(R"([{kind = "molten_fraction"}])", "run.observables[1].name: every observable needs a name");
+}
+
+TEST(Observables, ResolvedCaseKeepsThem) {
+    const Case c = parse_case(crystal + "[run]\nobservables = [{name = \"f\", kind = \"mass_flux\", axis = \"y\", at = 1.5}, "
+                                        "{name = \"m\", kind = \"molten_fraction\", region = {lo = [1.0]}}]\n",
+                              "ok.toml");
+    const Case again = parse_case(c.run_text, "again.toml");
+    ASSERT_EQ(again.run.observables.size(), 2u);
+    EXPECT_EQ(again.run.observables[0].axis, 1);
+    EXPECT_EQ(again.run.observables[0].at, 1.5);
+    EXPECT_EQ(again.run.observables[1].kind, ObservableKind::MoltenFraction);
+    EXPECT_EQ(again.run.observables[1].region.lo[0], 1.0);
+    EXPECT_EQ(again.run_text, c.run_text);
+}
+
+}  // namespace
+}  // namespace mesotherm
