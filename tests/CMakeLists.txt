@@ -64,6 +64,11 @@ if(TARGET mesotherm_cli)
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_h5md.py
       $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-h5md)
   set_tests_properties(output.h5md_conformance PROPERTIES TIMEOUT 300 ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
+  # The observables as h5py, `mesotherm info` and scripts/plot-observables see them (docs/output.md).
+  add_test(NAME output.observables_h5py
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_observables.py
+      $<TARGET_FILE:mesotherm_cli> ${CMAKE_CURRENT_BINARY_DIR}/output-observables)
+  set_tests_properties(output.observables_h5py PROPERTIES TIMEOUT 120 ENVIRONMENT "${MESOTHERM_TEST_ENVIRONMENT}")
   if(TARGET mesotherm_python)  # mesotherm.mdanalysis lives in the Python package
     add_test(NAME output.mdanalysis_reads_3d
       COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/output/check_mdanalysis.py

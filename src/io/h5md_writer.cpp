@@ -150,11 +150,21 @@ bool any_periodic(const Box& box) {
     return false;
 }
 
-/// Energies (every observable mesotherm writes) are in V0; other names get no unit.
+bool ends_with(const std::string& name, const std::string& suffix) {
+    return name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// The unit of an observable mesotherm writes, from its name: energies and the groups' work and
+/// heat in V0, the groups' `<group>.<quantity>` in theirs; other names get no unit.
 const char* observable_unit(const std::string& name) {
-    const std::string suffix = "_energy";
-    const bool energy = name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
-    return energy || name == "reservoir_heat" || name == "prescribed_work" || name == "external_work" ? "V0" : nullptr;
+    if (ends_with(name, "_energy") || name == "reservoir_heat" || name == "prescribed_work" ||
+        name == "external_work" || ends_with(name, ".work") || ends_with(name, ".heat"))
+        return "V0";
+    for (const char* axis : {"_x", "_y", "_z"}) {
+        if (ends_with(name, std::string(".force") + axis)) return "V0 r0-1";
+        if (ends_with(name, std::string(".mean_velocity") + axis)) return "r0 tau-1";
+    }
+    return ends_with(name, ".mean_temperature") ? "theta" : nullptr;
 }
 
 std::string file_stem_name(const std::string& path) {

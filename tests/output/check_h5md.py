@@ -127,7 +127,20 @@ def check_observables(f, where, at_least):
     require(len(names) >= at_least and "total_energy" in names,
             "%s: /observables holds %s, expected total_energy and more" % (where, names))
     for name in names:
-        check_time_dependent(observables[name], where, "V0")
+        check_time_dependent(observables[name], where, observable_unit(name))
+
+
+def observable_unit(name):
+    """The unit of /observables/<name>: energies V0, a group's `<group>.<quantity>` its own (docs/output.md)."""
+    if "." not in name:
+        return "V0"
+    quantity = name.rsplit(".", 1)[1]
+    units = {"work": "V0", "heat": "V0", "mean_temperature": "theta", "count": None}
+    if quantity.startswith("force_"):
+        return "V0 r0-1"
+    if quantity.startswith("mean_velocity_"):
+        return "r0 tau-1"
+    return units[quantity]
 
 
 def run(cli, case, h5, *extra):
