@@ -125,6 +125,44 @@ output_interval = 1.0
     EXPECT_EQ(last(s, "hot.mean_temperature"), 0.5);
 }
 
+// A warm, free crystal with dissipation: the work of the forces on the group of every particle is
+// its kinetic energy change, with a stiff solver and with Verlet (whose flows are accounted at
+// its evaluated state: the group integrals follow the same rule, with no evaluation of their own).
+class FreeGroupWork : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FreeGroupWork, IsTheKineticEnergyChange) {
+    const std::string integrator = GetParam() == "verlet" ? "method = \"verlet\"\ndt = 0.002\n"
+                                                          : "method = \"cvode-bdf\"\nrtol = 1e-9\n";
+    const Series s = run_case(crystal + R"(thermal_velocity = {temperature = 0.2, seed = 3}
+[potential]
+mixing = "constant"
+alpha = 1.0
+[dissipation]
+eta = 0.5
+zeta = 0.5
+[[group]]
+name = "all"
+[integrator]
+)" + integrator + R"(
+[run]
+t_end = 2.0
+output_interval = 0.5
+)",
+                              "free-work-" + GetParam());
+    const std::vector<double>& kinetic = s.at("kinetic_energy").values;
+    const std::vector<double>& work = s.at("all.work").values;
+    const double scale = kinetic.front();
+    EXPECT_GT(std::abs(kinetic.back() - kinetic.front()), 0.1 * scale);  // the forces did real work
+    // They differ by the integration error of the state (1.6e-4 of the initial kinetic energy
+    // for both, as H drifts; for Verlet it falls as dt^2: 4e-5 at dt = 0.001).
+    for (std::size_t k = 0; k < work.size(); ++k)
+        EXPECT_NEAR(work[k], kinetic[k] - kinetic.front(), 3e-4 * scale) << "frame " << k;
+    EXPECT_NEAR(last(s, "all.force_x"), 0.0, 1e-10);  // internal forces cancel
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, FreeGroupWork, ::testing::Values("cvode-bdf", "verlet"),
+                         [](const auto& info) { return info.param == "verlet" ? "Verlet" : "CvodeBdf"; });
+
 // The whole crystal slides at v = 0.25 along the periodic x axis: through a plane across it pass
 // rho v A t = (N m / L) v t particles' mass, exactly (16 at t = 8; 48 at t = 24, once vt exceeds
 // the box edge 5, through the plane and its periodic images); none through a plane along x.

@@ -147,6 +147,7 @@ public:
     Matrix total_forces(const double* y, double t = 0.0) override;
     /// Forces and heating power of the owned particles [0, owned_particles()) at (t, y).
     ParticleLoads local_loads(const double* y, double t = 0.0) override;
+    ParticleLoads accepted_loads() override;
     /// Leaves @p values as they are: one process holds every particle.
     void sum_over_processes(double* values, int count) const override;
 

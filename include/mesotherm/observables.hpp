@@ -16,6 +16,7 @@
 namespace mesotherm {
 
 class ParticleModel;
+struct ParticleLoads;
 
 /// What an entry of `run.observables` measures.
 enum class ObservableKind {
@@ -63,14 +64,16 @@ public:
 
     /// Starts the integrals (at zero) and the crossing counts at the state (t, y). Collective.
     void start(ParticleModel& model, double t, const double* y);
-    /// Adds the step to the integrals: call after every accepted step (t, y). Collective.
-    void step_accepted(ParticleModel& model, double t, const double* y);
+    /// Adds the step that ended at @p t to the integrals, from the model's loads at the state
+    /// its energy flows were accounted at (ParticleModel::accepted_loads): call after every
+    /// accepted step. Collective.
+    void step_accepted(ParticleModel& model, double t);
     /// Every observable at (t, y), by name (the same on every process). Collective.
     std::map<std::string, double> values(ParticleModel& model, double t, const double* y) const;
 
 private:
-    /// Per group: D force components, power F.v, heating power, at (t, y); summed over processes.
-    std::vector<double> group_rates(ParticleModel& model, double t, const double* y) const;
+    /// Per group: D force components, power F.v, heating power of @p loads; summed over processes.
+    std::vector<double> group_rates(ParticleModel& model, const ParticleLoads& loads) const;
     /// Per mass-flux observable and particle id: the plane images below the particle at @p y.
     std::vector<double> plane_sides(const ParticleModel& model, const double* y) const;
 

@@ -45,10 +45,12 @@ struct EnergyFlows {
     double supplied() const { return reservoir_heat + prescribed_work + external_work; }
 };
 
-/// Total force and heating power on this process's particles (no gather; see local_loads).
+/// Total force and heating power on this process's particles, with the velocities of the
+/// state they belong to (no gather; see local_loads).
 struct ParticleLoads {
     Matrix force;      ///< D x n: the total force on each particle from the rest of the system
     Vector heating;    ///< n: heat flowing into each particle per unit time (its heating_power)
+    Matrix velocity;   ///< D x n: the velocities of that state
 };
 
 /// The model of a whole System on the processes of a communicator (one process: the serial
@@ -100,6 +102,11 @@ public:
     /// without gathering: for sums over groups (observables) that each process adds up over
     /// what it owns. Collective.
     virtual ParticleLoads local_loads(const double* y, double t = 0.0) = 0;
+    /// The same at the state the last step_accepted() accounted the energy flows at (the
+    /// accepted state, or for Verlet the evaluated one it stands for): no evaluation of its own
+    /// in general, so per-group integrals follow the flows' rule at no cost. Collective; throws
+    /// mesotherm::Error before the first accepted step.
+    virtual ParticleLoads accepted_loads() = 0;
     /// Replaces @p values (@p count entries) by their sums over the processes, on every
     /// process (one process: unchanged). Collective.
     virtual void sum_over_processes(double* values, int count) const = 0;

@@ -16,6 +16,7 @@
 #include "mesotherm/integrator.hpp"
 #include "mesotherm/io/case_schema.hpp"
 #include "mesotherm/model_options.hpp"
+#include "mesotherm/observables.hpp"
 #include "mesotherm/run_options.hpp"
 
 namespace mesotherm::python {
@@ -306,6 +307,43 @@ void bind_integrator_options(py::module_& m) {
         .value("stop_at_output", &IntegratorOptions::stop_at_output);
 }
 
+/// A Vec3 as a list of 3 floats (unbounded region sides are +-1e300).
+std::vector<double> corner_list(const Vec3& corner) { return {corner[0], corner[1], corner[2]}; }
+
+Vec3 corner_from(const std::vector<double>& values, double fallback, const char* what) {
+    if (values.size() > 3) throw py::value_error(std::string("ObservableSpec.") + what + ": at most 3 numbers");
+    Vec3 corner = Vec3::Constant(fallback);
+    for (std::size_t axis = 0; axis < values.size(); ++axis) corner[axis] = values[axis];
+    return corner;
+}
+
+void bind_observable_spec(py::module_& m) {
+    py::class_<ObservableSpec> c(m, "ObservableSpec",
+                                 "One entry of run.observables: a plane (kind 'mass_flux') or a box region (kind "
+                                 "'molten_fraction') measured with every frame as /observables/<name>.");
+    c.def(py::init<>());
+    c.def_readwrite("name", &ObservableSpec::name, "H5MD name: /observables/<name>.");
+    c.def_property(
+        "kind", [](const ObservableSpec& o) { return std::string(name_of(observable_kind_names, o.kind)); },
+        [](ObservableSpec& o, const std::string& text) {
+            o.kind = value_error_on_failure([&] { return parse_enum(observable_kind_names, text, "observable kind"); });
+        },
+        "'mass_flux' or 'molten_fraction'.");
+    c.def_readwrite("axis", &ObservableSpec::axis, "mass_flux: the plane's normal axis (0, 1, 2).");
+    c.def_readwrite("at", &ObservableSpec::at, "mass_flux: the plane's coordinate on that axis.");
+    c.def_property(
+        "lo", [](const ObservableSpec& o) { return corner_list(o.region.lo); },
+        [](ObservableSpec& o, const std::vector<double>& v) { o.region.lo = corner_from(v, -1e300, "lo"); },
+        "molten_fraction: the region's lower corner (missing entries unbounded).");
+    c.def_property(
+        "hi", [](const ObservableSpec& o) { return corner_list(o.region.hi); },
+        [](ObservableSpec& o, const std::vector<double>& v) { o.region.hi = corner_from(v, 1e300, "hi"); },
+        "molten_fraction: the region's upper corner (missing entries unbounded).");
+    c.def("__repr__", [](const ObservableSpec& o) {
+        return "ObservableSpec(name='" + o.name + "', kind='" + name_of(observable_kind_names, o.kind) + "')";
+    });
+}
+
 void bind_run_options(py::module_& m) {
     py::class_<RunOptions> c(m, "RunOptions", "The [run] section of a case file: how long, how often to write, where.");
     def_keyword_init<RunOptions>(c, "RunOptions", [](const RunOptions& o) { o.validate(); });
@@ -317,6 +355,7 @@ void bind_run_options(py::module_& m) {
         .value("checkpoint", &RunOptions::checkpoint, "", {"", "'' (meaning `<output stem>.checkpoint.h5`)"})
         .value("forces", &RunOptions::write_forces)
         .value("fields", &RunOptions::fields)
+        .value("observables", &RunOptions::observables)
         .value("author", &RunOptions::author, "", {"", "'' (meaning the login name)"})
         .value("progress_reports_per_frame", &RunOptions::progress_reports_per_frame);
 }
@@ -330,6 +369,7 @@ void bind_options(py::module_& m) {
     bind_group_condition(m);
     bind_model_options(m);
     bind_integrator_options(m);
+    bind_observable_spec(m);
     bind_run_options(m);
 }
 

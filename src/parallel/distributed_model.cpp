@@ -112,6 +112,8 @@ struct DistributedModel::Impl {
     std::int64_t rebalance_count = 0;
     std::int64_t ghosts_after_cut = 0;     // over every rank, just after the last cut
     Vector owned_at_rebuild;               // the owned state the ghost set was made for
+    std::vector<double> accepted_owned;    // the owned state of the last step_accepted (accepted_loads)
+    double accepted_time = 0.0;
     double rebuilt_at = 0.0;               // and its time
 
     /// Assigns every particle an owner by a count-balanced bisection of @p positions (D x N).
@@ -418,6 +420,8 @@ void DistributedModel::preconditioner_solve(const double* r, double* z) {
 
 void DistributedModel::step_accepted(double t, const double* y) {
     Impl& m = *impl_;
+    m.accepted_time = t;
+    m.accepted_owned.assign(y, y + m.owned_layout.size());
     m.fill(y, m.y);
     mesotherm::agree_on_failure(m.comm, [&] { m.local->step_accepted(t, m.y.data()); });  // flows through t
     // The ghost set follows the rule of the neighbour list: renew it when the next step, moving
@@ -566,6 +570,14 @@ ParticleLoads DistributedModel::local_loads(const double* y, double t) {
     return loads;  // the local model owns exactly this process's particles
 }
 
+ParticleLoads DistributedModel::accepted_loads() {
+    Impl& m = *impl_;
+    require(m.accepted_owned.size() == std::size_t(m.owned_layout.size()),
+            "distributed model: accepted_loads before the first accepted step (or after a re-cut)");
+    const std::vector<double> state = m.accepted_owned;
+    return local_loads(state.data(), m.accepted_time);  // the local model's last evaluation, unless the ghosts changed
+}
+
 void DistributedModel::sum_over_processes(double* values, int count) const {
     sum_over_ranks(impl_->comm, values, count);
 }
@@ -627,6 +639,7 @@ Vector DistributedModel::rebalance(double t, const double* y) {
     m.cut(layout.positions(whole.data()));
     const Vector part = local_part(whole.data());
     m.rebuild(t, part.data(), false);
+    m.accepted_owned.assign(part.data(), part.data() + part.size());  // the same state, cut anew
     m.local->restore_flows(m.rank == 0 ? carried : EnergyFlows{});
     m.ghosts_after_cut = sum_over_ranks(m.comm, std::int64_t(m.halo->ghosts()));
     ++m.rebalance_count;

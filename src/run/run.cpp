@@ -102,7 +102,7 @@ public:
         // The blow-up check first: it fails on every process alike before the sums evaluate a bad state.
         sim_.set_step_check([&detector, &measures, &sim](double t, const double* y) {
             detector.check(t, y);
-            measures.step_accepted(sim.model(), t, y);
+            measures.step_accepted(sim.model(), t);
         });
     }
     ~IntegratorWatch() {

@@ -64,12 +64,10 @@ RunObservables::RunObservables(const ParticleModel& model, std::vector<Observabl
     heat_.assign(group_names_.size(), 0.0);
 }
 
-std::vector<double> RunObservables::group_rates(ParticleModel& model, double t, const double* y) const {
+std::vector<double> RunObservables::group_rates(ParticleModel& model, const ParticleLoads& loads) const {
     const int stride = dim_ + 2;
     std::vector<double> rates(group_names_.size() * stride, 0.0);
-    const ParticleLoads loads = model.local_loads(y, t);
-    const StateLayout layout = model.layout();
-    const ConstMatrixMap v = layout.velocities(y);
+    const Matrix& v = loads.velocity;
     const std::vector<int>& ids = model.particle_ids();
     for (std::size_t g = 0; g < group_names_.size(); ++g) {
         double* r = &rates[g * stride];
@@ -100,7 +98,8 @@ std::vector<double> RunObservables::plane_sides(const ParticleModel& model, cons
 }
 
 void RunObservables::start(ParticleModel& model, double t, const double* y) {
-    rates_ = group_rates(model, t, y);
+    // Every process has the same groups: all skip the evaluation together when there are none.
+    if (!group_names_.empty()) rates_ = group_rates(model, model.local_loads(y, t));
     work_.assign(group_names_.size(), 0.0);
     heat_.assign(group_names_.size(), 0.0);
     sides_at_start_ = plane_sides(model, y);  // each particle on its owner, zero elsewhere
@@ -108,8 +107,9 @@ void RunObservables::start(ParticleModel& model, double t, const double* y) {
     last_time_ = t;
 }
 
-void RunObservables::step_accepted(ParticleModel& model, double t, const double* y) {
-    const std::vector<double> now = group_rates(model, t, y);
+void RunObservables::step_accepted(ParticleModel& model, double t) {
+    if (group_names_.empty()) return;
+    const std::vector<double> now = group_rates(model, model.accepted_loads());
     const double half_dt = 0.5 * (t - last_time_);
     const int stride = dim_ + 2;
     for (std::size_t g = 0; g < group_names_.size(); ++g) {
@@ -156,7 +156,8 @@ std::map<std::string, double> RunObservables::values(ParticleModel& model, doubl
         if (spec.kind == ObservableKind::MassFlux) ++flux_index;
     }
     model.sum_over_processes(sums.data(), static_cast<int>(sums.size()));
-    const std::vector<double> rates = group_rates(model, t, y);
+    const std::vector<double> rates =
+        group_names_.empty() ? std::vector<double>{} : group_rates(model, model.local_loads(y, t));
 
     std::map<std::string, double> out;
     for (std::size_t g = 0; g < groups; ++g) {

@@ -130,6 +130,9 @@ public:
     Matrix total_forces(const double* y, double t = 0.0) override;
     /// Forces and heating power of the owned particles (owned_ids() order). Collective.
     ParticleLoads local_loads(const double* y, double t = 0.0) override;
+    /// The owned particles' loads at the state of the last step_accepted() (kept across ghost
+    /// rebuilds: the local model is then evaluated there again). Collective.
+    ParticleLoads accepted_loads() override;
     /// Sums @p values over the processes (MPI_Allreduce). Collective.
     void sum_over_processes(double* values, int count) const override;
 
