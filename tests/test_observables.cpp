@@ -5,11 +5,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <map>
 #include <string>
 
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/case_file.hpp"
+#include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_reader.hpp"
 #include "mesotherm/run.hpp"
 #include "mesotherm/simulation.hpp"
@@ -18,6 +22,7 @@
 namespace mesotherm {
 namespace {
 
+namespace fs = std::filesystem;
 using Series = std::map<std::string, H5mdObservable>;
 
 /// Runs the case @p text (output in this process's scratch directory as @p stem.h5) and reads
@@ -225,6 +230,65 @@ observables = [{name = "hot_rows", kind = "molten_fraction", region = {hi = [inf
     const Series high = run_case(text(1.2), "molten-high");
     EXPECT_EQ(last(high, "hot_rows"), 0.0);
     EXPECT_EQ(last(high, "everything"), 0.0);
+}
+
+// A run to t = 4 in one go, and the same run stopped at t = 2 and continued from its checkpoint:
+// the continued run's work, heat and mass flux carry on from the checkpoint's totals.
+TEST(Observables, RestartContinuesTheCumulativeOnes) {
+    const std::string text = crystal + R"(thermal_velocity = {temperature = 0.2, seed = 5}
+[potential]
+mixing = "constant"
+alpha = 1.0
+[dissipation]
+eta = 1.0
+zeta = 1.0
+[heat]
+conductivity = 0.5
+[[group]]
+name = "floor"
+region = {hi = [inf, 0.5]}
+velocity = [0.1, 0.0]
+temperature = 0.3
+[integrator]
+method = "cvode-bdf"
+rtol = 1e-8
+[run]
+t_end = 4.0
+output_interval = 1.0
+observables = [{name = "across", kind = "mass_flux", axis = "x", at = 2.1}]
+)";
+    const Series whole = run_case(text, "restart-whole");
+    Case c = parse_case(text, "restart.toml");
+    const fs::path dir = testing::process_scratch("observables-");
+    c.run.output = (dir / "restart-first.h5").string();
+    c.run.checkpoint = (dir / "restart-first.checkpoint.h5").string();
+    c.run.t_end = 2.0;
+    Simulation first(build_system(c), c.model, c.integrator);
+    run_simulation(first, c.run, c.run_text);
+    const CheckpointData data = read_checkpoint(c.run.checkpoint);
+    const std::map<std::string, double> totals = observables_from_checkpoint(data);
+    EXPECT_EQ(totals.size(), 3u);  // floor.work, floor.heat, across
+    Simulation second(build_system(c), c.model, c.integrator, data.time);
+    StateLayout layout = second.layout();
+    Vector y(layout.size());
+    layout.positions(y.data()) = data.x;
+    layout.velocities(y.data()) = data.v;
+    layout.temperatures(y.data()) = data.T;
+    second.restart(data.time, y.data(), flows_from_checkpoint(data));
+    c.run.output = (dir / "restart-second.h5").string();
+    c.run.checkpoint = (dir / "restart-second.checkpoint.h5").string();
+    c.run.t_end = 4.0;
+    RunContinuation continuation;
+    continuation.first_step = data.step;
+    continuation.observables = totals;
+    run_simulation(second, c.run, c.run_text, {}, continuation);
+    const H5mdReader reader(c.run.output);
+    for (const char* name : {"floor.work", "floor.heat", "across"}) {
+        const double expected = last(whole, name);
+        EXPECT_GT(std::abs(totals.at(name)), 1e-3) << name << " had accumulated something by t = 2";
+        // The continued run restarts the integrator (its steps differ): the integrals agree to its tolerance.
+        EXPECT_NEAR(reader.observable(name).values.back(), expected, 1e-5 * std::max(1.0, std::abs(expected))) << name;
+    }
 }
 
 void expect_case_error(const std::string& observables, const std::string& expected) {

@@ -68,6 +68,12 @@ public:
     /// its energy flows were accounted at (ParticleModel::accepted_loads): call after every
     /// accepted step. Collective.
     void step_accepted(ParticleModel& model, double t);
+    /// Continues the cumulative observables of an earlier run (its totals by name, as
+    /// cumulative_names() names them; a missing name continues from 0): call after start().
+    void continue_from(const std::map<std::string, double>& totals);
+    /// The names of the observables that accumulate over a run: the groups' work and heat and
+    /// the mass fluxes (a checkpoint keeps them so that a restart continues them).
+    std::vector<std::string> cumulative_names() const;
     /// Every observable at (t, y), by name (the same on every process). Collective.
     std::map<std::string, double> values(ParticleModel& model, double t, const double* y) const;
 
@@ -84,6 +90,7 @@ private:
     std::vector<double> rates_;                 // group_rates at the last accepted step
     std::vector<double> work_, heat_;           // per group
     std::vector<double> sides_at_start_;        // [flux observable][particle id]
+    std::map<std::string, double> carried_flux_;  // mass fluxes of earlier runs, by name
     double last_time_ = 0.0;
 };
 

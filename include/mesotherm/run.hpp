@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,9 @@ struct RunHooks {
 /// Where a run starts: its time is the Simulation's; these continue a restarted run's numbering.
 struct RunContinuation {
     std::int64_t first_step = 0;     ///< H5MD step number of the starting state
+    /// The cumulative observables (groups' work and heat, mass fluxes) at the start, by name:
+    /// observables_from_checkpoint() of the checkpoint continued; empty: they start at 0.
+    std::map<std::string, double> observables;
 };
 
 /// How a run ended.
@@ -89,5 +93,11 @@ CheckpointData make_checkpoint(const Simulation& simulation, const std::string& 
 
 /// Energy flows stored in (and restored from) a checkpoint's extra values.
 EnergyFlows flows_from_checkpoint(const CheckpointData& data);
+
+/// The cumulative observables (groups' work and heat, mass fluxes) a checkpoint's extra values
+/// keep as `observable:<name>`, by name. Checkpoints written at the end of a run, every
+/// checkpoint_interval and on an answered stop keep them; those written after a solver failure
+/// or by the stop watchdog do not (a restart from one starts them at 0).
+std::map<std::string, double> observables_from_checkpoint(const CheckpointData& data);
 
 }  // namespace mesotherm

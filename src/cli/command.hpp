@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -98,9 +99,10 @@ std::string toml_string(const std::string& value);
 /// Shared by `run` and `restart` (run_command.cpp): @p first_step is the H5MD step of the
 /// starting state (a checkpoint's for restart), from which progress counts steps; when
 /// @p restarted, the summary says "mesotherm restart" and splits the energy budget into
-/// totals since the first start and changes since the restart.
+/// totals since the first start and changes since the restart; @p observables_at_start
+/// continues a checkpoint's cumulative observables (observables_from_checkpoint).
 int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet,
-                bool restarted = false);
+                bool restarted = false, const std::map<std::string, double>& observables_at_start = {});
 
 /// `mesotherm probe`: static properties of a case's potential (probe_command.cpp).
 Command add_probe_command(CLI::App& program);

@@ -84,7 +84,7 @@ int restart_run(const RestartOptions& options) {
     } catch (const Error& error) {
         throw InputError(options.checkpoint_path + ": " + error.what());
     }
-    return execute_run(*simulation, run_case, data.step, options.quiet, true);
+    return execute_run(*simulation, run_case, data.step, options.quiet, true, observables_from_checkpoint(data));
 }
 
 }  // namespace

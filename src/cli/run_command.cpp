@@ -214,7 +214,8 @@ std::string toml_string(const std::string& value) {
     return text + "\"";
 }
 
-int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet, bool restarted) {
+int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first_step, bool quiet, bool restarted,
+                const std::map<std::string, double>& observables_at_start) {
     const RunOptions& options = run_case.run;
     if (!(options.t_end > simulation.time()))
         throw InputError(fmt::format("{}: run.t_end = {} must lie after the start time {}", run_case.name,
@@ -238,6 +239,7 @@ int execute_run(Simulation& simulation, const Case& run_case, std::int64_t first
     const RunStart start{restarted, simulation.time(), first_step, simulation.flows()};
     RunContinuation continuation;
     continuation.first_step = first_step;
+    continuation.observables = observables_at_start;
     RunResult result;
     try {
         result = run_simulation(simulation, options, run_case.run_text, hooks, continuation);

@@ -24,6 +24,9 @@
 namespace mesotherm {
 namespace {
 
+/// Checkpoint extra values holding the cumulative observables (observables_from_checkpoint).
+constexpr const char* checkpoint_observable_prefix = "observable:";
+
 std::map<std::string, double> observables(const EnergyParts& e, const EnergyFlows& f) {
     return {{"kinetic_energy", e.kinetic},     {"potential_energy", e.potential},
             {"thermal_energy", e.thermal},     {"total_energy", e.total()},
@@ -195,6 +198,8 @@ public:
         CheckpointData data = make_checkpoint(sim_, case_text_, step_number());
         data.author = options_.author;
         data.observables = all_observables(sim_.energy(), sim_.flows());
+        for (const std::string& name : measures_.cumulative_names())
+            data.extra[std::string(checkpoint_observable_prefix) + name] = data.observables.at(name);
         on_root(sim_, [&] {
             try {
                 write_checkpoint(options_.checkpoint_path(), data);
@@ -299,6 +304,14 @@ CheckpointData make_checkpoint(const Simulation& sim, const std::string& case_te
     return checkpoint_of(sim, sim.time(), sim.state(), sim.flows(), case_text, step);
 }
 
+std::map<std::string, double> observables_from_checkpoint(const CheckpointData& data) {
+    std::map<std::string, double> totals;
+    const std::string prefix = checkpoint_observable_prefix;
+    for (const auto& [key, value] : data.extra)
+        if (key.compare(0, prefix.size(), prefix) == 0) totals[key.substr(prefix.size())] = value;
+    return totals;
+}
+
 EnergyFlows flows_from_checkpoint(const CheckpointData& data) {
     auto value = [&](const char* key) {
         const auto it = data.extra.find(key);
@@ -324,6 +337,7 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
     on_root(sim, [&] { lock.emplace(options.output); });  // before the writer truncates anything
     RunObservables measures(sim.model(), options.observables);
     measures.start(sim.model(), sim.time(), sim.state());
+    measures.continue_from(continuation.observables);
     RunRecorder recorder(sim, options, case_text, continuation.first_step, measures);
     BlowUpDetector detector(sim, recorder.step_number());
     const IntegratorWatch watch(sim, hooks.stop_requested, detector, measures);

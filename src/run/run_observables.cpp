@@ -102,6 +102,7 @@ void RunObservables::start(ParticleModel& model, double t, const double* y) {
     if (!group_names_.empty()) rates_ = group_rates(model, model.local_loads(y, t));
     work_.assign(group_names_.size(), 0.0);
     heat_.assign(group_names_.size(), 0.0);
+    carried_flux_.clear();
     sides_at_start_ = plane_sides(model, y);  // each particle on its owner, zero elsewhere
     model.sum_over_processes(sides_at_start_.data(), static_cast<int>(sides_at_start_.size()));
     last_time_ = t;
@@ -118,6 +119,30 @@ void RunObservables::step_accepted(ParticleModel& model, double t) {
     }
     rates_ = now;
     last_time_ = t;
+}
+
+void RunObservables::continue_from(const std::map<std::string, double>& totals) {
+    const auto total = [&](const std::string& name) {
+        const auto found = totals.find(name);
+        return found == totals.end() ? 0.0 : found->second;
+    };
+    for (std::size_t g = 0; g < group_names_.size(); ++g) {
+        work_[g] += total(group_names_[g] + ".work");
+        heat_[g] += total(group_names_[g] + ".heat");
+    }
+    for (const ObservableSpec& spec : specs_)
+        if (spec.kind == ObservableKind::MassFlux) carried_flux_[spec.name] = total(spec.name);
+}
+
+std::vector<std::string> RunObservables::cumulative_names() const {
+    std::vector<std::string> names;
+    for (const std::string& group : group_names_) {
+        names.push_back(group + ".work");
+        names.push_back(group + ".heat");
+    }
+    for (const ObservableSpec& spec : specs_)
+        if (spec.kind == ObservableKind::MassFlux) names.push_back(spec.name);
+    return names;
 }
 
 std::map<std::string, double> RunObservables::values(ParticleModel& model, double t, const double* y) const {
@@ -175,7 +200,10 @@ std::map<std::string, double> RunObservables::values(ParticleModel& model, doubl
     }
     for (std::size_t o = 0; o < specs_.size(); ++o) {
         const double* s = &sums[groups * group_stride + 2 * o];
-        out[specs_[o].name] = specs_[o].kind == ObservableKind::MassFlux ? s[0] : (s[0] > 0.0 ? s[1] / s[0] : 0.0);
+        const auto carried = carried_flux_.find(specs_[o].name);
+        out[specs_[o].name] = specs_[o].kind == ObservableKind::MassFlux
+                                  ? s[0] + (carried == carried_flux_.end() ? 0.0 : carried->second)
+                                  : (s[0] > 0.0 ? s[1] / s[0] : 0.0);
     }
     return out;
 }
