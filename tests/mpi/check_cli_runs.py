@@ -6,9 +6,9 @@
 np2, np3: the hot-floor case (tests/mpi/hot-floor.toml: viscous, conducting, held hot floor)
 on 1 process and on 2 or 3; the final positions and temperatures agree to an RMS below 1e-6
 of their spread, the energy budget (H(t) - H(0) minus the energy supplied through the
-boundaries) closes the same, and every observable of every frame (the groups' force, work,
+boundaries) closes the same, and every observable of every frame (restart: of the last frame) (the groups' force, work,
 heat, means and counts, the mass flux and the molten fraction) is the serial one to 1e-5. np2 also runs twice: the same process count gives the same bits. restart: the run stops at t = 1 on 2 processes and its
-checkpoint is continued on 3 to t = 2; the result is the serial run's to t = 2.
+checkpoint is continued on 3 to t = 2; the result, observables included, is the serial run's to t = 2.
 stop: SIGTERM to mpirun during a long run on 2 processes reaches both; they stop together at
 the next progress point, write the checkpoint of that state and finish the file.
 migrate: a flowing liquid slab (tests/mpi/flowing-slab.toml) on 2 processes, whose particles
@@ -53,9 +53,10 @@ def final_state(path):
         return x, T, (H[-1] - H[0]) - (supplied[-1] - supplied[0]), H[-1] - H[0]
 
 
-def observable_differences(serial, distributed):
-    """Observables of the two files that differ beyond 1e-5 of their scale (every frame). The states
-    agree to 1e-9 of their spread; a group's force sums contributions that nearly cancel (push.force_y
+def observable_differences(serial, distributed, last_only=False):
+    """Observables of the two files that differ beyond 1e-5 of their scale (every frame, or the
+    last with @p last_only: a continued run's file starts at its restart). The states agree to
+    1e-9 of their spread; a group's force sums contributions that nearly cancel (push.force_y
     differs by 1.05e-6 of its scale on 2 processes), the integrals follow the same steps."""
     differences = []
     with h5py.File(serial, "r") as s, h5py.File(distributed, "r") as d:
@@ -65,6 +66,8 @@ def observable_differences(serial, distributed):
         for name in names:
             b = d["observables"][name]["value"][()]
             a = s["observables"][name]["value"][: len(b)]  # the serial run may go on longer
+            if last_only:
+                a, b = s["observables"][name]["value"][-1:], b[-1:]
             scale = max(np.max(np.abs(a)), 1e-3)
             if a.shape != b.shape or not np.max(np.abs(a - b)) <= 1e-5 * scale:
                 differences.append(f"observable {name}: {a[-1]!r} serial, {b[-1]!r} distributed")
@@ -196,8 +199,8 @@ def main():
                 if not value < 1e-6]
     if not abs(budget_d - budget_s) < 1e-6 * abs(change_s):
         failures.append(f"the energy budget closes differently: residual {budget_d} against {budget_s}")
-    if mode in ("np2", "np3"):
-        failures += observable_differences(serial, distributed)
+    # After the restart the cumulative ones (work, heat, mass flux) continue from the checkpoint.
+    failures += observable_differences(serial, distributed, last_only=(mode == "restart"))
     if failures:
         sys.exit("; ".join(failures))
 
