@@ -573,7 +573,7 @@ ParticleLoads DistributedModel::local_loads(const double* y, double t) {
 ParticleLoads DistributedModel::accepted_loads() {
     Impl& m = *impl_;
     require(m.accepted_owned.size() == std::size_t(m.owned_layout.size()),
-            "distributed model: accepted_loads before the first accepted step (or after a re-cut)");
+            "distributed model: accepted_loads before the first accepted step");
     const std::vector<double> state = m.accepted_owned;
     return local_loads(state.data(), m.accepted_time);  // the local model's last evaluation, unless the ghosts changed
 }

@@ -56,7 +56,8 @@ RunObservables::RunObservables(const ParticleModel& model, std::vector<Observabl
                             spec.name));
         for (const char* taken : reserved_observable_names)
             require(spec.name != taken, fmt::format("observable '{}' is one every run writes", spec.name));
-        require(names.insert(spec.name).second, fmt::format("observable '{}' is named twice", spec.name));
+        require(names.insert(spec.name).second,
+                fmt::format("observable '{}' is named twice, or names a group", spec.name));
         require(spec.axis >= 0 && spec.axis < dim_,
                 fmt::format("observable '{}': axis {} is not one of the {} axes", spec.name, spec.axis, dim_));
     }
