@@ -85,9 +85,9 @@ output_interval = 20.0
     const double load = 5 * -0.2;
     EXPECT_EQ(last(s, "wall.count"), 5.0);
     EXPECT_EQ(last(s, "top.count"), 5.0);
-    EXPECT_NEAR(last(s, "wall.force_y"), load, 1e-4 * std::abs(load));
+    EXPECT_NEAR(last(s, "wall.force_y"), load, 1e-6 * std::abs(load));  // -1.00000000 at t = 60
     EXPECT_NEAR(last(s, "wall.force_x"), 0.0, 1e-9);
-    EXPECT_NEAR(last(s, "top.force_y"), 0.0, 1e-4 * std::abs(load));
+    EXPECT_NEAR(last(s, "top.force_y"), 0.0, 1e-6 * std::abs(load));
     EXPECT_EQ(last(s, "wall.work"), 0.0);  // held at rest: its force does no work
     EXPECT_EQ(last(s, "wall.mean_velocity_y"), 0.0);
     // Early on the block is still falling: the wall does not carry the load yet.
