@@ -291,6 +291,39 @@ observables = [{name = "across", kind = "mass_flux", axis = "x", at = 2.1}]
     }
 }
 
+// A run that fails (its step limit) checkpoints its last good state with the cumulative
+// observables as of that step, so that a restart from it continues them too.
+TEST(Observables, CheckpointAfterAFailureKeepsTheCumulativeOnes) {
+    Case c = parse_case(crystal + R"(thermal_velocity = {temperature = 0.2, seed = 5}
+[potential]
+mixing = "constant"
+alpha = 1.0
+[[group]]
+name = "floor"
+region = {hi = [inf, 0.5]}
+velocity = [0.5, 0.0]
+[integrator]
+method = "cvode-bdf"
+max_steps = 40
+[run]
+t_end = 50.0
+output_interval = 50.0
+observables = [{name = "across", kind = "mass_flux", axis = "x", at = 2.01}]
+)",
+                        "failing.toml");
+    const fs::path dir = testing::process_scratch("observables-");
+    c.run.output = (dir / "failing.h5").string();
+    c.run.checkpoint = (dir / "failing.checkpoint.h5").string();
+    Simulation sim(build_system(c), c.model, c.integrator);
+    EXPECT_THROW(run_simulation(sim, c.run, c.run_text), Error);
+    const CheckpointData data = read_checkpoint(c.run.checkpoint);
+    const std::map<std::string, double> totals = observables_from_checkpoint(data);
+    ASSERT_EQ(totals.size(), 3u);
+    EXPECT_GT(data.time, 0.02);  // the floor row, sliding at 0.5, has carried its particle at x = 2 past 2.01
+    EXPECT_NE(totals.at("floor.work"), 0.0);
+    EXPECT_GE(totals.at("across"), 1.0) << "t = " << data.time;
+}
+
 void expect_case_error(const std::string& observables, const std::string& expected) {
     const std::string text = crystal + "[[group]]\nname = \"wall\"\nregion = {hi = [inf, 0.5]}\n[run]\nobservables = " +
                              observables + "\n";

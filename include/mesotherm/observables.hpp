@@ -69,11 +69,12 @@ public:
     /// accepted step. Collective.
     void step_accepted(ParticleModel& model, double t);
     /// Continues the cumulative observables of an earlier run (its totals by name, as
-    /// cumulative_names() names them; a missing name continues from 0): call after start().
+    /// cumulative() gave them; a missing name continues from 0): call after start().
     void continue_from(const std::map<std::string, double>& totals);
-    /// The names of the observables that accumulate over a run: the groups' work and heat and
-    /// the mass fluxes (a checkpoint keeps them so that a restart continues them).
-    std::vector<std::string> cumulative_names() const;
+    /// The observables that accumulate over a run (the groups' work and heat, the mass fluxes:
+    /// a checkpoint keeps them so that a restart continues them) at the state @p y of the last
+    /// accepted step, without evaluating the model (the fluxes need the positions alone). Collective.
+    std::map<std::string, double> cumulative(const ParticleModel& model, const double* y) const;
     /// Every observable at (t, y), by name (the same on every process). Collective.
     std::map<std::string, double> values(ParticleModel& model, double t, const double* y) const;
 
@@ -82,6 +83,9 @@ private:
     std::vector<double> group_rates(ParticleModel& model, const ParticleLoads& loads) const;
     /// Per mass-flux observable and particle id: the plane images below the particle at @p y.
     std::vector<double> plane_sides(const ParticleModel& model, const double* y) const;
+    /// Per mass-flux observable: the net mass through its plane at @p y since the run started,
+    /// plus what earlier runs carried (summed over processes). Collective.
+    std::vector<double> mass_fluxes(const ParticleModel& model, const double* y) const;
 
     int dim_ = 0;
     std::vector<std::string> group_names_;

@@ -95,9 +95,8 @@ CheckpointData make_checkpoint(const Simulation& simulation, const std::string& 
 EnergyFlows flows_from_checkpoint(const CheckpointData& data);
 
 /// The cumulative observables (groups' work and heat, mass fluxes) a checkpoint's extra values
-/// keep as `observable:<name>`, by name. Checkpoints written at the end of a run, every
-/// checkpoint_interval and on an answered stop keep them; those written after a solver failure
-/// or by the stop watchdog do not (a restart from one starts them at 0).
+/// keep as `observable:<name>`, by name. Every checkpoint of run_simulation keeps them but the
+/// one the stop watchdog writes (RunHooks::on_unanswered_stop: a restart from it starts them at 0).
 std::map<std::string, double> observables_from_checkpoint(const CheckpointData& data);
 
 }  // namespace mesotherm

@@ -178,7 +178,7 @@ public:
         const std::string checkpoint = options_.checkpoint_path();
         try {
             const std::lock_guard<std::mutex> io(io_mutex_);
-            checkpoint_good_state(good);
+            checkpoint_good_state(good, true);
             message += fmt::format("; the last good state (t = {}, step {}) is checkpointed in {}", good.time, good.step,
                                    checkpoint);
         } catch (const Error& error) {
@@ -198,8 +198,7 @@ public:
         CheckpointData data = make_checkpoint(sim_, case_text_, step_number());
         data.author = options_.author;
         data.observables = all_observables(sim_.energy(), sim_.flows());
-        for (const std::string& name : measures_.cumulative_names())
-            data.extra[std::string(checkpoint_observable_prefix) + name] = data.observables.at(name);
+        keep_cumulative(data, measures_.cumulative(sim_.model(), sim_.state()));
         on_root(sim_, [&] {
             try {
                 write_checkpoint(options_.checkpoint_path(), data);
@@ -223,7 +222,7 @@ public:
         io_mutex_.lock();  // never unlocked: the process ends after this
         std::string error;
         try {
-            checkpoint_good_state(good);
+            checkpoint_good_state(good, false);  // no collective, no model call from this thread
         } catch (const Error& e) {
             error = std::string("the checkpoint of the last completed step failed: ") + e.what();
         }
@@ -246,10 +245,17 @@ private:
         return values;
     }
 
-    /// Checkpoints @p good (the caller holds io_mutex_).
-    void checkpoint_good_state(const GoodState& good) {
-        const CheckpointData data = checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step);
+    /// Checkpoints @p good (the caller holds io_mutex_), with the cumulative observables as of
+    /// that step when @p with_observables (collective: the run's thread only).
+    void checkpoint_good_state(const GoodState& good, bool with_observables) {
+        CheckpointData data = checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step);
+        if (with_observables) keep_cumulative(data, measures_.cumulative(sim_.model(), good.y.data()));
         on_root(sim_, [&] { write_checkpoint(options_.checkpoint_path(), data); });
+    }
+
+    /// Stores @p totals in @p data's extra values for observables_from_checkpoint.
+    static void keep_cumulative(CheckpointData& data, const std::map<std::string, double>& totals) {
+        for (const auto& [name, value] : totals) data.extra[std::string(checkpoint_observable_prefix) + name] = value;
     }
 
     /// Writes the case and @p statistics under /parameters and closes the file (the caller holds io_mutex_).

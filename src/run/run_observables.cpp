@@ -135,15 +135,42 @@ void RunObservables::continue_from(const std::map<std::string, double>& totals) 
         if (spec.kind == ObservableKind::MassFlux) carried_flux_[spec.name] = total(spec.name);
 }
 
-std::vector<std::string> RunObservables::cumulative_names() const {
-    std::vector<std::string> names;
-    for (const std::string& group : group_names_) {
-        names.push_back(group + ".work");
-        names.push_back(group + ".heat");
+std::vector<double> RunObservables::mass_fluxes(const ParticleModel& model, const double* y) const {
+    const System& system = model.system();
+    const std::vector<int>& ids = model.particle_ids();
+    const ConstMatrixMap x = model.layout().positions(y);
+    std::vector<double> fluxes;
+    for (const ObservableSpec& spec : specs_) {
+        if (spec.kind != ObservableKind::MassFlux) continue;
+        const double* start = &sides_at_start_[fluxes.size() * system.size()];
+        double mass = 0.0;
+        for (int k = 0; k < model.layout().particles; ++k)
+            mass += system.masses()[ids[k]] *
+                    (plane_images_below(system.box(), spec.axis, spec.at, x(spec.axis, k)) - start[ids[k]]);
+        fluxes.push_back(mass);
     }
+    model.sum_over_processes(fluxes.data(), static_cast<int>(fluxes.size()));
+    std::size_t k = 0;
+    for (const ObservableSpec& spec : specs_) {
+        if (spec.kind != ObservableKind::MassFlux) continue;
+        const auto carried = carried_flux_.find(spec.name);
+        if (carried != carried_flux_.end()) fluxes[k] += carried->second;
+        ++k;
+    }
+    return fluxes;
+}
+
+std::map<std::string, double> RunObservables::cumulative(const ParticleModel& model, const double* y) const {
+    std::map<std::string, double> totals;
+    for (std::size_t g = 0; g < group_names_.size(); ++g) {
+        totals[group_names_[g] + ".work"] = work_[g];
+        totals[group_names_[g] + ".heat"] = heat_[g];
+    }
+    const std::vector<double> fluxes = mass_fluxes(model, y);
+    std::size_t k = 0;
     for (const ObservableSpec& spec : specs_)
-        if (spec.kind == ObservableKind::MassFlux) names.push_back(spec.name);
-    return names;
+        if (spec.kind == ObservableKind::MassFlux) totals[spec.name] = fluxes[k++];
+    return totals;
 }
 
 std::map<std::string, double> RunObservables::values(ParticleModel& model, double t, const double* y) const {
@@ -165,23 +192,18 @@ std::map<std::string, double> RunObservables::values(ParticleModel& model, doubl
             for (int a = 0; a < dim_; ++a) s[2 + a] += v(a, k);
         }
     }
-    std::size_t flux_index = 0;
     for (std::size_t o = 0; o < specs_.size(); ++o) {
         const ObservableSpec& spec = specs_[o];
+        if (spec.kind != ObservableKind::MoltenFraction) continue;
         double* s = &sums[groups * group_stride + 2 * o];
         for (int k = 0; k < layout.particles; ++k) {
-            if (spec.kind == ObservableKind::MassFlux) {
-                const double crossed = plane_images_below(system.box(), spec.axis, spec.at, x(spec.axis, k)) -
-                                       sides_at_start_[flux_index * system.size() + ids[k]];
-                s[0] += system.masses()[ids[k]] * crossed;
-            } else if (spec.region.contains(folded(system.box(), x.col(k).data()).data(), dim_)) {
-                s[0] += 1.0;
-                if (pair_weight(model.options().potential, T[k]).value < 0.5) s[1] += 1.0;
-            }
+            if (!spec.region.contains(folded(system.box(), x.col(k).data()).data(), dim_)) continue;
+            s[0] += 1.0;
+            if (pair_weight(model.options().potential, T[k]).value < 0.5) s[1] += 1.0;
         }
-        if (spec.kind == ObservableKind::MassFlux) ++flux_index;
     }
     model.sum_over_processes(sums.data(), static_cast<int>(sums.size()));
+    const std::vector<double> fluxes = mass_fluxes(model, y);
     const std::vector<double> rates =
         group_names_.empty() ? std::vector<double>{} : group_rates(model, model.local_loads(y, t));
 
@@ -199,12 +221,11 @@ std::map<std::string, double> RunObservables::values(ParticleModel& model, doubl
             out[name + ".mean_velocity" + axis_suffix[a]] = count > 0.0 ? s[2 + a] / count : 0.0;
         }
     }
+    std::size_t flux_index = 0;
     for (std::size_t o = 0; o < specs_.size(); ++o) {
         const double* s = &sums[groups * group_stride + 2 * o];
-        const auto carried = carried_flux_.find(specs_[o].name);
-        out[specs_[o].name] = specs_[o].kind == ObservableKind::MassFlux
-                                  ? s[0] + (carried == carried_flux_.end() ? 0.0 : carried->second)
-                                  : (s[0] > 0.0 ? s[1] / s[0] : 0.0);
+        out[specs_[o].name] = specs_[o].kind == ObservableKind::MassFlux ? fluxes[flux_index++]
+                                                                         : (s[0] > 0.0 ? s[1] / s[0] : 0.0);
     }
     return out;
 }
