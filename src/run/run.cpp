@@ -17,11 +17,15 @@
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/checkpoint.hpp"
 #include "mesotherm/io/h5md_writer.hpp"
+#include "mesotherm/observables.hpp"
 #include "run/output_lock.hpp"
 #include "run/stop_watchdog.hpp"
 
 namespace mesotherm {
 namespace {
+
+/// Checkpoint extra values holding the cumulative observables (observables_from_checkpoint).
+constexpr const char* checkpoint_observable_prefix = "observable:";
 
 std::map<std::string, double> observables(const EnergyParts& e, const EnergyFlows& f) {
     return {{"kinetic_energy", e.kinetic},     {"potential_energy", e.potential},
@@ -94,9 +98,15 @@ struct FileIdentity {
 /// stop between advances (Simulation::set_stop_flag).
 class IntegratorWatch {
 public:
-    IntegratorWatch(Simulation& sim, const std::atomic<bool>* stop, BlowUpDetector& detector) : sim_(sim) {
+    IntegratorWatch(Simulation& sim, const std::atomic<bool>* stop, BlowUpDetector& detector,
+                    RunObservables& measures)
+        : sim_(sim) {
         sim_.set_stop_flag(stop);
-        sim_.set_step_check([&detector](double t, const double* y) { detector.check(t, y); });
+        // The blow-up check first: it fails on every process alike before the sums evaluate a bad state.
+        sim_.set_step_check([&detector, &measures, &sim](double t, const double* y) {
+            detector.check(t, y);
+            measures.step_accepted(sim.model(), t);
+        });
     }
     ~IntegratorWatch() {
         sim_.set_stop_flag(nullptr);
@@ -112,8 +122,9 @@ private:
 /// Writes frames and checkpoints for one run.
 class RunRecorder {
 public:
-    RunRecorder(Simulation& sim, const RunOptions& options, const std::string& case_text, std::int64_t first_step)
-        : sim_(sim), options_(options), case_text_(case_text), first_step_(first_step) {
+    RunRecorder(Simulation& sim, const RunOptions& options, const std::string& case_text, std::int64_t first_step,
+                const RunObservables& measures)
+        : sim_(sim), options_(options), case_text_(case_text), measures_(measures), first_step_(first_step) {
         on_root(sim_, [&] {
             writer_.emplace(options.output, sim.system().box(), sim.system().masses(),
                             writer_options(case_text, options.author));
@@ -132,13 +143,14 @@ public:
         const std::vector<ParticleScalarField> fields = particle_scalars();
         const EnergyParts energy = sim_.energy();
         const EnergyFlows flows = sim_.flows();
+        const std::map<std::string, double> values = all_observables(energy, flows);
         on_root(sim_, [&] {
             const StateLayout layout{sim_.system().dim(), sim_.system().size()};
             const Matrix x = layout.positions(whole.data()), v = layout.velocities(whole.data());
             const Vector T = layout.temperatures(whole.data());
             writer_->append_frame(step_number(), sim_.time(), x, v, T, options_.write_forces ? &forces : nullptr,
                                   &fields);
-            writer_->append_observables(step_number(), sim_.time(), observables(energy, flows));
+            writer_->append_observables(step_number(), sim_.time(), values);
             writer_->flush();
             require_output_in_place();
         });
@@ -166,7 +178,7 @@ public:
         const std::string checkpoint = options_.checkpoint_path();
         try {
             const std::lock_guard<std::mutex> io(io_mutex_);
-            checkpoint_good_state(good);
+            checkpoint_good_state(good, true);
             message += fmt::format("; the last good state (t = {}, step {}) is checkpointed in {}", good.time, good.step,
                                    checkpoint);
         } catch (const Error& error) {
@@ -185,7 +197,8 @@ public:
         const std::lock_guard<std::mutex> io(io_mutex_);
         CheckpointData data = make_checkpoint(sim_, case_text_, step_number());
         data.author = options_.author;
-        data.observables = observables(sim_.energy(), sim_.flows());
+        data.observables = all_observables(sim_.energy(), sim_.flows());
+        keep_cumulative(data, measures_.cumulative(sim_.model(), sim_.state()));
         on_root(sim_, [&] {
             try {
                 write_checkpoint(options_.checkpoint_path(), data);
@@ -209,7 +222,7 @@ public:
         io_mutex_.lock();  // never unlocked: the process ends after this
         std::string error;
         try {
-            checkpoint_good_state(good);
+            checkpoint_good_state(good, false);  // no collective, no model call from this thread
         } catch (const Error& e) {
             error = std::string("the checkpoint of the last completed step failed: ") + e.what();
         }
@@ -225,10 +238,24 @@ public:
     std::int64_t frames() const { return frames_; }
 
 private:
-    /// Checkpoints @p good (the caller holds io_mutex_).
-    void checkpoint_good_state(const GoodState& good) {
-        const CheckpointData data = checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step);
+    /// The energies and flows with the run's measures (groups, planes, regions) now. Collective.
+    std::map<std::string, double> all_observables(const EnergyParts& energy, const EnergyFlows& flows) {
+        std::map<std::string, double> values = observables(energy, flows);
+        values.merge(measures_.values(sim_.model(), sim_.time(), sim_.state()));
+        return values;
+    }
+
+    /// Checkpoints @p good (the caller holds io_mutex_), with the cumulative observables as of
+    /// that step when @p with_observables (collective: the run's thread only).
+    void checkpoint_good_state(const GoodState& good, bool with_observables) {
+        CheckpointData data = checkpoint_of(sim_, good.time, good.y.data(), good.flows, case_text_, good.step);
+        if (with_observables) keep_cumulative(data, measures_.cumulative(sim_.model(), good.y.data()));
         on_root(sim_, [&] { write_checkpoint(options_.checkpoint_path(), data); });
+    }
+
+    /// Stores @p totals in @p data's extra values for observables_from_checkpoint.
+    static void keep_cumulative(CheckpointData& data, const std::map<std::string, double>& totals) {
+        for (const auto& [name, value] : totals) data.extra[std::string(checkpoint_observable_prefix) + name] = value;
     }
 
     /// Writes the case and @p statistics under /parameters and closes the file (the caller holds io_mutex_).
@@ -268,6 +295,7 @@ private:
     Simulation& sim_;
     const RunOptions& options_;
     const std::string& case_text_;
+    const RunObservables& measures_;
     std::mutex io_mutex_;  // the stop watchdog's thread may take the output over
     SolverStatistics stats_at_last_frame_;
     std::int64_t first_step_;
@@ -280,6 +308,14 @@ private:
 
 CheckpointData make_checkpoint(const Simulation& sim, const std::string& case_text, std::int64_t step) {
     return checkpoint_of(sim, sim.time(), sim.state(), sim.flows(), case_text, step);
+}
+
+std::map<std::string, double> observables_from_checkpoint(const CheckpointData& data) {
+    std::map<std::string, double> totals;
+    const std::string prefix = checkpoint_observable_prefix;
+    for (const auto& [key, value] : data.extra)
+        if (key.compare(0, prefix.size(), prefix) == 0) totals[key.substr(prefix.size())] = value;
+    return totals;
 }
 
 EnergyFlows flows_from_checkpoint(const CheckpointData& data) {
@@ -305,9 +341,12 @@ RunResult run_simulation(Simulation& sim, const RunOptions& options, const std::
     const auto wall_start = std::chrono::steady_clock::now();
     std::optional<OutputLock> lock;
     on_root(sim, [&] { lock.emplace(options.output); });  // before the writer truncates anything
-    RunRecorder recorder(sim, options, case_text, continuation.first_step);
+    RunObservables measures(sim.model(), options.observables);
+    measures.start(sim.model(), sim.time(), sim.state());
+    measures.continue_from(continuation.observables);
+    RunRecorder recorder(sim, options, case_text, continuation.first_step, measures);
     BlowUpDetector detector(sim, recorder.step_number());
-    const IntegratorWatch watch(sim, hooks.stop_requested, detector);
+    const IntegratorWatch watch(sim, hooks.stop_requested, detector, measures);
     StopArbiter arbiter;
     // Declared after what it uses, so it stops before they go.
     std::unique_ptr<StopWatchdog> watchdog;
