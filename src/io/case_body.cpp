@@ -144,8 +144,6 @@ Shape read_shape(SectionReader& table, int dim) {
     return shape;
 }
 
-TomlValue vector_value(const Vec3& x, int dim) { return toml_array(x, static_cast<std::size_t>(dim)); }
-
 TomlValue shape_value(const Shape& s) {
     TomlValue::table_type table;
     table["kind"] = TomlValue(shape_kind_name(s.kind, s.dim));
