@@ -2,6 +2,7 @@
 /// @file model_options.hpp
 /// @brief The physics of a run as plain structs: potential, dissipation, heat, group conditions.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -9,23 +10,56 @@
 #include "mesotherm/physics/dissipation_params.hpp"
 #include "mesotherm/physics/heat_params.hpp"
 #include "mesotherm/physics/potential_params.hpp"
+#include "mesotherm/time_function.hpp"
 #include "mesotherm/types.hpp"
 
 namespace mesotherm {
 
 /// What a named group of particles is held at or pushed with.
 ///
-/// A held velocity makes the group prescribed: its velocities stay at @p velocity (their
-/// rates are zero, their positions move with it), whatever forces act on it. A held
-/// temperature makes the group a heat reservoir (heater or cooler). An external force acts
-/// on every free particle of the group (on prescribed particles it is taken up by the holder).
+/// A held velocity makes the group prescribed on the axes in @p hold_axes (all, by default):
+/// those velocity components follow the prescribed value (their rates are its time derivative,
+/// their positions move with it), whatever forces act on them; the other components move
+/// freely under the forces, the group's force included. A held temperature makes the group a
+/// heat reservoir (heater or cooler). An external force acts on every free component of the
+/// group's particles (on prescribed components it is taken up by the holder). Each prescribed
+/// value is constant, or follows its schedule (piecewise-linear in t) when that is not empty.
 struct GroupCondition {
     std::string group;                   ///< name of a System group
-    bool hold_velocity = false;          ///< true: the group's velocities are prescribed
-    Vec3 velocity = Vec3::Zero();        ///< the prescribed velocity (used when hold_velocity)
+    bool hold_velocity = false;          ///< true: the group's velocities are prescribed (on hold_axes)
+    Vec3 velocity = Vec3::Zero();        ///< the prescribed velocity (used when hold_velocity); 0 on free axes
+    /// The axes whose velocity component hold_velocity prescribes (x, y, z); the others are free.
+    std::array<bool, 3> hold_axes{{true, true, true}};
+    VectorTimeFunction velocity_schedule;  ///< non-empty: the prescribed velocity as a function of t
     bool hold_temperature = false;       ///< true: the group is a heat reservoir
     double temperature = 0.0;            ///< the reservoir temperature (>= 0, used when hold_temperature)
+    TimeFunction temperature_schedule;   ///< non-empty: the reservoir temperature as a function of t
     Vec3 force = Vec3::Zero();           ///< external force per particle
+    VectorTimeFunction force_schedule;   ///< non-empty: the force per particle as a function of t
+
+    /// The prescribed velocity at @p t (velocity, or its schedule's value).
+    Vec3 velocity_at(double t) const { return velocity_schedule.empty() ? velocity : velocity_schedule.value(t); }
+    /// d/dt of the prescribed velocity at @p t.
+    Vec3 velocity_rate_at(double t) const {
+        return velocity_schedule.empty() ? Vec3::Zero() : Vec3(velocity_schedule.rate(t));
+    }
+    /// The reservoir temperature at @p t.
+    double temperature_at(double t) const {
+        return temperature_schedule.empty() ? temperature : temperature_schedule.value(t);
+    }
+    /// d/dt of the reservoir temperature at @p t.
+    double temperature_rate_at(double t) const {
+        return temperature_schedule.empty() ? 0.0 : temperature_schedule.rate(t);
+    }
+    /// The force per particle at @p t.
+    Vec3 force_at(double t) const { return force_schedule.empty() ? force : force_schedule.value(t); }
+    /// True when the group applies a force at some time.
+    bool has_force() const {
+        if (force_schedule.empty()) return !force.isZero(0.0);
+        for (const Vec3& f : force_schedule.values)
+            if (!f.isZero(0.0)) return true;
+        return false;
+    }
 };
 
 /// How the block preconditioner (GMRES) solves its velocity and temperature blocks.
@@ -78,6 +112,8 @@ struct ModelOptions {
     DissipationParams dissipation;       ///< the dissipation function (used when dissipation_enabled)
     HeatParams heat;                     ///< heat.conductivity = 0 switches conduction off
     std::vector<GroupCondition> conditions;  ///< held velocities, reservoirs and external forces, per group
+    /// A body force per unit mass (gravity-like): F_i = m_i g on every free velocity component.
+    Vec3 gravity = Vec3::Zero();
     double skin = 0.3;                   ///< Verlet skin of the neighbour list, in units of r0
     /// IMEX split: true puts the kinematics x' = v into the implicit part with the dissipation
     /// (the fast damped [x, v] subsystem is then solved implicitly as a whole); false keeps it

@@ -62,6 +62,15 @@ void hash_system(KeyHash& h, const System& s) {
     }
 }
 
+// A vector schedule's knots.
+void hash_schedule(KeyHash& h, const VectorTimeFunction& schedule) {
+    h.integer(static_cast<std::int64_t>(schedule.times.size()));
+    for (std::size_t k = 0; k < schedule.times.size(); ++k) {
+        h.real(schedule.times[k]);
+        h.vec3(schedule.values[k]);
+    }
+}
+
 // Every field of ModelOptions: a field added there must be added here (docs/comparing.md).
 void hash_model(KeyHash& h, const ModelOptions& m) {
     const PotentialParams& p = m.potential;
@@ -85,7 +94,16 @@ void hash_model(KeyHash& h, const ModelOptions& m) {
         h.integer(c.hold_temperature);
         h.real(c.temperature);
         h.vec3(c.force);
+        for (bool held : c.hold_axes) h.integer(held);
+        hash_schedule(h, c.velocity_schedule);
+        hash_schedule(h, c.force_schedule);
+        h.integer(static_cast<std::int64_t>(c.temperature_schedule.times.size()));
+        for (std::size_t k = 0; k < c.temperature_schedule.times.size(); ++k) {
+            h.real(c.temperature_schedule.times[k]);
+            h.real(c.temperature_schedule.values[k]);
+        }
     }
+    h.vec3(m.gravity);
     h.real(m.skin);
     h.integer(m.implicit_kinematics);
     h.integer(m.amg_cycles);

@@ -1,4 +1,7 @@
+#include <array>
 #include <cmath>
+#include <optional>
+#include <type_traits>
 #include <set>
 #include <string>
 #include <vector>
@@ -41,6 +44,108 @@ Region read_region(SectionReader& group, int dim) {
 // The entry being read is the last of Case::groups.
 GroupSpec& current(Case& c) { return c.groups.back(); }
 
+constexpr const char* axis_names[] = {"x", "y", "z"};
+
+// hold_axes = ["x", ...]: distinct names of axes of the system, at least one.
+std::array<bool, 3> read_hold_axes(SectionReader& group, int dim) {
+    const std::vector<std::string> names = group.texts("hold_axes", {});
+    if (names.empty()) group.fail("hold_axes", "names no axis (give at least one of \"x\", \"y\"" +
+                                                   std::string(dim == 3 ? ", \"z\")" : ")"));
+    std::array<bool, 3> held{{false, false, false}};
+    for (const std::string& name : names) {
+        int axis = 0;
+        while (axis < dim && name != axis_names[axis]) ++axis;
+        if (axis == dim)
+            group.fail("hold_axes", "unknown axis \"" + name + "\" in " + std::to_string(dim) + "D (known: " +
+                                        (dim == 3 ? "x, y, z)" : "x, y)"));
+        if (held[std::size_t(axis)]) group.fail("hold_axes", "axis \"" + name + "\" is named twice");
+        held[std::size_t(axis)] = true;
+    }
+    return held;
+}
+
+// One number, or a D-vector given as an array of D numbers, from a TOML value.
+double scalar_entry(SectionReader& table, const std::string& key, const TomlValue& value) {
+    if (value.is_floating()) return value.as_floating();
+    if (value.is_integer()) return static_cast<double>(value.as_integer());
+    table.fail(key, "expected numbers");
+}
+
+Vec3 vector_entry(SectionReader& table, const std::string& key, const TomlValue& value, int dim) {
+    if (!value.is_array() || static_cast<int>(value.as_array().size()) != dim)
+        table.fail(key, "each value needs " + std::to_string(dim) + " numbers in " + std::to_string(dim) + "D");
+    Vec3 vector = Vec3::Zero();
+    for (int axis = 0; axis < dim; ++axis) vector[axis] = scalar_entry(table, key, value.as_array()[axis]);
+    return vector;
+}
+
+// {t = [t0, t1, ...], values = [...]}: knot times strictly increasing, one value per time
+// (a number, or with @p dim > 0 an array of dim numbers).
+template <class Value>
+PiecewiseLinear<Value> read_schedule(SectionReader& group, const std::string& key, int dim) {
+    SectionReader table = group.table(key);
+    PiecewiseLinear<Value> schedule;
+    schedule.times = table.reals("t", {});
+    const TomlValue* values = table.raw("values");
+    table.finish();
+    if (schedule.times.empty()) table.fail("t", "needs at least one knot time");
+    if (values == nullptr || !values->is_array()) table.fail("values", "needs an array with one value per time");
+    for (const TomlValue& entry : values->as_array()) {
+        if constexpr (std::is_same_v<Value, double>)
+            schedule.values.push_back(scalar_entry(table, "values", entry));
+        else
+            schedule.values.push_back(vector_entry(table, "values", entry, dim));
+    }
+    if (schedule.values.size() != schedule.times.size())
+        table.fail("values", "has " + std::to_string(schedule.values.size()) + " values for " +
+                                 std::to_string(schedule.times.size()) + " times");
+    for (std::size_t k = 1; k < schedule.times.size(); ++k)
+        if (!(schedule.times[k] > schedule.times[k - 1])) table.fail("t", "knot times must strictly increase");
+    for (const double time : schedule.times)
+        if (time < 0.0) table.fail("t", "knot times must be >= 0 (a run starts at t = 0)");
+    return schedule;
+}
+
+// {from = start value, time = duration}: linear from `from` at t = 0 to @p end at t = time.
+template <class Value>
+PiecewiseLinear<Value> read_ramp(SectionReader& group, const std::string& key, const Value& end, int dim) {
+    SectionReader table = group.table(key);
+    const TomlValue* from = table.raw("from");
+    const double duration = table.real("time", 0.0, Range::positive());
+    table.finish();
+    if (from == nullptr) table.fail("from", "the ramp needs its start value");
+    if (!table.has("time")) table.fail("time", "the ramp needs its duration (> 0)");
+    Value start{};
+    if constexpr (std::is_same_v<Value, double>)
+        start = scalar_entry(table, "from", *from);
+    else
+        start = vector_entry(table, "from", *from, dim);
+    return PiecewiseLinear<Value>::ramp(start, end, duration);
+}
+
+// A schedule as {t = [...], values = [...]}.
+template <class Value>
+TomlValue schedule_value(const PiecewiseLinear<Value>& schedule, int dim) {
+    TomlValue::table_type table;
+    table["t"] = toml_array(schedule.times, schedule.times.size());
+    TomlValue::array_type values;
+    for (const Value& value : schedule.values) {
+        if constexpr (std::is_same_v<Value, double>)
+            values.emplace_back(value);
+        else
+            values.push_back(toml_array(value, static_cast<std::size_t>(dim)));
+    }
+    table["values"] = TomlValue(values);
+    return TomlValue(table);
+}
+
+// Writers of a schedule key: the schedule when there is one.
+template <class Value>
+std::optional<TomlValue> written_schedule(const PiecewiseLinear<Value>& schedule, int dim) {
+    if (schedule.empty()) return std::nullopt;
+    return schedule_value(schedule, dim);
+}
+
 // A D-vector as a TOML array; unbounded region sides as -inf / inf.
 TomlValue vector_value(const Vec3& vector, int dim) {
     TomlValue::array_type entries;
@@ -49,6 +154,22 @@ TomlValue vector_value(const Vec3& vector, int dim) {
         entries.emplace_back(x <= -1e300 ? -INFINITY : x >= 1e300 ? INFINITY : x);
     }
     return TomlValue(entries);
+}
+
+// hold_axes needs a held velocity, and a velocity has no entry on a free axis.
+void check_held_axes(SectionReader& group, const GroupCondition& condition, int dim) {
+    const bool all = condition.hold_axes[0] && condition.hold_axes[1] && condition.hold_axes[2];
+    if (all) return;
+    if (!condition.hold_velocity) group.fail("hold_axes", "needs `velocity` or `velocity_table` (the held value)");
+    const auto free_entry = [&](const Vec3& velocity) {
+        for (int axis = 0; axis < dim; ++axis)
+            if (!condition.hold_axes[std::size_t(axis)] && velocity[axis] != 0.0) return true;
+        return false;
+    };
+    bool moves_free_axis = free_entry(condition.velocity);
+    for (const Vec3& velocity : condition.velocity_schedule.values) moves_free_axis = moves_free_axis || free_entry(velocity);
+    if (moves_free_axis)
+        group.fail("hold_axes", "the held velocity has a non-zero entry on a free axis (write 0 there)");
 }
 
 }  // namespace
@@ -87,7 +208,7 @@ std::vector<OptionSpec> group_options() {
                       },
                       [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
                           const GroupCondition& condition = c.groups[k].condition;
-                          if (!condition.hold_velocity) return std::nullopt;
+                          if (!condition.hold_velocity || !condition.velocity_schedule.empty()) return std::nullopt;
                           return vector_value(condition.velocity, c.system.dimension);
                       }),
         custom_option(g, "temperature", "number", "not held", ">= 0",
@@ -99,7 +220,7 @@ std::vector<OptionSpec> group_options() {
                       },
                       [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
                           const GroupCondition& condition = c.groups[k].condition;
-                          if (!condition.hold_temperature) return std::nullopt;
+                          if (!condition.hold_temperature || !condition.temperature_schedule.empty()) return std::nullopt;
                           return TomlValue(condition.temperature);
                       }),
         custom_option(g, "force", "array of D numbers", "none", "finite",
@@ -108,9 +229,109 @@ std::vector<OptionSpec> group_options() {
                           if (group.has("force")) current(c).condition.force = read_vector(group, "force", c.system.dimension);
                       },
                       [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
-                          const Vec3& force = c.groups[k].condition.force;
-                          if (force.isZero(0.0)) return std::nullopt;
-                          return vector_value(force, c.system.dimension);
+                          const GroupCondition& condition = c.groups[k].condition;
+                          if (condition.force.isZero(0.0) || !condition.force_schedule.empty()) return std::nullopt;
+                          return vector_value(condition.force, c.system.dimension);
+                      }),
+        custom_option(g, "hold_axes", "array of strings", "all axes", "distinct names of `\"x\"`, `\"y\"`, `\"z\"` (3D)",
+                      "the axes on which `velocity` (or `velocity_table`) is held; the other components move freely "
+                      "under the forces (`force` included). Their `velocity` entries must be 0",
+                      "[\"x\"]",
+                      [](SectionReader& group, Case& c) {
+                          if (group.has("hold_axes"))
+                              current(c).condition.hold_axes = read_hold_axes(group, c.system.dimension);
+                      },
+                      [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+                          const GroupCondition& condition = c.groups[k].condition;
+                          if (!condition.hold_velocity) return std::nullopt;
+                          TomlValue::array_type names;
+                          for (int axis = 0; axis < c.system.dimension; ++axis)
+                              if (condition.hold_axes[std::size_t(axis)]) names.emplace_back(axis_names[axis]);
+                          if (static_cast<int>(names.size()) == c.system.dimension) return std::nullopt;
+                          return TomlValue(names);
+                      }),
+        custom_option(g, "velocity_ramp", "table `{from = [...], time = t1}`", "none", "D numbers; time > 0",
+                      "the held velocity goes linearly from `from` at t = 0 to `velocity` at t = `time`, then stays "
+                      "(resolved as its two-knot `velocity_table`)",
+                      "{from = [0.0, 0.0], time = 2.0}",
+                      [](SectionReader& group, Case& c) {
+                          GroupCondition& condition = current(c).condition;
+                          if (!group.has("velocity_ramp")) return;
+                          if (!condition.hold_velocity) group.fail("velocity_ramp", "needs `velocity` (the end value)");
+                          condition.velocity_schedule =
+                              read_ramp(group, "velocity_ramp", condition.velocity, c.system.dimension);
+                      },
+                      [](const Case&, std::size_t) { return std::optional<TomlValue>(); }),
+        custom_option(g, "velocity_table", "table `{t = [...], values = [[...], ...]}`", "none",
+                      "t strictly increasing, >= 0; one D-vector per time",
+                      "held velocity piecewise-linear in t through the knots (the first value before the first "
+                      "time, the last after the last); instead of `velocity`",
+                      "{t = [0.0, 1.0, 3.0], values = [[0.0, 0.0], [0.5, 0.0], [0.5, 0.0]]}",
+                      [](SectionReader& group, Case& c) {
+                          GroupCondition& condition = current(c).condition;
+                          if (!group.has("velocity_table")) return;
+                          if (group.has("velocity")) group.fail("velocity_table", "give `velocity` or `velocity_table`, not both");
+                          condition.velocity_schedule = read_schedule<Vec3>(group, "velocity_table", c.system.dimension);
+                          condition.hold_velocity = true;
+                          condition.velocity = condition.velocity_schedule.values.back();
+                      },
+                      [](const Case& c, std::size_t k) {
+                          return written_schedule(c.groups[k].condition.velocity_schedule, c.system.dimension);
+                      }),
+        custom_option(g, "temperature_ramp", "table `{from = T0, time = t1}`", "none", "from >= 0; time > 0",
+                      "the reservoir temperature goes linearly from `from` at t = 0 to `temperature` at t = `time`, "
+                      "then stays (resolved as its two-knot `temperature_table`)",
+                      "{from = 0.1, time = 5.0}",
+                      [](SectionReader& group, Case& c) {
+                          GroupCondition& condition = current(c).condition;
+                          if (!group.has("temperature_ramp")) return;
+                          if (!condition.hold_temperature)
+                              group.fail("temperature_ramp", "needs `temperature` (the end value)");
+                          condition.temperature_schedule = read_ramp(group, "temperature_ramp", condition.temperature, 0);
+                          if (condition.temperature_schedule.values.front() < 0.0)
+                              group.fail("temperature_ramp", "from must be >= 0");
+                      },
+                      [](const Case&, std::size_t) { return std::optional<TomlValue>(); }),
+        custom_option(g, "temperature_table", "table `{t = [...], values = [...]}`", "none",
+                      "t strictly increasing, >= 0; values >= 0",
+                      "reservoir temperature piecewise-linear in t through the knots; instead of `temperature`",
+                      "{t = [0.0, 10.0], values = [0.1, 0.5]}",
+                      [](SectionReader& group, Case& c) {
+                          GroupCondition& condition = current(c).condition;
+                          if (!group.has("temperature_table")) return;
+                          if (group.has("temperature"))
+                              group.fail("temperature_table", "give `temperature` or `temperature_table`, not both");
+                          condition.temperature_schedule = read_schedule<double>(group, "temperature_table", 0);
+                          for (const double T : condition.temperature_schedule.values)
+                              if (T < 0.0) group.fail("temperature_table", "every value must be >= 0");
+                          condition.hold_temperature = true;
+                          condition.temperature = condition.temperature_schedule.values.back();
+                      },
+                      [](const Case& c, std::size_t k) { return written_schedule(c.groups[k].condition.temperature_schedule, 0); }),
+        custom_option(g, "force_ramp", "table `{from = [...], time = t1}`", "none", "D numbers; time > 0",
+                      "the force goes linearly from `from` at t = 0 to `force` at t = `time`, then stays "
+                      "(resolved as its two-knot `force_table`)",
+                      "{from = [0.0, 0.0], time = 2.0}",
+                      [](SectionReader& group, Case& c) {
+                          GroupCondition& condition = current(c).condition;
+                          if (!group.has("force_ramp")) return;
+                          if (!group.has("force")) group.fail("force_ramp", "needs `force` (the end value)");
+                          condition.force_schedule = read_ramp(group, "force_ramp", condition.force, c.system.dimension);
+                      },
+                      [](const Case&, std::size_t) { return std::optional<TomlValue>(); }),
+        custom_option(g, "force_table", "table `{t = [...], values = [[...], ...]}`", "none",
+                      "t strictly increasing, >= 0; one D-vector per time",
+                      "external force per free particle, piecewise-linear in t through the knots; instead of `force`",
+                      "{t = [0.0, 5.0], values = [[0.0, 0.0], [0.0, -0.2]]}",
+                      [](SectionReader& group, Case& c) {
+                          GroupCondition& condition = current(c).condition;
+                          if (!group.has("force_table")) return;
+                          if (group.has("force")) group.fail("force_table", "give `force` or `force_table`, not both");
+                          condition.force_schedule = read_schedule<Vec3>(group, "force_table", c.system.dimension);
+                          condition.force = condition.force_schedule.values.back();
+                      },
+                      [](const Case& c, std::size_t k) {
+                          return written_schedule(c.groups[k].condition.force_schedule, c.system.dimension);
                       }),
     };
 }
@@ -126,6 +347,7 @@ void read_group_array(const CaseDocument& document, Case& result) {
         result.groups.emplace_back();
         read_declared_options("group", group, result);
         group.finish();
+        check_held_axes(group, result.groups.back().condition, result.system.dimension);
         const std::string& name = result.groups.back().condition.group;
         if (name.empty()) group.fail("name", "every [[group]] needs a name");
         for (std::size_t other = 0; other + 1 < result.groups.size(); ++other)

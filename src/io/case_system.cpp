@@ -245,6 +245,24 @@ std::vector<OptionSpec> system_options() {
                       "random Gaussian initial velocities, total momentum removed, scaled so that (1/N) sum m v^2 = "
                       "D T, or so the RMS speed is u. Same seed, same velocities",
                       "{temperature = 0.1, seed = 7}", read_thermal_velocity, thermal_velocity_value),
+        custom_option(s, "gravity", "array of D numbers", "none", "finite",
+                      "body force per unit mass: F = m g on every free velocity component of every particle "
+                      "(its work is external work in the energy balance)",
+                      "[0.0, -0.01]",
+                      [](SectionReader& section, Case& c) {
+                          if (!section.has("gravity")) return;
+                          const std::vector<double> g = section.reals("gravity", {});
+                          if (static_cast<int>(g.size()) != c.system.dimension)
+                              section.fail("gravity", "needs " + std::to_string(c.system.dimension) + " entries in " +
+                                                          std::to_string(c.system.dimension) + "D, got " +
+                                                          std::to_string(g.size()));
+                          c.model.gravity = Vec3::Zero();
+                          for (int axis = 0; axis < c.system.dimension; ++axis) c.model.gravity[axis] = g[std::size_t(axis)];
+                      },
+                      [](const Case& c, std::size_t) -> std::optional<TomlValue> {
+                          if (c.model.gravity.isZero(0.0)) return std::nullopt;
+                          return toml_array(c.model.gravity, static_cast<std::size_t>(c.system.dimension));
+                      }),
     };
     for (OptionSpec& option : options)
         if (option.key == "initial_state" || option.key == "lattice") option.takes_text = true;

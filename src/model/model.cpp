@@ -52,12 +52,23 @@ void ModelOptions::validate() const {
             "model: rebalance_ghost_growth must be 0 (never) or above 1, got " + std::to_string(rebalance_ghost_growth));
     require(std::isfinite(compact_block_radius) && compact_block_radius >= 1.0,
             "model: compact_block_radius must be >= 1 (units of r0), got " + std::to_string(compact_block_radius));
+    require(gravity.allFinite(), "model: gravity must be finite");
     for (const GroupCondition& c : conditions) {
         require(!c.group.empty(), "group condition: the group has no name");
-        require(c.velocity.allFinite() && c.force.allFinite(),
-                "group '" + c.group + "': velocity and force must be finite");
+        const std::string name = "group '" + c.group + "'";
+        require(c.velocity.allFinite() && c.force.allFinite(), name + ": velocity and force must be finite");
         require(!c.hold_temperature || (std::isfinite(c.temperature) && c.temperature >= 0.0),
-                "group '" + c.group + "': held temperature must be finite and non-negative");
+                name + ": held temperature must be finite and non-negative");
+        c.velocity_schedule.validate(name + ": velocity schedule");
+        c.temperature_schedule.validate(name + ": temperature schedule");
+        c.force_schedule.validate(name + ": force schedule");
+        for (double T : c.temperature_schedule.values)
+            require(T >= 0.0, name + ": a scheduled temperature is negative");
+        require(c.velocity_schedule.empty() || c.hold_velocity, name + ": a velocity schedule needs hold_velocity");
+        require(c.temperature_schedule.empty() || c.hold_temperature,
+                name + ": a temperature schedule needs hold_temperature");
+        require(!c.hold_velocity || c.hold_axes[0] || c.hold_axes[1] || c.hold_axes[2],
+                name + ": hold_velocity holds no axis");
     }
 }
 
@@ -76,21 +87,16 @@ Model::Impl::Impl(const System& sys, const ModelOptions& opts, const std::vector
     }
     require(particle_ids.size() == std::size_t(n), "model: one particle id per particle");
     owned = n;
-    held_velocity.assign(n, 0);
-    held_temperature.assign(n, 0);
-    held_velocity_value = Matrix::Zero(dim, n);
-    held_temperature_value = Vector::Zero(n);
+    velocity_holder.assign(std::size_t(n) * dim, -1);
+    temperature_holder.assign(std::size_t(n), -1);
     capacity = Vector::Constant(n, options.heat.capacity);
-    for (const GroupCondition& c : options.conditions) {
+    for (std::size_t k = 0; k < options.conditions.size(); ++k) {
+        const GroupCondition& c = options.conditions[k];
         for (int i : system.group(c.group).members) {
-            if (c.hold_velocity) {
-                held_velocity[i] = 1;
-                held_velocity_value.col(i) = c.velocity.head(dim);
-            }
-            if (c.hold_temperature) {
-                held_temperature[i] = 1;
-                held_temperature_value[i] = c.temperature;
-            }
+            for (int axis = 0; axis < dim; ++axis)
+                if (c.hold_velocity && c.hold_axes[std::size_t(axis)])
+                    velocity_holder[std::size_t(i) * dim + axis] = static_cast<int>(k);
+            if (c.hold_temperature) temperature_holder[std::size_t(i)] = static_cast<int>(k);
         }
     }
     // The built-in terms, then the host's; evaluation follows this order.
@@ -307,9 +313,15 @@ Vector Model::initial_state() const {
     m.layout.positions(y.data()) = m.system.positions();
     m.layout.velocities(y.data()) = m.system.velocities();
     m.layout.temperatures(y.data()) = m.system.temperatures();
+    // The prescribed values at t = 0, where a run starts.
+    const std::vector<GroupCondition>& conditions = m.options.conditions;
     for (int i = 0; i < m.layout.particles; ++i) {
-        if (m.held_velocity[i]) m.layout.velocities(y.data()).col(i) = m.held_velocity_value.col(i);
-        if (m.held_temperature[i]) m.layout.temperatures(y.data())[i] = m.held_temperature_value[i];
+        for (int axis = 0; axis < m.layout.dim; ++axis) {
+            const int holder = m.velocity_holder[std::size_t(i) * m.layout.dim + axis];
+            if (holder >= 0) m.layout.velocities(y.data())(axis, i) = conditions[holder].velocity_at(0.0)[axis];
+        }
+        const int holder = m.temperature_holder[std::size_t(i)];
+        if (holder >= 0) m.layout.temperatures(y.data())[i] = conditions[holder].temperature_at(0.0);
     }
     return y;
 }
@@ -340,12 +352,15 @@ void Model::rhs(double t, const double* y, double* ydot, RhsPart part) {
     xdot = m.outputs.position_rate;
     const bool heat = m.heat_in_part[index_of(part)];
     const Vector& masses = m.system.masses();
+    // Held rows follow the prescribed value's time derivative (x follows its integral).
     for (int i = 0; i < L.particles; ++i) {
-        if (m.held_velocity[i])
-            vdot.col(i).setZero();
+        for (int axis = 0; axis < L.dim; ++axis)
+            vdot(axis, i) = m.held_component(i, axis) ? m.held_velocity_rate(i, axis, t)
+                                                      : m.outputs.force(axis, i) / masses[i];
+        if (m.held_temperature(i))
+            Tdot[i] = m.held_temperature_rate(i, t);
         else
-            vdot.col(i) = m.outputs.force.col(i) / masses[i];
-        Tdot[i] = (heat && !m.held_temperature[i]) ? m.outputs.heat[i] / m.effective_capacity[i] : 0.0;
+            Tdot[i] = heat ? m.outputs.heat[i] / m.effective_capacity[i] : 0.0;
     }
     if (!Eigen::Map<const Eigen::VectorXd>(ydot, L.size()).allFinite()) {
         throw Error("model: the right-hand side is not finite at t = " + std::to_string(t));
@@ -419,10 +434,17 @@ FlowRates Model::Impl::flow_rates(double t, const double* y) {
     const TermState state = state_at(t, y);
     for (const std::unique_ptr<Term>& term : terms) rates.external += term->external_power(state);
     const bool paper = options.heat.closure == HeatClosure::Paper;
+    // A holder supplies what keeps its rows on the prescribed values: (m a - F) . v on held
+    // velocity components, (c + dE/dT) T' - P on held temperatures.
+    const Vector& masses = system.masses();
     for (int i = 0; i < owned; ++i) {
-        if (held_velocity[i]) rates.prescribed -= outputs.force.col(i).dot(v.col(i));
-        if (held_temperature[i]) rates.reservoir -= outputs.heat[i];
-        else if (paper) rates.closure += outputs.gradient[i] * outputs.heat[i] / effective_capacity[i];
+        for (int axis = 0; axis < layout.dim; ++axis)
+            if (held_component(i, axis))
+                rates.prescribed += (masses[i] * held_velocity_rate(i, axis, t) - outputs.force(axis, i)) * v(axis, i);
+        if (held_temperature(i))
+            rates.reservoir += (capacity[i] + outputs.gradient[i]) * held_temperature_rate(i, t) - outputs.heat[i];
+        else if (paper)
+            rates.closure += outputs.gradient[i] * outputs.heat[i] / effective_capacity[i];
     }
     return rates;
 }

@@ -64,10 +64,20 @@ struct Model::Impl {
     double displacement_at_last_step = 0.0; // max displacement since the build, at the last accepted step
 
     // Group conditions: rows the boundary holds.
-    std::vector<char> held_velocity;      // per particle
-    std::vector<char> held_temperature;   // per particle
-    Matrix held_velocity_value;           // D x N
-    Vector held_temperature_value;        // N
+    // The condition (index into options.conditions) prescribing each velocity component
+    // (entry i * D + a) and each temperature; -1: free. A later condition overrides an earlier one.
+    std::vector<int> velocity_holder;     // D x N
+    std::vector<int> temperature_holder;  // N
+    bool held_component(int i, int axis) const { return velocity_holder[std::size_t(i) * layout.dim + axis] >= 0; }
+    bool held_temperature(int i) const { return temperature_holder[std::size_t(i)] >= 0; }
+    /// d/dt of the prescribed velocity component (i, axis) at @p t (it must be held).
+    double held_velocity_rate(int i, int axis, double t) const {
+        return options.conditions[velocity_holder[std::size_t(i) * layout.dim + axis]].velocity_rate_at(t)[axis];
+    }
+    /// d/dt of the prescribed temperature of particle @p i at @p t (it must be held).
+    double held_temperature_rate(int i, double t) const {
+        return options.conditions[temperature_holder[std::size_t(i)]].temperature_rate_at(t);
+    }
     Vector capacity;                      // c_i
     Vector effective_capacity;            // c_i, or c_i + dE/dT_i (consistent closure), at the evaluated state
 
@@ -101,7 +111,8 @@ struct Model::Impl {
     std::int64_t hoods_built_at = -1;     // neighbour build count the hoods belong to
     std::int64_t pattern_built_at = -1;   // neighbour build count the pattern belongs to
     std::vector<double> cached_values;    // the Jacobian at (jacobian_time, jacobian_state), for jacobian() and the preconditioner
-    Vector force_scale, heat_scale, gradient_scale;   // row scales of the last assembly
+    Matrix force_scale;                   // D x N row scales of the last assembly (0: held component)
+    Vector heat_scale, gradient_scale;    // N row scales of the last assembly
     std::vector<double> jacobian_state;
     double jacobian_time = 0.0;
     int jacobian_part = -1;

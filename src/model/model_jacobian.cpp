@@ -21,7 +21,7 @@ public:
     ScatterSink(const StateLayout& layout, const Neighbourhoods& hoods, const CsrMatrix& pattern, double* values)
         : layout_(layout), hoods_(hoods), pattern_(pattern), values_(values) {}
 
-    const Vector* force_scale = nullptr;
+    const Matrix* force_scale = nullptr;  // D x N
     const Vector* heat_scale = nullptr;
     const Vector* gradient_scale = nullptr;
     DerivativeChannels on;
@@ -31,7 +31,7 @@ public:
         switch (out) {
         case Output::Force:
             if (!on.force) return;
-            scale = (*force_scale)[i];
+            if (force_scale->col(i).isZero(0.0)) return;
             break;
         case Output::Heat:
             if (!on.heat) return;
@@ -58,8 +58,10 @@ public:
         const std::int64_t segment = var == Block::Position ? 0 : var == Block::Velocity ? hood * dim : 2 * hood * dim;
         const Block row_block = out == Output::Force ? Block::Velocity : Block::Temperature;
         for (int r = 0; r < rows; ++r) {
+            // Force rows scale per component: a held component's row is dropped.
+            const double row_scale = out == Output::Force ? (*force_scale)(r, i) : scale;
             double* row = values_ + pattern_.row_start[layout_.index(row_block, i, r)] + segment + slot * cols;
-            for (int c = 0; c < cols; ++c) row[c] += scale * block[c * rows + r];
+            for (int c = 0; c < cols; ++c) row[c] += row_scale * block[c * rows + r];
         }
     }
 
@@ -146,14 +148,15 @@ const CsrMatrix& Model::Impl::current_pattern() {
 
 void Model::Impl::update_row_scales() {
     const int n = layout.particles;
-    force_scale.resize(n);
+    force_scale.resize(layout.dim, n);
     heat_scale.resize(n);
     gradient_scale.resize(n);
     for (int i = 0; i < n; ++i) {
         const double c = effective_capacity[i];
-        force_scale[i] = held_velocity[i] ? 0.0 : 1.0 / system.masses()[i];
-        heat_scale[i] = held_temperature[i] ? 0.0 : 1.0 / c;
-        gradient_scale[i] = held_temperature[i] ? 0.0 : -outputs.heat[i] / (c * c);
+        for (int axis = 0; axis < layout.dim; ++axis)
+            force_scale(axis, i) = held_component(i, axis) ? 0.0 : 1.0 / system.masses()[i];
+        heat_scale[i] = held_temperature(i) ? 0.0 : 1.0 / c;
+        gradient_scale[i] = held_temperature(i) ? 0.0 : -outputs.heat[i] / (c * c);
     }
 }
 
@@ -242,12 +245,10 @@ void Model::jacobian_times_vector(double t, const double* y, const double* v, do
     jx = m.products.position_rate;
     const Vector& masses = m.system.masses();
     for (int i = 0; i < L.particles; ++i) {
-        if (m.held_velocity[i])
-            jvv.col(i).setZero();
-        else
-            jvv.col(i) = m.products.force.col(i) / masses[i];
+        for (int axis = 0; axis < L.dim; ++axis)
+            jvv(axis, i) = m.held_component(i, axis) ? 0.0 : m.products.force(axis, i) / masses[i];
         double dT = 0.0;
-        if (heat && !m.held_temperature[i]) {
+        if (heat && !m.held_temperature(i)) {
             const double c = m.effective_capacity[i];
             dT = m.products.heat[i] / c;
             if (consistent) dT -= m.outputs.heat[i] * m.products.gradient[i] / (c * c);

@@ -42,7 +42,7 @@ class StiffBlockSink final : public JacobianSink {
 public:
     /// Row scales of d y'/d y: 1/m_i, 1/c_i and -P_i/c_i^2 (0 for held rows).
     struct RowScales {
-        const Vector& force;
+        const Matrix& force;  // D x N
         const Vector& heat;
         const Vector& gradient;
     };
@@ -86,15 +86,16 @@ public:
             return;
         }
         if (velocity) {
-            const double scale = -gamma_ * scales_.force[i];
+            // Row scales per component (0 on a held one).
             CsrMatrix& v = blocks_.velocity;
             if (width_ == 1) {
                 double trace = 0.0;
-                for (int r = 0; r < dim_; ++r) trace += block[r * dim_ + r];
-                v.values[v.row_start[i] + slot] += scale * trace / dim_;
+                for (int r = 0; r < dim_; ++r) trace += scales_.force(r, i) * block[r * dim_ + r];
+                v.values[v.row_start[i] + slot] += -gamma_ * trace / dim_;
                 return;
             }
             for (int r = 0; r < dim_; ++r) {
+                const double scale = -gamma_ * scales_.force(r, i);
                 double* row = v.values.data() + v.row_start[std::int64_t(i) * dim_ + r] + slot * dim_;
                 for (int c = 0; c < dim_; ++c) row[c] += scale * block[c * dim_ + r];
             }

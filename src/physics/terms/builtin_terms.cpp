@@ -29,21 +29,39 @@ std::unique_ptr<Term> conduction(const TermContext& c) {
     return std::make_unique<ConductionTerm>(c.options.heat, c.options.potential.r0);
 }
 
-/// The [[group]] forces on the particles whose velocity no condition holds.
+/// The components no condition holds: 1 free, 0 held (a later condition may hold more axes).
+Matrix free_components(const TermContext& c) {
+    const int dim = c.system.dim();
+    Matrix free = Matrix::Ones(dim, c.system.size());
+    for (const GroupCondition& condition : c.options.conditions) {
+        if (!condition.hold_velocity) continue;
+        for (int i : c.system.group(condition.group).members)
+            for (int axis = 0; axis < dim; ++axis)
+                if (condition.hold_axes[std::size_t(axis)]) free(axis, i) = 0.0;
+    }
+    return free;
+}
+
+/// The [[group]] forces (constant or scheduled) and the body force m_i g, on free components.
 std::unique_ptr<Term> loads(const TermContext& c) {
     const int dim = c.system.dim();
+    Matrix free = free_components(c);
     Matrix force = Matrix::Zero(dim, c.system.size());
-    std::vector<char> held(std::size_t(c.system.size()), 0);
+    std::vector<LoadTerm::ScheduledLoad> scheduled;
     for (const GroupCondition& condition : c.options.conditions) {
-        for (int i : c.system.group(condition.group).members) {
-            force.col(i) += condition.force.head(dim);
-            if (condition.hold_velocity) held[std::size_t(i)] = 1;
+        if (!condition.has_force()) continue;
+        const std::vector<int>& members = c.system.group(condition.group).members;
+        if (!condition.force_schedule.empty()) {
+            scheduled.push_back({condition.force_schedule, members});
+            continue;
         }
+        for (int i : members) force.col(i) += condition.force.head(dim);
     }
-    for (int i = 0; i < c.system.size(); ++i)
-        if (held[std::size_t(i)]) force.col(i).setZero();
-    if (force.isZero(0.0)) return nullptr;
-    return std::make_unique<LoadTerm>(std::move(force));
+    const Vector& masses = c.system.masses();
+    for (int i = 0; i < c.system.size(); ++i) force.col(i) += masses[i] * c.options.gravity.head(dim);
+    force = force.cwiseProduct(free);
+    if (force.isZero(0.0) && scheduled.empty()) return nullptr;
+    return std::make_unique<LoadTerm>(std::move(force), std::move(free), std::move(scheduled));
 }
 
 std::unique_ptr<Term> kinematics(const TermContext& c) {

@@ -1,0 +1,258 @@
+// Loads: holds on chosen axes, prescribed values that follow a schedule in t, and the body
+// force m g. Each keeps the analytic Jacobian exact and the energy budget closed.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mesotherm/jacobian_check.hpp"
+#include "mesotherm/model.hpp"
+#include "mesotherm/simulation.hpp"
+#include "mesotherm/time_function.hpp"
+#include "support/configurations.hpp"
+
+namespace mesotherm {
+namespace {
+
+TEST(TimeFunction, TableIsPiecewiseLinearAndConstantOutsideItsKnots) {
+    const TimeFunction f{{1.0, 2.0, 4.0}, {0.5, 1.5, 0.5}};
+    EXPECT_DOUBLE_EQ(f.value(0.0), 0.5);
+    EXPECT_DOUBLE_EQ(f.value(1.5), 1.0);
+    EXPECT_DOUBLE_EQ(f.value(3.0), 1.0);
+    EXPECT_DOUBLE_EQ(f.value(9.0), 0.5);
+    EXPECT_DOUBLE_EQ(f.rate(0.5), 0.0);
+    EXPECT_DOUBLE_EQ(f.rate(1.0), 1.0);   // a knot takes the slope of the segment after it
+    EXPECT_DOUBLE_EQ(f.rate(2.0), -0.5);
+    EXPECT_DOUBLE_EQ(f.rate(4.0), 0.0);
+    const VectorTimeFunction ramp = VectorTimeFunction::ramp(Vec3(0, 0, 0), Vec3(0.4, -0.2, 0), 2.0);
+    EXPECT_TRUE(ramp.value(0.5).isApprox(Vec3(0.1, -0.05, 0)));
+    EXPECT_TRUE(ramp.rate(1.0).isApprox(Vec3(0.2, -0.1, 0)));
+    EXPECT_THROW((TimeFunction{{1.0, 1.0}, {0.0, 1.0}}.validate("f")), Error);
+}
+
+// A disordered crystal with a slider along the bottom (held on x only, its speed ramping up,
+// pushed down on y, its temperature ramping) and a scheduled force on the top, under gravity.
+System loaded_system(int dim) {
+    System s = testing::disordered_crystal(testing::small_spec(dim, dim == 2 ? 5 : 3, true), 0.08, 11, 0.1, 0.8, 0.3);
+    Region bottom;
+    bottom.hi[1] = s.box().lo[1] + 1.0;
+    Region top;
+    top.lo[1] = s.box().hi[1] - 1.2;
+    s.add_group("bottom", bottom);
+    s.add_group("top", top);
+    for (int i = 0; i < s.size(); ++i) s.masses()[i] = 1.0 + 0.1 * (i % 3);
+    return s;
+}
+
+ModelOptions loaded_options(HeatClosure closure) {
+    ModelOptions o = testing::viscous_conducting_options();
+    o.potential.mixing = MixingMode::Linear;
+    o.potential.Tc = 1.0;
+    o.potential.Tm = 0.5;
+    o.potential.width = 0.2;
+    o.heat.closure = closure;
+    o.heat.capacity = 25.0;
+    GroupCondition slider;
+    slider.group = "bottom";
+    slider.hold_velocity = true;
+    slider.hold_axes = {{true, false, false}};
+    slider.velocity = Vec3(0.3, 0.0, 0.0);
+    slider.velocity_schedule = VectorTimeFunction::ramp(Vec3::Zero(), slider.velocity, 2.0);
+    slider.force = Vec3(0.0, -0.2, 0.05);
+    slider.hold_temperature = true;
+    slider.temperature = 0.6;
+    slider.temperature_schedule = TimeFunction::ramp(0.2, 0.6, 3.0);
+    GroupCondition push;
+    push.group = "top";
+    push.force_schedule = VectorTimeFunction{{0.0, 1.0, 3.0}, {Vec3::Zero(), Vec3(0.1, -0.05, 0.02), Vec3(0.0, -0.1, 0.0)}};
+    o.conditions = {slider, push};
+    o.gravity = Vec3(0.0, -0.05, 0.01);
+    return o;
+}
+
+struct LoadCase {
+    int dim;
+    HeatClosure closure;
+};
+
+class LoadedModel : public ::testing::TestWithParam<LoadCase> {};
+
+TEST_P(LoadedModel, JacobianMatchesFiniteDifferencesMidRamp) {
+    const LoadCase c = GetParam();
+    Model model(loaded_system(c.dim), loaded_options(c.closure));
+    const Vector y = model.initial_state();
+    const double t = 1.3;  // inside every ramp and table segment
+    for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
+        JacobianCheckOptions o;
+        o.part = part;
+        const JacobianCheckResult r = check_jacobian(model, t, y.data(), o);
+        for (const auto& [block, error] : r.block_error) EXPECT_LT(error, 1e-6) << "part " << int(part) << " " << block;
+    }
+}
+
+TEST_P(LoadedModel, HeldComponentsFollowTheScheduleAndFreeOnesTheForces) {
+    const LoadCase c = GetParam();
+    const System system = loaded_system(c.dim);
+    const ModelOptions options = loaded_options(c.closure);
+    Model model(system, options);
+    const Vector y = model.initial_state();
+    const StateLayout L = model.layout();
+    const double t = 1.3;
+    Vector f(y.size());
+    model.rhs(t, y.data(), f.data(), RhsPart::Full);
+    const Matrix forces = model.total_forces(y.data(), t);
+    const std::vector<int>& slider = system.group("bottom").members;
+    ASSERT_FALSE(slider.empty());
+    for (int i : slider) {
+        EXPECT_EQ(L.velocities(y.data())(0, i), 0.0);                  // the ramp's start
+        EXPECT_DOUBLE_EQ(L.velocities(f.data())(0, i), 0.3 / 2.0);      // d/dt of the ramp
+        EXPECT_DOUBLE_EQ(L.temperatures(y.data())[i], 0.2);
+        EXPECT_DOUBLE_EQ(L.temperatures(f.data())[i], 0.4 / 3.0);
+        for (int axis = 1; axis < c.dim; ++axis)  // free: F / m, gravity and the group force included
+            EXPECT_DOUBLE_EQ(L.velocities(f.data())(axis, i), forces(axis, i) / system.masses()[i]);
+    }
+    // The free axes carry m g + the group force: the total force minus a model without them.
+    ModelOptions unloaded = options;
+    unloaded.gravity = Vec3::Zero();
+    unloaded.conditions[0].force = Vec3::Zero();
+    unloaded.conditions[1].force_schedule = {};
+    Model bare(system, unloaded);
+    const Matrix load = forces - bare.total_forces(y.data(), t);
+    const Vec3 push = options.conditions[1].force_schedule.value(t);
+    const std::vector<int>& top = system.group("top").members;
+    for (int i = 0; i < system.size(); ++i) {
+        Vec3 expected = system.masses()[i] * options.gravity;
+        if (std::find(slider.begin(), slider.end(), i) != slider.end()) expected += options.conditions[0].force;
+        if (std::find(top.begin(), top.end(), i) != top.end()) expected += push;
+        if (std::find(slider.begin(), slider.end(), i) != slider.end()) expected[0] = 0.0;  // taken by the holder
+        for (int axis = 0; axis < c.dim; ++axis) EXPECT_NEAR(load(axis, i), expected[axis], 1e-12) << i;
+    }
+}
+
+TEST_P(LoadedModel, EnergyChangesOnlyByTheBoundaryFlowsMidRamp) {
+    // dH/dt along f equals the flow rates: the holder's (m a - F) . v on held components and
+    // (c + dE/dT) T' - P on ramped reservoirs, the external work of the loads and of gravity.
+    const LoadCase c = GetParam();
+    Model model(loaded_system(c.dim), loaded_options(c.closure));
+    Vector y = model.initial_state();
+    const StateLayout L = model.layout();
+    const double t = 1.3;
+    // Mid-ramp state: the held values as the schedule has them at t, free velocities nonzero.
+    for (int i : model.system().group("bottom").members) {
+        L.velocities(y.data())(0, i) = 0.3 * t / 2.0;
+        L.temperatures(y.data())[i] = 0.2 + 0.4 * t / 3.0;
+    }
+    Vector f(y.size());
+    model.rhs(t, y.data(), f.data(), RhsPart::Full);
+    const double h = 1e-5;
+    const Vector yp = y + h * f, ym = y - h * f;
+    const double dH = (model.energy(t + h, yp.data()) - model.energy(t - h, ym.data())) / (2 * h);
+    const double dt = 1e-7;
+    model.reset_flows(t, y.data());
+    model.step_accepted(t + dt, y.data());
+    const EnergyFlows flows = model.flows();
+    const double rate = (flows.supplied() + flows.closure_defect) / dt;
+    EXPECT_GT(std::abs(flows.prescribed_work), 0.0);
+    EXPECT_GT(std::abs(flows.external_work), 0.0);
+    EXPECT_NEAR(dH, rate, 1e-6 * (std::abs(dH) + 1.0)) << "dH/dt " << dH << " flows " << rate;
+}
+
+INSTANTIATE_TEST_SUITE_P(Loads, LoadedModel,
+                         ::testing::Values(LoadCase{2, HeatClosure::Consistent}, LoadCase{2, HeatClosure::Paper},
+                                           LoadCase{3, HeatClosure::Consistent}),
+                         [](const auto& info) {
+                             return std::to_string(info.param.dim) + "D" +
+                                    (info.param.closure == HeatClosure::Consistent ? "Consistent" : "Paper");
+                         });
+
+IntegratorOptions tight(Method method) {
+    IntegratorOptions o;
+    o.method = method;
+    o.rtol = 1e-8;
+    o.atol_position = o.atol_velocity = o.atol_temperature = 1e-10;
+    o.max_steps = 1000000;
+    return o;
+}
+
+TEST(Loads, SliderHeldOnXFollowsTheRampWhileYMoves) {
+    // The slider's x velocity follows the ramp 0 -> 0.3 over t in [0, 2] (its rate is the ramp's
+    // slope, a constant per segment), so its x position is the integral: 0.15 t^2 / 2 during the
+    // ramp, then 0.3 (t - 1). Its y velocity is free and moves under the load. The held values
+    // are integrated like any other (their rates are exact): at rtol 1e-8 they stay within 1e-9
+    // of the schedule between knots and within 2e-7 once a step has crossed a knot.
+    const System system = loaded_system(2);
+    const ModelOptions options = loaded_options(HeatClosure::Consistent);
+    Simulation sim(system, options, tight(Method::CvodeBdf));
+    const std::vector<int>& slider = system.group("bottom").members;
+    for (const double t : {1.0, 2.5, 3.5}) {
+        sim.advance_to(t);
+        const double speed = options.conditions[0].velocity_at(t)[0];
+        const double travelled = t <= 2.0 ? 0.075 * t * t : 0.3 * (t - 1.0);
+        std::printf("t %.1f: slider speed error %.2e, travel error %.2e, temperature error %.2e\n", t,
+                    std::abs(sim.velocities()(0, slider[0]) - speed),
+                    std::abs(sim.positions()(0, slider[0]) - system.positions()(0, slider[0]) - travelled),
+                    std::abs(sim.temperatures()[slider[0]] - options.conditions[0].temperature_at(t)));
+        const Matrix x = sim.positions(), v = sim.velocities();
+        for (int i : slider) {
+            const double tolerance = t < 2.0 ? 1e-9 : 5e-7;
+            EXPECT_NEAR(v(0, i), speed, tolerance) << "t " << t;
+            EXPECT_NEAR(x(0, i) - system.positions()(0, i), travelled, tolerance) << "t " << t;
+            EXPECT_NEAR(sim.temperatures()[i], options.conditions[0].temperature_at(t), tolerance) << "t " << t;
+        }
+        double free_speed = 0.0;
+        for (int i : slider) free_speed = std::max(free_speed, std::abs(v(1, i)));
+        EXPECT_GT(free_speed, 1e-3) << "the free y components must move, t " << t;
+    }
+}
+
+TEST(Loads, EnergyBudgetClosesUnderGravityAndScheduledLoads) {
+    // H(t) - H(0) = reservoir heat + holders' work + work of the loads and of gravity, to the
+    // integrator's tolerance, through the ramps and the table's kink.
+    const System system = loaded_system(2);
+    const ModelOptions options = loaded_options(HeatClosure::Consistent);
+    Simulation sim(system, options, tight(Method::CvodeBdf));
+    const double h0 = sim.energy().total();
+    sim.advance_to(3.0);
+    const EnergyFlows flows = sim.flows();
+    const double change = sim.energy().total() - h0;
+    std::printf("H change %.6e, supplied %.6e (external %.4e, prescribed %.4e, reservoir %.4e)\n", change,
+                flows.supplied(), flows.external_work, flows.prescribed_work, flows.reservoir_heat);
+    EXPECT_GT(std::abs(flows.external_work), 1e-3);
+    EXPECT_NEAR(change, flows.supplied(), 1e-5 * (std::abs(flows.reservoir_heat) + std::abs(flows.prescribed_work) +
+                                                  std::abs(flows.external_work)));
+}
+
+TEST(Loads, AFreeParticleFallsAsHalfGTSquared) {
+    Box box;
+    box.dim = 2;
+    box.lo = Vec3(0, 0, 0);
+    box.hi = Vec3(10, 10, 0);
+    Matrix x(2, 1);
+    x << 5.0, 8.0;
+    System system(box, x);
+    system.masses()[0] = 2.5;
+    ModelOptions options;
+    options.gravity = Vec3(0.01, -0.2, 0.0);
+    // Fourth-order Runge-Kutta integrates x'' = g (a quadratic in t) without truncation error.
+    Simulation sim(system, options, tight(Method::ArkodeErk));
+    sim.advance_to(3.0);
+    const Vec3 expected = Vec3(5.0, 8.0, 0.0) + 0.5 * options.gravity * 9.0;
+    EXPECT_NEAR(sim.positions()(0, 0), expected[0], 1e-12);
+    EXPECT_NEAR(sim.positions()(1, 0), expected[1], 1e-12);
+    EXPECT_NEAR(sim.velocities()(1, 0), -0.6, 1e-12);
+    // Its work m g . dx is the kinetic energy gained.
+    EXPECT_NEAR(sim.flows().external_work, 0.5 * 2.5 * sim.velocities().col(0).squaredNorm(), 1e-8);
+}
+
+TEST(Loads, HoldAxesOnNoAxisIsRejected) {
+    ModelOptions options;
+    GroupCondition g;
+    g.group = "all";
+    g.hold_velocity = true;
+    g.hold_axes = {{false, false, false}};
+    options.conditions = {g};
+    EXPECT_THROW(options.validate(), Error);
+}
+
+}  // namespace
+}  // namespace mesotherm
