@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "mesotherm/io/case_file.hpp"
 #include "mesotherm/jacobian_check.hpp"
 #include "mesotherm/model.hpp"
 #include "mesotherm/simulation.hpp"
@@ -252,6 +253,71 @@ TEST(Loads, HoldAxesOnNoAxisIsRejected) {
     g.hold_axes = {{false, false, false}};
     options.conditions = {g};
     EXPECT_THROW(options.validate(), Error);
+}
+
+const char* const loaded_case = R"(
+[system]
+cells = [6, 4]
+gravity = [0.0, -0.02]
+
+[[group]]
+name = "slider"
+region = {hi = [inf, 1.0]}
+velocity = [0.4, 0.0]
+hold_axes = ["x"]
+velocity_ramp = {from = [0.1, 0.0], time = 2.0}
+force = [0.0, -0.3]
+temperature_table = {t = [0.0, 1.0, 4.0], values = [0.1, 0.3, 0.2]}
+
+[[group]]
+name = "top"
+region = {lo = [-inf, 3.0]}
+force = [0.05, -0.1]
+force_ramp = {from = [0.0, 0.0], time = 1.5}
+)";
+
+void expect_same_schedule(const VectorTimeFunction& a, const VectorTimeFunction& b) {
+    EXPECT_EQ(a.times, b.times);
+    ASSERT_EQ(a.values.size(), b.values.size());
+    for (std::size_t k = 0; k < a.values.size(); ++k) EXPECT_EQ(a.values[k], b.values[k]);
+}
+
+TEST(LoadKeys, CaseKeysReadAndResolveBackToTheSameLoads) {
+    const Case c = parse_case(loaded_case, "loads.toml");
+    ASSERT_EQ(c.model.conditions.size(), 2u);
+    const GroupCondition& slider = c.model.conditions[0];
+    EXPECT_TRUE(slider.hold_velocity);
+    EXPECT_TRUE(slider.hold_axes[0]);
+    EXPECT_FALSE(slider.hold_axes[1]);
+    EXPECT_TRUE(slider.velocity_at(1.0).isApprox(Vec3(0.25, 0.0, 0.0)));
+    EXPECT_TRUE(slider.velocity_at(5.0).isApprox(Vec3(0.4, 0.0, 0.0)));
+    EXPECT_TRUE(slider.hold_temperature);
+    EXPECT_DOUBLE_EQ(slider.temperature_at(2.5), 0.25);
+    EXPECT_EQ(slider.force, Vec3(0.0, -0.3, 0.0));
+    const GroupCondition& top = c.model.conditions[1];
+    EXPECT_TRUE(top.force_at(0.75).isApprox(Vec3(0.025, -0.05, 0.0)));
+    EXPECT_EQ(c.model.gravity, Vec3(0.0, -0.02, 0.0));
+    // resolve writes ramps as ramps and tables as tables; reading that back gives the same loads.
+    EXPECT_NE(c.run_text.find("velocity_ramp = {from = [0.1, 0.0], time = 2.0}"), std::string::npos) << c.run_text;
+    EXPECT_NE(c.run_text.find("temperature_table = {t = [0.0, 1.0, 4.0]"), std::string::npos) << c.run_text;
+    EXPECT_NE(c.run_text.find("hold_axes = [\"x\"]"), std::string::npos) << c.run_text;
+    const Case again = parse_case(c.run_text, "resolved.toml");
+    ASSERT_EQ(again.model.conditions.size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) {
+        const GroupCondition &a = c.model.conditions[k], &b = again.model.conditions[k];
+        EXPECT_EQ(a.hold_velocity, b.hold_velocity);
+        EXPECT_EQ(a.hold_axes, b.hold_axes);
+        EXPECT_EQ(a.velocity, b.velocity);
+        EXPECT_EQ(a.force, b.force);
+        EXPECT_EQ(a.hold_temperature, b.hold_temperature);
+        EXPECT_EQ(a.temperature, b.temperature);
+        expect_same_schedule(a.velocity_schedule, b.velocity_schedule);
+        expect_same_schedule(a.force_schedule, b.force_schedule);
+        EXPECT_EQ(a.temperature_schedule.times, b.temperature_schedule.times);
+        EXPECT_EQ(a.temperature_schedule.values, b.temperature_schedule.values);
+    }
+    EXPECT_EQ(again.model.gravity, c.model.gravity);
+    EXPECT_EQ(again.run_text, c.run_text);
 }
 
 }  // namespace

@@ -139,11 +139,36 @@ TomlValue schedule_value(const PiecewiseLinear<Value>& schedule, int dim) {
     return TomlValue(table);
 }
 
-// Writers of a schedule key: the schedule when there is one.
+// Two knots from t = 0: written back as a ramp (with the plain key as its end value).
 template <class Value>
-std::optional<TomlValue> written_schedule(const PiecewiseLinear<Value>& schedule, int dim) {
-    if (schedule.empty()) return std::nullopt;
+bool is_ramp(const PiecewiseLinear<Value>& schedule) {
+    return schedule.times.size() == 2 && schedule.times[0] == 0.0;
+}
+
+// The plain key is written for a constant value or a ramp's end.
+template <class Value>
+bool writes_plain(const PiecewiseLinear<Value>& schedule) {
+    return schedule.empty() || is_ramp(schedule);
+}
+
+// Writer of a `*_table` key: any schedule that is not a ramp.
+template <class Value>
+std::optional<TomlValue> written_table(const PiecewiseLinear<Value>& schedule, int dim) {
+    if (writes_plain(schedule)) return std::nullopt;
     return schedule_value(schedule, dim);
+}
+
+// Writer of a `*_ramp` key: {from = first value, time = end of the ramp}.
+template <class Value>
+std::optional<TomlValue> written_ramp(const PiecewiseLinear<Value>& schedule, int dim) {
+    if (!is_ramp(schedule)) return std::nullopt;
+    TomlValue::table_type table;
+    if constexpr (std::is_same_v<Value, double>)
+        table["from"] = TomlValue(schedule.values[0]);
+    else
+        table["from"] = toml_array(schedule.values[0], static_cast<std::size_t>(dim));
+    table["time"] = TomlValue(schedule.times[1]);
+    return TomlValue(table);
 }
 
 // A D-vector as a TOML array; unbounded region sides as -inf / inf.
@@ -208,7 +233,7 @@ std::vector<OptionSpec> group_options() {
                       },
                       [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
                           const GroupCondition& condition = c.groups[k].condition;
-                          if (!condition.hold_velocity || !condition.velocity_schedule.empty()) return std::nullopt;
+                          if (!condition.hold_velocity || !writes_plain(condition.velocity_schedule)) return std::nullopt;
                           return vector_value(condition.velocity, c.system.dimension);
                       }),
         custom_option(g, "temperature", "number", "not held", ">= 0",
@@ -220,7 +245,7 @@ std::vector<OptionSpec> group_options() {
                       },
                       [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
                           const GroupCondition& condition = c.groups[k].condition;
-                          if (!condition.hold_temperature || !condition.temperature_schedule.empty()) return std::nullopt;
+                          if (!condition.hold_temperature || !writes_plain(condition.temperature_schedule)) return std::nullopt;
                           return TomlValue(condition.temperature);
                       }),
         custom_option(g, "force", "array of D numbers", "none", "finite",
@@ -230,7 +255,7 @@ std::vector<OptionSpec> group_options() {
                       },
                       [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
                           const GroupCondition& condition = c.groups[k].condition;
-                          if (condition.force.isZero(0.0) || !condition.force_schedule.empty()) return std::nullopt;
+                          if (!condition.has_force() || !writes_plain(condition.force_schedule)) return std::nullopt;
                           return vector_value(condition.force, c.system.dimension);
                       }),
         custom_option(g, "hold_axes", "array of strings", "all axes", "distinct names of `\"x\"`, `\"y\"`, `\"z\"` (3D)",
@@ -249,10 +274,10 @@ std::vector<OptionSpec> group_options() {
                               if (condition.hold_axes[std::size_t(axis)]) names.emplace_back(axis_names[axis]);
                           if (static_cast<int>(names.size()) == c.system.dimension) return std::nullopt;
                           return TomlValue(names);
-                      }),
+                      })
+            .with_context({"group.velocity=[0.5, 0.0]"}),
         custom_option(g, "velocity_ramp", "table `{from = [...], time = t1}`", "none", "D numbers; time > 0",
-                      "the held velocity goes linearly from `from` at t = 0 to `velocity` at t = `time`, then stays "
-                      "(resolved as its two-knot `velocity_table`)",
+                      "the held velocity goes linearly from `from` at t = 0 to `velocity` at t = `time`, then stays",
                       "{from = [0.0, 0.0], time = 2.0}",
                       [](SectionReader& group, Case& c) {
                           GroupCondition& condition = current(c).condition;
@@ -261,11 +286,14 @@ std::vector<OptionSpec> group_options() {
                           condition.velocity_schedule =
                               read_ramp(group, "velocity_ramp", condition.velocity, c.system.dimension);
                       },
-                      [](const Case&, std::size_t) { return std::optional<TomlValue>(); }),
+                      [](const Case& c, std::size_t k) {
+                          return written_ramp(c.groups[k].condition.velocity_schedule, c.system.dimension);
+                      })
+            .with_context({"group.velocity=[0.5, 0.0]"}),
         custom_option(g, "velocity_table", "table `{t = [...], values = [[...], ...]}`", "none",
                       "t strictly increasing, >= 0; one D-vector per time",
                       "held velocity piecewise-linear in t through the knots (the first value before the first "
-                      "time, the last after the last); instead of `velocity`",
+                      "time, the last after the last); instead of `velocity`. Two knots from t = 0 are resolved as a ramp",
                       "{t = [0.0, 1.0, 3.0], values = [[0.0, 0.0], [0.5, 0.0], [0.5, 0.0]]}",
                       [](SectionReader& group, Case& c) {
                           GroupCondition& condition = current(c).condition;
@@ -276,11 +304,11 @@ std::vector<OptionSpec> group_options() {
                           condition.velocity = condition.velocity_schedule.values.back();
                       },
                       [](const Case& c, std::size_t k) {
-                          return written_schedule(c.groups[k].condition.velocity_schedule, c.system.dimension);
+                          return written_table(c.groups[k].condition.velocity_schedule, c.system.dimension);
                       }),
         custom_option(g, "temperature_ramp", "table `{from = T0, time = t1}`", "none", "from >= 0; time > 0",
                       "the reservoir temperature goes linearly from `from` at t = 0 to `temperature` at t = `time`, "
-                      "then stays (resolved as its two-knot `temperature_table`)",
+                      "then stays",
                       "{from = 0.1, time = 5.0}",
                       [](SectionReader& group, Case& c) {
                           GroupCondition& condition = current(c).condition;
@@ -291,11 +319,12 @@ std::vector<OptionSpec> group_options() {
                           if (condition.temperature_schedule.values.front() < 0.0)
                               group.fail("temperature_ramp", "from must be >= 0");
                       },
-                      [](const Case&, std::size_t) { return std::optional<TomlValue>(); }),
+                      [](const Case& c, std::size_t k) { return written_ramp(c.groups[k].condition.temperature_schedule, 0); })
+            .with_context({"group.temperature=0.3"}),
         custom_option(g, "temperature_table", "table `{t = [...], values = [...]}`", "none",
                       "t strictly increasing, >= 0; values >= 0",
                       "reservoir temperature piecewise-linear in t through the knots; instead of `temperature`",
-                      "{t = [0.0, 10.0], values = [0.1, 0.5]}",
+                      "{t = [0.0, 5.0, 10.0], values = [0.1, 0.5, 0.5]}",
                       [](SectionReader& group, Case& c) {
                           GroupCondition& condition = current(c).condition;
                           if (!group.has("temperature_table")) return;
@@ -307,10 +336,9 @@ std::vector<OptionSpec> group_options() {
                           condition.hold_temperature = true;
                           condition.temperature = condition.temperature_schedule.values.back();
                       },
-                      [](const Case& c, std::size_t k) { return written_schedule(c.groups[k].condition.temperature_schedule, 0); }),
+                      [](const Case& c, std::size_t k) { return written_table(c.groups[k].condition.temperature_schedule, 0); }),
         custom_option(g, "force_ramp", "table `{from = [...], time = t1}`", "none", "D numbers; time > 0",
-                      "the force goes linearly from `from` at t = 0 to `force` at t = `time`, then stays "
-                      "(resolved as its two-knot `force_table`)",
+                      "the force goes linearly from `from` at t = 0 to `force` at t = `time`, then stays",
                       "{from = [0.0, 0.0], time = 2.0}",
                       [](SectionReader& group, Case& c) {
                           GroupCondition& condition = current(c).condition;
@@ -318,11 +346,14 @@ std::vector<OptionSpec> group_options() {
                           if (!group.has("force")) group.fail("force_ramp", "needs `force` (the end value)");
                           condition.force_schedule = read_ramp(group, "force_ramp", condition.force, c.system.dimension);
                       },
-                      [](const Case&, std::size_t) { return std::optional<TomlValue>(); }),
+                      [](const Case& c, std::size_t k) {
+                          return written_ramp(c.groups[k].condition.force_schedule, c.system.dimension);
+                      })
+            .with_context({"group.force=[0.0, -0.1]"}),
         custom_option(g, "force_table", "table `{t = [...], values = [[...], ...]}`", "none",
                       "t strictly increasing, >= 0; one D-vector per time",
                       "external force per free particle, piecewise-linear in t through the knots; instead of `force`",
-                      "{t = [0.0, 5.0], values = [[0.0, 0.0], [0.0, -0.2]]}",
+                      "{t = [1.0, 5.0], values = [[0.0, 0.0], [0.0, -0.2]]}",
                       [](SectionReader& group, Case& c) {
                           GroupCondition& condition = current(c).condition;
                           if (!group.has("force_table")) return;
@@ -331,7 +362,7 @@ std::vector<OptionSpec> group_options() {
                           condition.force = condition.force_schedule.values.back();
                       },
                       [](const Case& c, std::size_t k) {
-                          return written_schedule(c.groups[k].condition.force_schedule, c.system.dimension);
+                          return written_table(c.groups[k].condition.force_schedule, c.system.dimension);
                       }),
     };
 }
