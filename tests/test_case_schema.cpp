@@ -41,7 +41,7 @@ TomlValue parse_value(const std::string& toml_value) {
 }
 
 // A case file setting each `section.key=value` assignment (sections grouped; "group"
-// becomes one [[group]] with a name).
+// becomes one [[group]] with a name, "wall" one [[wall]] with a normal).
 std::string case_text(const std::vector<std::string>& assignments) {
     std::map<std::string, std::string> sections;
     for (const std::string& assignment : assignments) {
@@ -55,6 +55,9 @@ std::string case_text(const std::vector<std::string>& assignments) {
         if (section == "group") {
             const bool named = body.rfind("name = ", 0) == 0;
             text += "[[group]]\n" + std::string(named ? "" : "name = \"g\"\n") + body;
+        } else if (section == "wall") {
+            const bool oriented = body.find("normal = ") != std::string::npos;
+            text += "[[wall]]\n" + std::string(oriented ? "" : "normal = [0.0, 1.0]\n") + body;
         } else {
             text += "[" + section + "]\n" + body;
         }
@@ -112,10 +115,10 @@ TEST(CaseSchema, EveryOptionRoundTripsFromACaseFile) {
     }
 }
 
-// The same through `--set section.key=value` ([[group]] entries cannot be overridden).
+// The same through `--set section.key=value` ([[group]] and [[wall]] entries cannot be overridden).
 TEST(CaseSchema, EveryOptionOfATableSectionRoundTripsFromSet) {
     for (const OptionSpec& option : case_schema()) {
-        if (option.section == "group") continue;
+        if (option.section == "group" || option.section == "wall") continue;
         const std::string name = option.section + "." + option.key;
         SCOPED_TRACE(name + " = " + option.example);
         std::vector<std::string> overrides = option.example_context;

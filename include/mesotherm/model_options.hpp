@@ -10,6 +10,7 @@
 #include "mesotherm/physics/dissipation_params.hpp"
 #include "mesotherm/physics/heat_params.hpp"
 #include "mesotherm/physics/potential_params.hpp"
+#include "mesotherm/physics/wall_params.hpp"
 #include "mesotherm/time_function.hpp"
 #include "mesotherm/types.hpp"
 
@@ -114,6 +115,8 @@ struct ModelOptions {
     std::vector<GroupCondition> conditions;  ///< held velocities, reservoirs and external forces, per group
     /// A body force per unit mass (gravity-like): F_i = m_i g on every free velocity component.
     Vec3 gravity = Vec3::Zero();
+    /// Smooth walls: planes with a wall potential acting on every particle near them.
+    std::vector<WallParams> walls;
     double skin = 0.3;                   ///< Verlet skin of the neighbour list, in units of r0
     /// IMEX split: true puts the kinematics x' = v into the implicit part with the dissipation
     /// (the fast damped [x, v] subsystem is then solved implicitly as a whole); false keeps it

@@ -32,7 +32,8 @@ struct TermContext {
 using TermFactory = std::function<std::unique_ptr<Term>(const TermContext& context)>;
 
 /// The built-in terms, in evaluation order: conservative potential, dissipation, conduction,
-/// external loads, kinematics (each factory returns null when the options leave its term out).
+/// external loads (group forces, gravity), smooth walls, kinematics (each factory returns null
+/// when the options leave its term out).
 std::vector<TermFactory> builtin_term_factories();
 
 /// The first term of @p context.built that is a @p T, or null.

@@ -104,6 +104,14 @@ void hash_model(KeyHash& h, const ModelOptions& m) {
         }
     }
     h.vec3(m.gravity);
+    h.integer(static_cast<std::int64_t>(m.walls.size()));
+    for (const WallParams& w : m.walls) {
+        h.vec3(w.point);
+        h.vec3(w.normal);
+        h.vec3(w.velocity);
+        h.integer(static_cast<std::int64_t>(w.potential));
+        for (double x : {w.strength, w.sigma, w.cutoff}) h.real(x);
+    }
     h.real(m.skin);
     h.integer(m.implicit_kinematics);
     h.integer(m.amg_cycles);

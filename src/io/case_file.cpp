@@ -29,6 +29,7 @@ constexpr SectionEntry known_sections[] = {
     {"dissipation", read_dissipation_section, nullptr},
     {"heat", read_heat_section, nullptr},
     {"group", nullptr, read_group_array},
+    {"wall", nullptr, read_wall_array},
     {"integrator", read_integrator_section, nullptr},
     {"run", read_run_section, nullptr},
 };

@@ -19,7 +19,7 @@ namespace {
 std::vector<OptionSpec> all_declarations() {
     std::vector<OptionSpec> all;
     for (auto declare : {potential_options, system_options, dissipation_options, heat_options, group_options,
-                         integrator_options, run_options})
+                         wall_options, integrator_options, run_options})
         for (OptionSpec& option : declare()) all.push_back(std::move(option));
     return all;
 }
@@ -140,6 +140,11 @@ std::string resolved_case_text(const Case& c) {
         if (section == "group") {
             for (std::size_t k = 0; k < c.groups.size(); ++k)
                 text += (text.empty() ? "" : "\n") + std::string("[[group]]\n") + option_lines(c, section, k);
+            continue;
+        }
+        if (section == "wall") {
+            for (std::size_t k = 0; k < c.model.walls.size(); ++k)
+                text += (text.empty() ? "" : "\n") + std::string("[[wall]]\n") + option_lines(c, section, k);
             continue;
         }
         text += (text.empty() ? "" : "\n") + ("[" + section + "]\n") + option_lines(c, section, 0);

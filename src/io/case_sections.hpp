@@ -19,6 +19,7 @@ std::vector<OptionSpec> system_options();       ///< see potential_options()
 std::vector<OptionSpec> dissipation_options();  ///< see potential_options()
 std::vector<OptionSpec> heat_options();         ///< see potential_options()
 std::vector<OptionSpec> group_options();        ///< see potential_options()
+std::vector<OptionSpec> wall_options();         ///< see potential_options()
 std::vector<OptionSpec> integrator_options();   ///< see potential_options()
 std::vector<OptionSpec> run_options();          ///< see potential_options()
 
@@ -32,6 +33,8 @@ void read_dissipation_section(SectionReader& section, Case& result);
 void read_heat_section(SectionReader& section, Case& result);
 /// Every `[[group]]` into Case::groups (needs the dimension from `[system]`).
 void read_group_array(const CaseDocument& document, Case& result);
+/// Every `[[wall]]` into Case::model.walls (needs the dimension and boundaries from `[system]`).
+void read_wall_array(const CaseDocument& document, Case& result);
 /// `[integrator]` into Case::integrator, then IntegratorOptions::validate().
 void read_integrator_section(SectionReader& section, Case& result);
 /// `[run]` into Case::run (output defaults to results/<case stem>.h5), then validate().

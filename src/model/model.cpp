@@ -53,6 +53,7 @@ void ModelOptions::validate() const {
     require(std::isfinite(compact_block_radius) && compact_block_radius >= 1.0,
             "model: compact_block_radius must be >= 1 (units of r0), got " + std::to_string(compact_block_radius));
     require(gravity.allFinite(), "model: gravity must be finite");
+    for (const WallParams& wall : walls) wall.validate();
     for (const GroupCondition& c : conditions) {
         require(!c.group.empty(), "group condition: the group has no name");
         const std::string name = "group '" + c.group + "'";

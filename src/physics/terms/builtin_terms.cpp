@@ -7,6 +7,7 @@
 #include "physics/terms/dissipation_term.hpp"
 #include "physics/terms/kinematics_term.hpp"
 #include "physics/terms/load_term.hpp"
+#include "physics/terms/wall_term.hpp"
 
 namespace mesotherm {
 namespace {
@@ -64,12 +65,24 @@ std::unique_ptr<Term> loads(const TermContext& c) {
     return std::make_unique<LoadTerm>(std::move(force), std::move(free), std::move(scheduled));
 }
 
+/// The [[wall]] potentials. A wall's normal must lie across the free axes: positions along a
+/// periodic axis wrap, a distance along it would not.
+std::unique_ptr<Term> walls(const TermContext& c) {
+    if (c.options.walls.empty()) return nullptr;
+    const Box& box = c.system.box();
+    for (const WallParams& wall : c.options.walls)
+        for (int axis = 0; axis < box.dim; ++axis)
+            require(!box.periodic(axis) || wall.normal[axis] == 0.0,
+                    "wall: the normal has a component along periodic axis " + std::to_string(axis));
+    return std::make_unique<WallTerm>(c.options.walls, c.particle_ids);
+}
+
 std::unique_ptr<Term> kinematics(const TermContext& c) {
     return std::make_unique<KinematicsTerm>(c.options.implicit_kinematics ? SplitPart::Implicit : SplitPart::Explicit);
 }
 
 }  // namespace
 
-std::vector<TermFactory> builtin_term_factories() { return {conservative, dissipation, conduction, loads, kinematics}; }
+std::vector<TermFactory> builtin_term_factories() { return {conservative, dissipation, conduction, loads, walls, kinematics}; }
 
 }  // namespace mesotherm

@@ -33,10 +33,10 @@ public:
     }
     void evaluate(const TermState& state, TermOutputs& out) override {
         out.force += constant_;
-        const int dim = static_cast<int>(constant_.rows());
         for (const ScheduledLoad& load : scheduled_) {
             const Vec3 f = load.force.value(state.t);
-            for (int i : load.particles) out.force.col(i) += free_.col(i).cwiseProduct(f.head(dim));
+            for (int i : load.particles)
+                for (int axis = 0; axis < constant_.rows(); ++axis) out.force(axis, i) += free_(axis, i) * f[axis];
         }
     }
     void add_jacobian(const TermState&, JacobianSink&) override {}
@@ -46,11 +46,12 @@ public:
     double external_power(const TermState& state) const override {
         double power = 0.0;
         for (int i = 0; i < state.owned; ++i) power += constant_.col(i).dot(state.v.col(i));
-        const int dim = static_cast<int>(constant_.rows());
         for (const ScheduledLoad& load : scheduled_) {
             const Vec3 f = load.force.value(state.t);
-            for (int i : load.particles)
-                if (i < state.owned) power += free_.col(i).cwiseProduct(f.head(dim)).dot(state.v.col(i));
+            for (int i : load.particles) {
+                if (i >= state.owned) continue;
+                for (int axis = 0; axis < constant_.rows(); ++axis) power += free_(axis, i) * f[axis] * state.v(axis, i);
+            }
         }
         return power;
     }

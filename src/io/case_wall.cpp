@@ -1,0 +1,123 @@
+// [[wall]]: smooth walls (include/mesotherm/physics/wall_params.hpp, docs/loads.md).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/case_option_builders.hpp"
+#include "io/case_sections.hpp"
+
+namespace mesotherm {
+namespace {
+
+// The entry being read is the last of Case::model.walls.
+WallParams& current(Case& c) { return c.model.walls.back(); }
+
+// A D-vector given as an array of D numbers.
+Vec3 read_vector(SectionReader& wall, const std::string& key, int dim) {
+    const std::vector<double> entries = wall.reals(key, {});
+    if (static_cast<int>(entries.size()) != dim)
+        wall.fail(key, "needs " + std::to_string(dim) + " entries in " + std::to_string(dim) + "D, got " +
+                           std::to_string(entries.size()));
+    Vec3 vector = Vec3::Zero();
+    for (int axis = 0; axis < dim; ++axis) vector[axis] = entries[std::size_t(axis)];
+    return vector;
+}
+
+// A vector key of the wall: read when given.
+OptionSpec vector_option(const std::string& key, Vec3 WallParams::*field, std::string default_text, std::string doc,
+                         std::string example) {
+    return custom_option(
+        "wall", key, "array of D numbers", std::move(default_text), "finite", std::move(doc), std::move(example),
+        [key, field](SectionReader& wall, Case& c) {
+            if (wall.has(key)) current(c).*field = read_vector(wall, key, c.system.dimension);
+        },
+        [field](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+            if (k >= c.model.walls.size()) return std::nullopt;
+            return toml_array(c.model.walls[k].*field, static_cast<std::size_t>(c.system.dimension));
+        });
+}
+
+// A positive number of the wall.
+OptionSpec positive_option(const std::string& key, double WallParams::*field, std::string doc, std::string example) {
+    return custom_option(
+        "wall", key, "number", doc_number(WallParams{}.*field), "> 0", std::move(doc), std::move(example),
+        [key, field](SectionReader& wall, Case& c) {
+            current(c).*field = wall.real(key, WallParams{}.*field, Range::positive());
+        },
+        [field](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+            if (k >= c.model.walls.size()) return std::nullopt;
+            return TomlValue(c.model.walls[k].*field);
+        });
+}
+
+}  // namespace
+
+// Every wall option's example needs a free axis across the wall (y; periodic by default).
+OptionSpec with_free_y(OptionSpec option) {
+    return std::move(option).with_context({"system.boundary=[\"periodic\", \"free\"]"});
+}
+
+std::vector<OptionSpec> wall_options() {
+    OptionSpec normal = custom_option(
+        "wall", "normal", "array of D numbers", "required", "finite, not zero; across the free axes only",
+        "the side of the plane the particles are on (normalised)", "[0.0, -1.0]",
+        [](SectionReader& wall, Case& c) {
+            if (!wall.has("normal")) wall.fail("normal", "every [[wall]] needs a normal");
+            const Vec3 n = read_vector(wall, "normal", c.system.dimension);
+            if (n.isZero(0.0)) wall.fail("normal", "must not be zero");
+            current(c).normal = n;
+        },
+        [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+            if (k >= c.model.walls.size()) return std::nullopt;
+            return toml_array(c.model.walls[k].normal, static_cast<std::size_t>(c.system.dimension));
+        });
+    OptionSpec potential = custom_option(
+        "wall", "potential", "string", "`\"lj93\"`", doc_choices({"lj93", "harmonic"}),
+        "U(h) of the distance h from the plane: lj93 eps [(2/15)(sigma/h)^9 - (sigma/h)^3] shifted to 0 at the "
+        "cutoff, harmonic eps (h - cutoff)^2 (LAMMPS fix wall/lj93, wall/harmonic)",
+        "\"harmonic\"",
+        [](SectionReader& wall, Case& c) { current(c).potential = wall.choice("potential", "lj93", parse_wall_potential); },
+        [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+            if (k >= c.model.walls.size()) return std::nullopt;
+            return TomlValue(to_string(c.model.walls[k].potential));
+        });
+    potential.takes_text = true;
+    std::vector<OptionSpec> options;
+    options.push_back(
+        vector_option("point", &WallParams::point, "the origin", "a point of the plane at t = 0", "[0.0, -4.0]"));
+    options.push_back(std::move(normal));
+    options.push_back(vector_option("velocity", &WallParams::velocity, "at rest",
+                                    "the plane moves: it passes point + velocity t (its work on the particles is "
+                                    "external work)",
+                                    "[0.0, 0.01]"));
+    options.push_back(std::move(potential));
+    options.push_back(positive_option("strength", &WallParams::strength, "eps, the energy scale of U", "2.0"));
+    options.push_back(
+        positive_option("sigma", &WallParams::sigma, "sigma of lj93 (its minimum lies at (2/5)^(1/6) sigma)", "0.8"));
+    options.push_back(positive_option("cutoff", &WallParams::cutoff,
+                                      "the wall acts on particles closer than this to the plane", "1.5"));
+    for (OptionSpec& option : options) option = with_free_y(std::move(option));
+    return options;
+}
+
+void read_wall_array(const CaseDocument& document, Case& result) {
+    const TomlValue* walls = document.find_section("wall");
+    if (walls == nullptr) return;
+    if (!walls->is_array()) document.fail("wall", walls, "expected [[wall]] tables (an array of tables)");
+    const auto& entries = walls->as_array();
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+        SectionReader wall(document, "wall[" + std::to_string(k + 1) + "]", &entries[k], "wall");
+        result.model.walls.emplace_back();
+        read_declared_options("wall", wall, result);
+        wall.finish();
+        // (An initial_state file's box is checked when the model is built.)
+        const bool lattice = result.system.initial_state.empty();
+        for (int axis = 0; lattice && axis < result.system.dimension; ++axis)
+            if (result.system.lattice.boundary[std::size_t(axis)] == Boundary::Periodic &&
+                result.model.walls.back().normal[axis] != 0.0)
+                wall.fail("normal", "has a component along periodic axis " + std::to_string(axis) +
+                                        " (set system.boundary free there)");
+    }
+}
+
+}  // namespace mesotherm

@@ -1,0 +1,43 @@
+#include "mesotherm/physics/wall_params.hpp"
+
+#include <cmath>
+
+#include "mesotherm/error.hpp"
+
+namespace mesotherm {
+namespace {
+
+// The unshifted 9-3 potential and its derivatives at h > 0.
+WallEnergy lj93(double eps, double sigma, double h) {
+    const double s3 = std::pow(sigma / h, 3), s9 = s3 * s3 * s3;
+    WallEnergy e;
+    e.energy = eps * (2.0 / 15.0 * s9 - s3);
+    e.slope = eps * (-6.0 / 5.0 * s9 + 3.0 * s3) / h;
+    e.curvature = eps * (12.0 * s9 - 12.0 * s3) / (h * h);
+    return e;
+}
+
+}  // namespace
+
+std::string to_string(WallPotential potential) { return name_of(wall_potential_names, potential); }
+WallPotential parse_wall_potential(const std::string& name) {
+    return parse_enum(wall_potential_names, name, "wall potential");
+}
+
+void WallParams::validate() const {
+    require(point.allFinite() && velocity.allFinite(), "wall: point and velocity must be finite");
+    require(normal.allFinite() && normal.norm() > 0.0, "wall: normal must be a finite non-zero vector");
+    require(std::isfinite(strength) && strength > 0.0, "wall: strength must be finite and > 0");
+    require(std::isfinite(sigma) && sigma > 0.0, "wall: sigma must be finite and > 0");
+    require(std::isfinite(cutoff) && cutoff > 0.0, "wall: cutoff must be finite and > 0");
+}
+
+WallEnergy WallParams::energy(double h) const {
+    if (h >= cutoff) return {};
+    if (potential == WallPotential::Harmonic) return {strength * (h - cutoff) * (h - cutoff), 2.0 * strength * (h - cutoff), 2.0 * strength};
+    WallEnergy e = lj93(strength, sigma, h);
+    e.energy -= lj93(strength, sigma, cutoff).energy;  // zero at the cutoff, as LAMMPS shifts it
+    return e;
+}
+
+}  // namespace mesotherm
