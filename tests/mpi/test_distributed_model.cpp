@@ -121,6 +121,48 @@ TEST(DistributedModel, In3DTheRowsAreTheSerialRowsToo) {
     EXPECT_NEAR(b.dissipation_rate, a.dissipation_rate, 1e-12 * std::abs(a.dissipation_rate));
 }
 
+TEST(DistributedModel, LoadsAndWallsGiveTheSerialRowsAndFlows) {
+    // The floor slides along x on a ramp (held on x only, pressed down on y), the push force
+    // follows a table, gravity acts and a moving harmonic wall presses on the top rows: the
+    // holds reach each process's model through the conditions, the loads and the wall through
+    // their term factories.
+    StirredCase s;
+    GroupCondition& floor = s.c.model.conditions[0];
+    floor.hold_axes = {{true, false, false}};
+    floor.velocity_schedule = VectorTimeFunction::ramp(Vec3::Zero(), Vec3(0.3, 0.0, 0.0), 2.0);
+    floor.force = Vec3(0.0, -0.4, 0.0);
+    floor.temperature_schedule = TimeFunction::ramp(0.5, 0.9, 2.0);
+    s.c.model.conditions[1].force_schedule = VectorTimeFunction{{0.0, 1.0}, {Vec3::Zero(), Vec3(0.2, -0.1, 0.0)}};
+    s.c.model.gravity = Vec3(0.0, -0.05, 0.0);
+    WallParams lid;
+    lid.potential = WallPotential::Harmonic;
+    lid.point = Vec3(0.0, s.system.positions().row(1).maxCoeff() + 0.3, 0.0);
+    lid.normal = Vec3(0.0, -1.0, 0.0);
+    lid.velocity = Vec3(0.0, -0.1, 0.0);
+    lid.cutoff = 1.0;
+    s.c.model.walls = {lid};
+    const double t = 0.8;
+    Vector y = s.y;
+    Model serial(s.system, s.c.model);
+    DistributedModel dm(s.system, s.c.model, world());
+    const Vector local = dm.local_part(y.data());
+    Vector whole(y.size()), mine(local.size());
+    serial.rhs(t, y.data(), whole.data(), RhsPart::Full);
+    dm.rhs(t, local.data(), mine.data(), RhsPart::Full);
+    EXPECT_LT(largest_row_difference(dm, mine.data(), whole), 1e-12 * whole.cwiseAbs().maxCoeff());
+    const EnergyParts a = serial.energy_parts(y.data(), t), b = dm.energy_parts(local.data(), t);
+    EXPECT_NEAR(b.potential, a.potential, 1e-12 * std::abs(a.potential));
+    serial.reset_flows(t, y.data());
+    serial.step_accepted(t + 1e-3, y.data());
+    dm.reset_flows(t, local.data());
+    dm.step_accepted(t + 1e-3, local.data());
+    const EnergyFlows fa = serial.flows(), fb = dm.flows();
+    EXPECT_GT(std::abs(fa.external_work), 0.0);
+    EXPECT_NEAR(fb.external_work, fa.external_work, 1e-12 * std::abs(fa.external_work) + 1e-300);
+    EXPECT_NEAR(fb.prescribed_work, fa.prescribed_work, 1e-12 * std::abs(fa.prescribed_work) + 1e-300);
+    EXPECT_NEAR(fb.reservoir_heat, fa.reservoir_heat, 1e-12 * std::abs(fa.reservoir_heat) + 1e-300);
+}
+
 TEST(DistributedModel, JacobianVectorProductRowsAreTheSerialRows) {
     StirredCase s;
     Model serial(s.system, s.c.model);
