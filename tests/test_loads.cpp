@@ -91,6 +91,19 @@ TEST_P(LoadedModel, JacobianMatchesFiniteDifferencesMidRamp) {
     }
 }
 
+TEST_P(LoadedModel, ExplicitAndImplicitPartsSumToTheWholeMidRamp) {
+    // The held rows' rates (d/dt of the schedule) go to the explicit part only.
+    const LoadCase c = GetParam();
+    Model model(loaded_system(c.dim), loaded_options(c.closure));
+    const Vector y = model.initial_state();
+    const double t = 1.3;
+    Vector full(y.size()), fe(y.size()), fi(y.size());
+    model.rhs(t, y.data(), full.data(), RhsPart::Full);
+    model.rhs(t, y.data(), fe.data(), RhsPart::Explicit);
+    model.rhs(t, y.data(), fi.data(), RhsPart::Implicit);
+    EXPECT_LT((fe + fi - full).cwiseAbs().maxCoeff(), 1e-12 * full.cwiseAbs().maxCoeff());
+}
+
 TEST_P(LoadedModel, HeldComponentsFollowTheScheduleAndFreeOnesTheForces) {
     const LoadCase c = GetParam();
     const System system = loaded_system(c.dim);
@@ -175,15 +188,18 @@ IntegratorOptions tight(Method method) {
     return o;
 }
 
-TEST(Loads, SliderHeldOnXFollowsTheRampWhileYMoves) {
+class Slider : public ::testing::TestWithParam<Method> {};
+
+TEST_P(Slider, HeldOnXFollowsTheRampWhileYMoves) {
     // The slider's x velocity follows the ramp 0 -> 0.3 over t in [0, 2] (its rate is the ramp's
     // slope, a constant per segment), so its x position is the integral: 0.15 t^2 / 2 during the
     // ramp, then 0.3 (t - 1). Its y velocity is free and moves under the load. The held values
     // are integrated like any other (their rates are exact): at rtol 1e-8 they stay within 1e-9
-    // of the schedule between knots and within 2e-7 once a step has crossed a knot.
+    // of the schedule before the first knot; a step across a knot leaves an error of the
+    // tolerance's order (measured: 1e-7 with BDF, 2e-6 with IMEX).
     const System system = loaded_system(2);
     const ModelOptions options = loaded_options(HeatClosure::Consistent);
-    Simulation sim(system, options, tight(Method::CvodeBdf));
+    Simulation sim(system, options, tight(GetParam()));
     const std::vector<int>& slider = system.group("bottom").members;
     for (const double t : {1.0, 2.5, 3.5}) {
         sim.advance_to(t);
@@ -195,7 +211,7 @@ TEST(Loads, SliderHeldOnXFollowsTheRampWhileYMoves) {
                     std::abs(sim.temperatures()[slider[0]] - options.conditions[0].temperature_at(t)));
         const Matrix x = sim.positions(), v = sim.velocities();
         for (int i : slider) {
-            const double tolerance = t < 2.0 ? 1e-9 : 5e-7;
+            const double tolerance = t < 2.0 ? 1e-9 : 3e-6;
             EXPECT_NEAR(v(0, i), speed, tolerance) << "t " << t;
             EXPECT_NEAR(x(0, i) - system.positions()(0, i), travelled, tolerance) << "t " << t;
             EXPECT_NEAR(sim.temperatures()[i], options.conditions[0].temperature_at(t), tolerance) << "t " << t;
@@ -205,6 +221,9 @@ TEST(Loads, SliderHeldOnXFollowsTheRampWhileYMoves) {
         EXPECT_GT(free_speed, 1e-3) << "the free y components must move, t " << t;
     }
 }
+
+INSTANTIATE_TEST_SUITE_P(Loads, Slider, ::testing::Values(Method::CvodeBdf, Method::ArkodeImex),
+                         [](const auto& info) { return to_string(info.param) == "cvode-bdf" ? "CvodeBdf" : "ArkodeImex"; });
 
 TEST(Loads, EnergyBudgetClosesUnderGravityAndScheduledLoads) {
     // H(t) - H(0) = reservoir heat + holders' work + work of the loads and of gravity, to the

@@ -353,15 +353,20 @@ void Model::rhs(double t, const double* y, double* ydot, RhsPart part) {
     xdot = m.outputs.position_rate;
     const bool heat = m.heat_in_part[index_of(part)];
     const Vector& masses = m.system.masses();
-    // Held rows follow the prescribed value's time derivative (x follows its integral).
+    // Held rows follow the prescribed value's time derivative (x follows its integral). That
+    // rate depends on t alone: it belongs to the explicit part (f_E + f_I = f).
+    const bool prescribed_rates = part != RhsPart::Implicit;
     for (int i = 0; i < L.particles; ++i) {
-        for (int axis = 0; axis < L.dim; ++axis)
-            vdot(axis, i) = m.held_component(i, axis) ? m.held_velocity_rate(i, axis, t)
-                                                      : m.outputs.force(axis, i) / masses[i];
-        if (m.held_temperature(i))
-            Tdot[i] = m.held_temperature_rate(i, t);
-        else
+        for (int axis = 0; axis < L.dim; ++axis) {
+            if (!m.held_component(i, axis))
+                vdot(axis, i) = m.outputs.force(axis, i) / masses[i];
+            else
+                vdot(axis, i) = prescribed_rates ? m.held_velocity_rate(i, axis, t) : 0.0;
+        }
+        if (!m.held_temperature(i))
             Tdot[i] = heat ? m.outputs.heat[i] / m.effective_capacity[i] : 0.0;
+        else
+            Tdot[i] = prescribed_rates ? m.held_temperature_rate(i, t) : 0.0;
     }
     if (!Eigen::Map<const Eigen::VectorXd>(ydot, L.size()).allFinite()) {
         throw Error("model: the right-hand side is not finite at t = " + std::to_string(t));
