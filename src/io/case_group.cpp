@@ -223,7 +223,8 @@ std::vector<OptionSpec> group_options() {
                           return std::optional<TomlValue>(TomlValue(region));
                       }),
         custom_option(g, "velocity", "array of D numbers", "not held", "finite",
-                      "held velocity: the group moves rigidly at this velocity (a moving wall, or `[0, 0]` to clamp it)",
+                      "held velocity: the group moves rigidly at this velocity (a moving wall, or `[0, 0]` to clamp it) on "
+                      "the axes of `hold_axes` (all by default)",
                       "[0.5, 0.0]",
                       [](SectionReader& group, Case& c) {
                           GroupCondition& condition = current(c).condition;
