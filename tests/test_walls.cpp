@@ -162,7 +162,7 @@ TEST(WallUnderGravity, ParticleOscillatesAboutTheAnalyticRestHeight) {
         sim.advance_to(t);
         worst = std::max(worst, std::abs(sim.positions()(1, 0) - (rest - amplitude * std::cos(w * t))));
     }
-    std::printf("rest height %.6f, largest deviation from h* - a cos(w t): %.2e\\n", rest, worst);
+    std::printf("rest height %.6f, largest deviation from h* - a cos(w t): %.2e\n", rest, worst);
     EXPECT_LT(worst, 1e-7);
 }
 
