@@ -20,6 +20,7 @@ std::vector<OptionSpec> dissipation_options();  ///< see potential_options()
 std::vector<OptionSpec> heat_options();         ///< see potential_options()
 std::vector<OptionSpec> body_options();         ///< see potential_options()
 std::vector<OptionSpec> group_options();        ///< see potential_options()
+std::vector<OptionSpec> wall_options();         ///< see potential_options()
 std::vector<OptionSpec> integrator_options();   ///< see potential_options()
 std::vector<OptionSpec> run_options();          ///< see potential_options()
 
@@ -43,6 +44,8 @@ void read_heat_section(SectionReader& section, Case& result);
 void read_body_array(const CaseDocument& document, Case& result);
 /// Every `[[group]]` into Case::groups (needs the dimension from `[system]`).
 void read_group_array(const CaseDocument& document, Case& result);
+/// Every `[[wall]]` into Case::model.walls (needs the dimension and boundaries from `[system]`).
+void read_wall_array(const CaseDocument& document, Case& result);
 /// `[integrator]` into Case::integrator, then IntegratorOptions::validate().
 void read_integrator_section(SectionReader& section, Case& result);
 /// `[run]` into Case::run (output defaults to results/<case stem>.h5), then validate().
