@@ -201,7 +201,7 @@ applied, defaults written out) and is what run_case() records and reruns when gi
         .def_readwrite("model", &Case::model, "The ModelOptions ([potential], [dissipation], [heat], group conditions).")
         .def_readwrite("integrator", &Case::integrator, "The IntegratorOptions ([integrator]).")
         .def_readwrite("run", &Case::run, "The RunOptions ([run]).")
-        .def("system", &build_system, "The initial System (a new one each call).")
+        .def("system", [](const Case& c) { return build_system(c); }, "The initial System (a new one each call).")
         .def("annotated_text", &Case::annotated_text, "The TOML text with the overrides appended as comments.")
         .def("__repr__", [](const Case& c) { return "<mesotherm.Case " + c.name + ">"; });
 
