@@ -41,7 +41,8 @@ TomlValue parse_value(const std::string& toml_value) {
 }
 
 // A case file setting each `section.key=value` assignment (sections grouped; "group"
-// becomes one [[group]] with a name, "body" one [[body]] with a name and a shape).
+// becomes one [[group]] with a name, "body" one [[body]] with a name and a shape, "wall" one
+// [[wall]] with a normal).
 std::string case_text(const std::vector<std::string>& assignments) {
     std::map<std::string, std::string> sections;
     for (const std::string& assignment : assignments) {
@@ -60,6 +61,9 @@ std::string case_text(const std::vector<std::string>& assignments) {
             const bool shaped = body.find("shape = ") != std::string::npos;
             text += "[[body]]\n" + std::string(named ? "" : "name = \"b\"\n") +
                     (shaped ? "" : "shape = {kind = \"disc\", center = [5.0, 5.0], radius = 2.0}\n") + body;
+        } else if (section == "wall") {
+            const bool oriented = body.find("normal = ") != std::string::npos;
+            text += "[[wall]]\n" + std::string(oriented ? "" : "normal = [0.0, 1.0]\n") + body;
         } else {
             text += "[" + section + "]\n" + body;
         }
@@ -123,10 +127,11 @@ bool needs_a_body(const OptionSpec& option) {
                        [](const std::string& assignment) { return assignment.rfind("body.", 0) == 0; });
 }
 
-// The same through `--set section.key=value` ([[group]] and [[body]] entries cannot be overridden).
+// The same through `--set section.key=value` ([[group]], [[body]] and [[wall]] entries cannot be overridden).
 TEST(CaseSchema, EveryOptionOfATableSectionRoundTripsFromSet) {
     for (const OptionSpec& option : case_schema()) {
-        if (option.section == "group" || option.section == "body" || needs_a_body(option)) continue;
+        if (option.section == "group" || option.section == "body" || option.section == "wall" || needs_a_body(option))
+            continue;
         const std::string name = option.section + "." + option.key;
         SCOPED_TRACE(name + " = " + option.example);
         std::vector<std::string> overrides = option.example_context;

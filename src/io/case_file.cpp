@@ -30,6 +30,7 @@ constexpr SectionEntry known_sections[] = {
     {"heat", read_heat_section, nullptr},
     {"body", nullptr, read_body_array},
     {"group", nullptr, read_group_array},
+    {"wall", nullptr, read_wall_array},
     {"integrator", read_integrator_section, nullptr},
     {"run", read_run_section, nullptr},
 };
