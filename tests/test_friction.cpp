@@ -14,6 +14,7 @@
 #include "mesotherm/error.hpp"
 #include "mesotherm/io/case_file.hpp"
 #include "mesotherm/io/h5md_reader.hpp"
+#include "mesotherm/probe.hpp"
 #include "mesotherm/run.hpp"
 #include "mesotherm/simulation.hpp"
 #include "support/test_files.hpp"
@@ -31,6 +32,8 @@ struct FrictionRun {
     EnergyFlows flows;
     double energy_change = 0.0;   // H(t_end) - H(0)
     double normal_load = 0.0;     // F_n: the driver's particles times its force per particle
+    double conductivity = 0.0;    // the continuum heat conductivity k (mesotherm probe)
+    double reservoir_temperature = 0.0, solidus = 0.0, liquidus = 0.0;
     int worn = 0;                 // substrate particles above the original interface at t_end
 };
 
@@ -71,6 +74,10 @@ FrictionRun run_at(double speed, const std::string& stem) {
     run.energy_change = sim.energy().total() - h0;
     const GroupCondition& driver = c.groups.at(1).condition;
     run.normal_load = -driver.force[1] * run.series.at("driver.count").values.back();
+    run.conductivity = probe_thermal(c.model.heat, c.potential.r0, c.system.dimension, 1.0).conductivity;
+    run.reservoir_temperature = c.groups.at(0).condition.temperature;
+    run.solidus = c.potential.Tm - 0.5 * c.potential.width;
+    run.liquidus = c.potential.Tm + 0.5 * c.potential.width;
     const Matrix x = sim.positions();
     for (int i = 0; i < x0.cols(); ++i)
         if (x0(1, i) < interface && x(1, i) > interface) ++run.worn;
@@ -156,6 +163,23 @@ TEST(Friction, EnergyBalancesFrictionSettlesAndTheContactMeltsOnlyWhenFast) {
                     speed, t_end, normal.mean, normal.standard_error, run->normal_load);
         EXPECT_LT(std::abs(normal.mean), 0.1 * run->normal_load);
     }
+
+    // Steady conduction: the frictional power P = mu F_n v crosses the substrate (width W = 12,
+    // from its top row at 4.33 to the reservoir's top row at 0.87: h = 4 row spacings) to the
+    // reservoir, so the contact sits at T_res + P h / (k W) (the slider above is adiabatic).
+    const double width = 12.0, height = 4.0 * std::sqrt(3.0) / 2.0;
+    const auto steady_contact = [&](const FrictionRun& run, double speed) {
+        const double mu = friction_coefficient(run, 8.0, t_end + 1.0).mean;
+        return run.reservoir_temperature + mu * run.normal_load * speed * height / (run.conductivity * width);
+    };
+    const double T_slow = steady_contact(low, slow), T_fast = steady_contact(high, fast);
+    std::printf("law (steady conduction, k = %.4f from the probe): contact T = T_res + mu F_n v h / (k W): "
+                "v = %.2f: %.3f, v = %.2f: %.3f; melting range %.3f .. %.3f\n",
+                low.conductivity, slow, T_slow, fast, T_fast, low.solidus, low.liquidus);
+    EXPECT_LT(T_slow, low.solidus);
+    EXPECT_GT(T_fast, high.liquidus);
+    // The slow run warms towards its steady contact temperature from below.
+    EXPECT_LT(last(low, "driver.mean_temperature"), T_slow);
 
     // The contact layer: solid (alpha > 1/2) throughout at low speed, molten at high speed.
     std::printf("contact molten fraction: v = %.2f max %.3f (driver T %.3f); v = %.2f at t_end %.3f "
