@@ -26,28 +26,6 @@ Vec3 read_vector(SectionReader& group, const std::string& key, int dim) {
 // The entry being read is the last of Case::groups.
 GroupSpec& current(Case& c) { return c.groups.back(); }
 
-}  // namespace
-
-// region = {lo = [...], hi = [...]}: missing keys or trailing entries are unbounded, and
-// -inf / inf may stand for an open side.
-Region read_region(SectionReader& group, int dim) {
-    Region region;
-    SectionReader table = group.table("region");
-    const std::vector<double> lo = table.reals("lo", {}, true);
-    const std::vector<double> hi = table.reals("hi", {}, true);
-    table.finish();
-    if (static_cast<int>(lo.size()) > dim) table.fail("lo", "has more than " + std::to_string(dim) + " entries");
-    if (static_cast<int>(hi.size()) > dim) table.fail("hi", "has more than " + std::to_string(dim) + " entries");
-    for (std::size_t axis = 0; axis < lo.size(); ++axis) region.lo[axis] = std::max(lo[axis], -1e300);
-    for (std::size_t axis = 0; axis < hi.size(); ++axis) region.hi[axis] = std::min(hi[axis], 1e300);
-    for (int axis = 0; axis < dim; ++axis)
-        if (region.lo[axis] > region.hi[axis])
-            table.fail("lo", "lo > hi on axis " + std::to_string(axis));
-    return region;
-}
-
-namespace {
-
 constexpr const char* axis_names[] = {"x", "y", "z"};
 
 // hold_axes = ["x", ...]: distinct names of axes of the system, at least one.
@@ -175,20 +153,6 @@ std::optional<TomlValue> written_ramp(const PiecewiseLinear<Value>& schedule, in
     return TomlValue(table);
 }
 
-}  // namespace
-
-// A D-vector as a TOML array; unbounded region sides as -inf / inf.
-TomlValue vector_value(const Vec3& vector, int dim) {
-    TomlValue::array_type entries;
-    for (int axis = 0; axis < dim; ++axis) {
-        const double x = vector[axis];
-        entries.emplace_back(x <= -1e300 ? -INFINITY : x >= 1e300 ? INFINITY : x);
-    }
-    return TomlValue(entries);
-}
-
-namespace {
-
 // hold_axes needs a held velocity, and a velocity has no entry on a free axis.
 void check_held_axes(SectionReader& group, const GroupCondition& condition, int dim) {
     const bool all = condition.hold_axes[0] && condition.hold_axes[1] && condition.hold_axes[2];
@@ -206,6 +170,34 @@ void check_held_axes(SectionReader& group, const GroupCondition& condition, int 
 }
 
 }  // namespace
+
+// region = {lo = [...], hi = [...]}: missing keys or trailing entries are unbounded, and
+// -inf / inf may stand for an open side.
+Region read_region(SectionReader& group, int dim) {
+    Region region;
+    SectionReader table = group.table("region");
+    const std::vector<double> lo = table.reals("lo", {}, true);
+    const std::vector<double> hi = table.reals("hi", {}, true);
+    table.finish();
+    if (static_cast<int>(lo.size()) > dim) table.fail("lo", "has more than " + std::to_string(dim) + " entries");
+    if (static_cast<int>(hi.size()) > dim) table.fail("hi", "has more than " + std::to_string(dim) + " entries");
+    for (std::size_t axis = 0; axis < lo.size(); ++axis) region.lo[axis] = std::max(lo[axis], -1e300);
+    for (std::size_t axis = 0; axis < hi.size(); ++axis) region.hi[axis] = std::min(hi[axis], 1e300);
+    for (int axis = 0; axis < dim; ++axis)
+        if (region.lo[axis] > region.hi[axis])
+            table.fail("lo", "lo > hi on axis " + std::to_string(axis));
+    return region;
+}
+
+// A D-vector as a TOML array; unbounded region sides as -inf / inf.
+TomlValue vector_value(const Vec3& vector, int dim) {
+    TomlValue::array_type entries;
+    for (int axis = 0; axis < dim; ++axis) {
+        const double x = vector[axis];
+        entries.emplace_back(x <= -1e300 ? -INFINITY : x >= 1e300 ? INFINITY : x);
+    }
+    return TomlValue(entries);
+}
 
 std::vector<OptionSpec> group_options() {
     const std::string g = "group";

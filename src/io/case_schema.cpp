@@ -137,15 +137,12 @@ std::string with_case_option_tables(const std::string& markdown) {
 std::string resolved_case_text(const Case& c) {
     std::string text;
     for (const std::string& section : sections_in_order()) {
-        if (section == "group" || section == "body") {
-            const std::size_t entries = section == "group" ? c.groups.size() : c.bodies.size();
+        if (section == "group" || section == "body" || section == "wall") {
+            const std::size_t entries = section == "group"  ? c.groups.size()
+                                        : section == "body" ? c.bodies.size()
+                                                            : c.model.walls.size();
             for (std::size_t k = 0; k < entries; ++k)
                 text += (text.empty() ? "" : "\n") + ("[[" + section + "]]\n") + option_lines(c, section, k);
-            continue;
-        }
-        if (section == "wall") {
-            for (std::size_t k = 0; k < c.model.walls.size(); ++k)
-                text += (text.empty() ? "" : "\n") + std::string("[[wall]]\n") + option_lines(c, section, k);
             continue;
         }
         text += (text.empty() ? "" : "\n") + ("[" + section + "]\n") + option_lines(c, section, 0);
