@@ -12,17 +12,6 @@
 namespace mesotherm {
 namespace {
 
-// A D-vector given as an array of D numbers (velocity, force).
-Vec3 read_vector(SectionReader& group, const std::string& key, int dim) {
-    const std::vector<double> entries = group.reals(key, {});
-    if (static_cast<int>(entries.size()) != dim)
-        group.fail(key, "needs " + std::to_string(dim) + " entries in " + std::to_string(dim) + "D, got " +
-                            std::to_string(entries.size()));
-    Vec3 vector = Vec3::Zero();
-    for (int axis = 0; axis < dim; ++axis) vector[axis] = entries[axis];
-    return vector;
-}
-
 // The entry being read is the last of Case::groups.
 GroupSpec& current(Case& c) { return c.groups.back(); }
 
@@ -170,6 +159,16 @@ void check_held_axes(SectionReader& group, const GroupCondition& condition, int 
 }
 
 }  // namespace
+
+Vec3 read_vector(SectionReader& group, const std::string& key, int dim) {
+    const std::vector<double> entries = group.reals(key, {});
+    if (static_cast<int>(entries.size()) != dim)
+        group.fail(key, "needs " + std::to_string(dim) + " entries in " + std::to_string(dim) + "D, got " +
+                            std::to_string(entries.size()));
+    Vec3 vector = Vec3::Zero();
+    for (int axis = 0; axis < dim; ++axis) vector[axis] = entries[axis];
+    return vector;
+}
 
 // region = {lo = [...], hi = [...]}: missing keys or trailing entries are unbounded, and
 // -inf / inf may stand for an open side.

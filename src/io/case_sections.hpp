@@ -29,6 +29,8 @@ OptionSpec observables_option();
 /// A `region = {lo = [...], hi = [...]}` table at key "region" of @p section (D = @p dim):
 /// missing keys or trailing entries unbounded, -inf / inf allowed, lo <= hi.
 Region read_region(SectionReader& section, int dim);
+/// A D-vector given as an array of exactly D numbers (velocity, force, a wall's point or normal).
+Vec3 read_vector(SectionReader& section, const std::string& key, int dim);
 /// A D-vector as a TOML array; unbounded region sides as -inf / inf.
 TomlValue vector_value(const Vec3& vector, int dim);
 

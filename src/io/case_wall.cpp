@@ -12,17 +12,6 @@ namespace {
 // The entry being read is the last of Case::model.walls.
 WallParams& current(Case& c) { return c.model.walls.back(); }
 
-// A D-vector given as an array of D numbers.
-Vec3 read_vector(SectionReader& wall, const std::string& key, int dim) {
-    const std::vector<double> entries = wall.reals(key, {});
-    if (static_cast<int>(entries.size()) != dim)
-        wall.fail(key, "needs " + std::to_string(dim) + " entries in " + std::to_string(dim) + "D, got " +
-                           std::to_string(entries.size()));
-    Vec3 vector = Vec3::Zero();
-    for (int axis = 0; axis < dim; ++axis) vector[axis] = entries[std::size_t(axis)];
-    return vector;
-}
-
 // A vector key of the wall: read when given.
 OptionSpec vector_option(const std::string& key, Vec3 WallParams::*field, std::string default_text, std::string doc,
                          std::string example) {
