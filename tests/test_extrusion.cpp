@@ -3,11 +3,13 @@
 // die built of held particles (no-slip walls). Checked: the mass flux through planes at the die's
 // entry and in the die equals, particle for particle, the mass that left the region behind them;
 // the throughput is the piston's swept area and linear in the pressure (three speeds); and the die's resistance dp / Q lies in plane Poiseuille's band
-// 12 eta_s L / h^3, h between the limits where the no-slip plane can be.
+// 12 eta_s L / h^3, h between the limits where the no-slip plane can be; and that the profile
+// across the die is nearly a plug (the held walls slip), not Poiseuille's parabola.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -48,6 +50,7 @@ struct ExtrusionRun {
     double wall_gap = 0.0;          // distance between the die's two wall rows (particle centres)
     double row_spacing = 0.0;
     double eta_s = 0.0, density = 0.0;
+    double wall_row_speed = 0.0;    // mean v_x of the billet's rows next to the die's walls, over the die's mean
 };
 
 double value_at(const H5mdObservable& s, double time) {
@@ -104,6 +107,21 @@ ExtrusionRun run_at(double speed, const std::string& stem) {
         if (y < axis) below = std::max(below, y); else above = std::min(above, y);
     }
     run.wall_gap = above - below;
+    // The profile across the die (x = 22..26, frames from t = 30): the billet's outer rows, within
+    // 1.3 of a wall row (the first liquid row sits 0.87 from it), against all of them.
+    double outer = 0, all = 0;
+    int n_outer = 0, n_all = 0;
+    for (std::int64_t k = 0; k < reader.frame_count(); ++k) {
+        const H5mdFrame frame = reader.read_frame(k);
+        if (frame.time < 30.0 - 1e-9) continue;
+        for (Eigen::Index i = 0; i < frame.positions.cols(); ++i) {
+            const double x = frame.positions(0, i), y = frame.positions(1, i), vx = frame.velocities(0, i);
+            if (x < 22.0 || x > 26.0 || y < below || y > above || last.positions(0, i) == first.positions(0, i)) continue;
+            all += vx, ++n_all;
+            if (y - below < 1.3 || above - y < 1.3) outer += vx, ++n_outer;
+        }
+    }
+    run.wall_row_speed = (outer / n_outer) / (all / n_all);
     run.row_spacing = std::sqrt(3.0) / 2.0 * c.potential.r0;
     run.eta_s = probe_viscosity(c.potential, c.model.dissipation, 2, c.system.temperature, c.system.mass).shear;
     run.density = c.system.mass / (std::sqrt(3.0) / 2.0 * c.potential.r0 * c.potential.r0);
@@ -114,7 +132,7 @@ double poiseuille_resistance(double eta_s, double length, double gap) {
     return 12.0 * eta_s * length / (gap * gap * gap);   // dp / Q per unit depth, plane Poiseuille
 }
 
-TEST(Extrusion, MassIsConservedThroughputIsLinearAndTheDieFollowsPoiseuille) {
+TEST(Extrusion, MassIsConservedThroughputIsLinearAndTheDieSlipsPastPoiseuille) {
     const double speeds[3] = {0.02, 0.04, 0.08};
     const ExtrusionRun runs[3] = {run_at(speeds[0], "slow"), run_at(speeds[1], "middle"), run_at(speeds[2], "fast")};
     const ExtrusionRun& slow = runs[0];
@@ -162,6 +180,18 @@ TEST(Extrusion, MassIsConservedThroughputIsLinearAndTheDieFollowsPoiseuille) {
                 measured / nominal, effective_gap);
     EXPECT_GT(measured, low);
     EXPECT_LT(measured, 1.3 * high);
+
+    // ... but not by Poiseuille's mechanism: the held walls slip. With no slip half a row outside
+    // the billet's outer rows (s = row / 2 / h), Poiseuille's 6 s (1 - s) has them at 0.40 of the
+    // mean; they move at about 0.9 of it (the liquid row slides over the wall's row with only the
+    // dissipative drag: V*(n) does not resist a slide). Asserted as the model's behaviour, so that
+    // a change that makes the walls no-slip shows here (and docs/applications.md must follow).
+    const double s_outer = 0.5 * slow.row_spacing / (slow.wall_gap - slow.row_spacing);
+    for (int k = 0; k < 3; ++k) {
+        std::printf("v = %.2f: the outer rows' speed over the die's mean %.3f; Poiseuille without slip %.3f\n",
+                    speeds[k], runs[k].wall_row_speed, 6.0 * s_outer * (1.0 - s_outer));
+        EXPECT_GT(runs[k].wall_row_speed, 0.6);
+    }
 }
 
 }  // namespace
