@@ -336,6 +336,27 @@ TEST_F(H5mdTest, ParametersAreRewritable) {
     EXPECT_EQ(reader.frame_count(), 0);
 }
 
+TEST_F(H5mdTest, StatisticsAreReadByTheirListedNamesAndEarlierFilesByTheKnownOnes) {
+    // The reader never iterates an attribute table (libhdf5 1.10 crashed in H5Aiterate2 on a
+    // damaged one, fuzz_h5md_reader): new files list their statistics in `names`.
+    const std::string path = file("statistics.h5");
+    {
+        H5mdWriter writer(path, make_box(2), masses_for(3));
+        writer.write_parameters("a = 1\n", {{"steps", std::int64_t{7}}, {"my_counter", 2.5}});
+    }
+    EXPECT_EQ(H5mdReader(path).solver_statistics().size(), 2u);
+    // A file of an earlier version has no `names`: its statistics are the ones mesotherm wrote then.
+    hid_t file_id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file_id, 0);
+    ASSERT_GE(H5Adelete_by_name(file_id, "parameters/solver", "names", H5P_DEFAULT), 0);
+    H5Fclose(file_id);
+    const SolverStatistics legacy = H5mdReader(path).solver_statistics();
+    EXPECT_EQ(legacy.size(), 1u);
+    EXPECT_EQ(std::get<std::int64_t>(legacy.at("steps")), 7);
+    const std::string seed = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/small-run.h5";
+    EXPECT_GT(H5mdReader(seed).solver_statistics().count("rhs_evaluations"), 0u) << "a file of an earlier version";
+}
+
 /// Mimics a writer killed mid-append: grows some datasets of the next frame by hand.
 TEST_F(H5mdTest, ReaderCountsOnlyCommittedFrames) {
     const std::string path = file("partial.h5");
@@ -660,6 +681,8 @@ TEST_F(H5mdTest, DamagedFilesFromTheFuzzerAreANamedErrorAndLeaveNoIdentifierOpen
         const auto read_all = [](const H5mdReader& reader) {
             for (std::int64_t k = 0; k < reader.frame_count(); ++k) (void)reader.read_frame(k);
             for (const std::string& observable : reader.observable_names()) (void)reader.observable(observable);
+            (void)reader.case_text();
+            (void)reader.solver_statistics();
         };
         std::string message = message_of([&] { read_all(H5mdReader(path)); });
         EXPECT_NE(message.find("H5MD file '" + path + "': "), std::string::npos) << message;
@@ -676,6 +699,20 @@ TEST_F(H5mdTest, ADatasetClaimingMoreThanItStoresIsRefusedBeforeAnythingIsAlloca
     EXPECT_NE(message.find("box lower_corner (one value per axis) declares 134217730 elements but stores only 16 bytes"),
               std::string::npos)
         << message;
+}
+
+TEST_F(H5mdTest, ADamagedAttributeTableIsNeverIteratedSoTheFileStillReads) {
+    // The fuzzer's input: /parameters/solver's attribute table is damaged; iterating it
+    // (H5Aiterate2) made libhdf5 1.10 close entries it never opened, a SEGV in H5A__close. The
+    // statistics are now opened by their listed names, and the rest of the file is sound.
+    const std::string path = std::string(MESOTHERM_SOURCE_DIR) + "/tests/data/h5md/damaged-attribute-table.h5";
+    {
+        const H5mdReader reader(path);
+        for (std::int64_t k = 0; k < reader.frame_count(); ++k) (void)reader.read_frame(k);
+        (void)reader.case_text();
+        EXPECT_GT(reader.solver_statistics().count("steps"), 0u);
+    }
+    EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0) << "an HDF5 identifier was left open";
 }
 
 TEST_F(H5mdTest, AChunkClaimingMoreThanTheFileHoldsIsRefusedBeforeLibhdf5AllocatesIt) {

@@ -389,7 +389,14 @@ SolverStatistics H5mdReader::solver_statistics() const {
         SolverStatistics statistics;
         if (!hdf5::path_exists(impl_->file.get(), "parameters/solver")) return statistics;
         Handle group = hdf5::open_group(impl_->file.get(), "parameters/solver");
-        for (const std::string& name : hdf5::attribute_names(group.get())) {
+        // By name, never by iterating the attribute table (libhdf5 1.10 crashes on a damaged one).
+        std::vector<std::string> names;
+        if (hdf5::has_attribute(group.get(), h5md_statistic_names_attribute))
+            names = hdf5::read_string_attribute(group.get(), h5md_statistic_names_attribute);
+        else
+            for (const char* legacy : h5md_legacy_statistic_names)
+                if (hdf5::has_attribute(group.get(), legacy)) names.emplace_back(legacy);
+        for (const std::string& name : names) {
             if (hdf5::attribute_is_integer(group.get(), name))
                 statistics[name] = hdf5::read_int64_attribute(group.get(), name);
             else

@@ -471,7 +471,12 @@ void H5mdWriter::write_parameters(const std::string& case_text, const SolverStat
         Handle solver = hdf5::open_group(impl.parameters.get(), "solver");
         for (const std::string& old : hdf5::attribute_names(solver.get()))
             hdf5::check(H5Adelete(solver.get(), old.c_str()), "cannot remove solver statistic '" + old + "'");
+        std::vector<std::string> names;
+        for (const auto& entry : statistics) names.push_back(entry.first);
+        if (!names.empty()) hdf5::write_attribute(solver.get(), h5md_statistic_names_attribute, names);
         for (const auto& [name, value] : statistics) {
+            require(name != h5md_statistic_names_attribute,
+                    std::string("a solver statistic cannot be called '") + h5md_statistic_names_attribute + "'");
             if (const auto* count = std::get_if<std::int64_t>(&value))
                 hdf5::write_attribute(solver.get(), name, *count);
             else
