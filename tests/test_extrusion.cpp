@@ -32,16 +32,6 @@ const double entry_plane = 20.0, die_plane = 24.0;   // the example's `die_entry
 const double die_entrance = 20.0, die_exit = 28.0;   // the die's channel, x = 20 .. 28
 const double chamber_width = 13.0;                   // the container's no-slip width (wall rows 13.86 apart)
 
-std::string example_text() {
-    std::FILE* file = std::fopen(example.c_str(), "r");
-    if (file == nullptr) throw Error("cannot open " + example);
-    std::string text;
-    char buffer[4096];
-    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, file)) > 0;) text.append(buffer, n);
-    std::fclose(file);
-    return text;
-}
-
 struct ExtrusionRun {
     double pressure = 0.0;          // mean piston force / chamber width over the window
     double mass_rate = 0.0;         // mass through die_flux over the window, per time
@@ -75,11 +65,8 @@ int count_behind(const Matrix& x, double plane) {
 
 // The example with its piston's speed replaced by @p speed, to t_end.
 ExtrusionRun run_at(double speed, const std::string& stem) {
-    std::string text = example_text();
-    const std::string held = "velocity = [0.04, 0.0]";
-    const std::size_t at = text.find(held);
-    if (at == std::string::npos) throw Error("examples/extrusion.toml: no piston velocity " + held);
-    text.replace(at, held.size(), "velocity = [" + std::to_string(speed) + ", 0.0]");
+    const std::string text =
+        testing::case_text_with(example, "velocity = [0.04, 0.0]", "velocity = [" + std::to_string(speed) + ", 0.0]");
     Case c = parse_case(text, example);
     c.run.t_end = t_end;
     c.run.output = (testing::process_scratch("extrusion-") / (stem + ".h5")).string();

@@ -37,23 +37,10 @@ struct FrictionRun {
     int worn = 0;                 // substrate particles above the original interface at t_end
 };
 
-std::string example_text() {
-    std::FILE* file = std::fopen(example.c_str(), "r");
-    if (file == nullptr) throw Error("cannot open " + example);
-    std::string text;
-    char buffer[4096];
-    for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, file)) > 0;) text.append(buffer, n);
-    std::fclose(file);
-    return text;
-}
-
 // The example at sliding speed @p speed (its driver's `velocity` replaced), to t_end.
 FrictionRun run_at(double speed, const std::string& stem) {
-    std::string text = example_text();
-    const std::string held = "velocity = [0.1, 0.0]";
-    const std::size_t at = text.find(held);
-    if (at == std::string::npos) throw Error("examples/friction.toml: no driver velocity " + held);
-    text.replace(at, held.size(), "velocity = [" + std::to_string(speed) + ", 0.0]");
+    const std::string text =
+        testing::case_text_with(example, "velocity = [0.1, 0.0]", "velocity = [" + std::to_string(speed) + ", 0.0]");
     Case c = parse_case(text, example);
     c.run.t_end = t_end;
     c.run.output = (testing::process_scratch("friction-") / (stem + ".h5")).string();

@@ -1,5 +1,7 @@
 #include "support/test_files.hpp"
 
+#include "mesotherm/error.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -40,6 +42,14 @@ std::string slurp(const std::filesystem::path& path) {
     std::ostringstream text;
     text << file.rdbuf();
     return text.str();
+}
+
+std::string case_text_with(const std::filesystem::path& path, const std::string& from, const std::string& to) {
+    std::string text = slurp(path);
+    if (text.empty()) throw Error("cannot read " + path.string());
+    const std::size_t at = text.find(from);
+    if (at == std::string::npos) throw Error(path.string() + ": has no '" + from + "' to replace");
+    return text.replace(at, from.size(), to);
 }
 
 std::string shell_quoted(const std::string& word) {

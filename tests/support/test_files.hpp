@@ -14,6 +14,10 @@ std::filesystem::path process_scratch(const std::string& prefix);
 /// The whole content of @p path ("" when it cannot be read).
 std::string slurp(const std::filesystem::path& path);
 
+/// The text of case file @p path with its one occurrence of @p from replaced by @p to (an example
+/// run at another speed); throws mesotherm::Error when the file cannot be read or lacks @p from.
+std::string case_text_with(const std::filesystem::path& path, const std::string& from, const std::string& to);
+
 /// @p word in single quotes for /bin/sh, embedded quotes escaped.
 std::string shell_quoted(const std::string& word);
 
