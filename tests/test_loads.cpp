@@ -11,6 +11,7 @@
 #include "mesotherm/simulation.hpp"
 #include "mesotherm/time_function.hpp"
 #include "support/configurations.hpp"
+#include "support/energy_rates.hpp"
 
 namespace mesotherm {
 namespace {
@@ -156,16 +157,9 @@ TEST_P(LoadedModel, EnergyChangesOnlyByTheBoundaryFlowsMidRamp) {
         L.velocities(y.data())(0, i) = 0.3 * t / 2.0;
         L.temperatures(y.data())[i] = 0.2 + 0.4 * t / 3.0;
     }
-    Vector f(y.size());
-    model.rhs(t, y.data(), f.data(), RhsPart::Full);
-    const double h = 1e-5;
-    const Vector yp = y + h * f, ym = y - h * f;
-    const double dH = (model.energy(t + h, yp.data()) - model.energy(t - h, ym.data())) / (2 * h);
-    const double dt = 1e-7;
-    model.reset_flows(t, y.data());
-    model.step_accepted(t + dt, y.data());
-    const EnergyFlows flows = model.flows();
-    const double rate = (flows.supplied() + flows.closure_defect) / dt;
+    const testing::EnergyRates rates = testing::energy_rates(model, t, y);
+    const double dH = rates.along_flow, rate = rates.of_flows;
+    const EnergyFlows& flows = rates.flows;
     EXPECT_GT(std::abs(flows.prescribed_work), 0.0);
     EXPECT_GT(std::abs(flows.external_work), 0.0);
     EXPECT_NEAR(dH, rate, 1e-6 * (std::abs(dH) + 1.0)) << "dH/dt " << dH << " flows " << rate;

@@ -11,6 +11,7 @@
 #include "mesotherm/model.hpp"
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
+#include "support/energy_rates.hpp"
 
 namespace mesotherm {
 namespace {
@@ -94,19 +95,13 @@ TEST_P(Walled, EnergyChangesOnlyByTheWorkOfGravityAndTheMovingWall) {
     Model model(s, walled_options(s));
     const Vector y = model.initial_state();
     const double t = 0.7;
-    Vector f(y.size());
-    model.rhs(t, y.data(), f.data(), RhsPart::Full);
-    const double h = 1e-5;
-    const Vector yp = y + h * f, ym = y - h * f;
-    // The moving wall's energy depends on t itself: H is evaluated at t +- h.
-    const double dH = (model.energy(t + h, yp.data()) - model.energy(t - h, ym.data())) / (2 * h);
-    const double dt = 1e-7;
-    model.reset_flows(t, y.data());
-    model.step_accepted(t + dt, y.data());
-    const EnergyFlows flows = model.flows();
-    const double rate = (flows.supplied() + flows.closure_defect) / dt;
+    // The moving wall's energy depends on t itself: energy_rates evaluates H at t +- h.
+    const testing::EnergyRates rates = testing::energy_rates(model, t, y);
+    const double dH = rates.along_flow, rate = rates.of_flows;
+    const EnergyFlows& flows = rates.flows;
     EXPECT_NEAR(dH, rate, 1e-6 * (std::abs(dH) + 1.0)) << "dH/dt " << dH << " flows " << rate;
     // Without the wall's motion its external power is gone: the rate changes.
+    const double dt = 1e-7;
     ModelOptions resting = walled_options(s);
     resting.walls[1].velocity = Vec3::Zero();
     resting.gravity = Vec3::Zero();
