@@ -9,6 +9,7 @@
 #include "mesotherm/enum_names.hpp"
 #include "mesotherm/physics/dissipation_params.hpp"
 #include "mesotherm/physics/heat_params.hpp"
+#include "mesotherm/physics/material.hpp"
 #include "mesotherm/physics/potential_params.hpp"
 #include "mesotherm/physics/wall_params.hpp"
 #include "mesotherm/time_function.hpp"
@@ -117,6 +118,10 @@ struct ModelOptions {
     Vec3 gravity = Vec3::Zero();
     /// Smooth walls: planes with a wall potential acting on every particle near them.
     std::vector<WallParams> walls;
+    /// Materials of groups' particles (docs/materials.md); a particle in none has the default
+    /// material: potential.Tm and width, dissipation.eta and zeta, heat.capacity and conductivity.
+    /// A particle may be in one material group at most. Empty: one material, at no extra cost.
+    std::vector<MaterialAssignment> materials;
     double skin = 0.3;                   ///< Verlet skin of the neighbour list, in units of r0
     /// IMEX split: true puts the kinematics x' = v into the implicit part with the dissipation
     /// (the fast damped [x, v] subsystem is then solved implicitly as a whole); false keeps it
@@ -137,6 +142,12 @@ struct ModelOptions {
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.
     void validate() const;
+    /// The material of particles in no material group (from potential, dissipation and heat).
+    Material default_material() const;
+    /// True when some particle dissipates: dissipation on and eta or zeta > 0 in some material.
+    bool dissipates() const;
+    /// True when some bond conducts heat: conductivity > 0 in some material.
+    bool conducts() const;
 };
 
 }  // namespace mesotherm

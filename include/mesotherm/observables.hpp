@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mesotherm/enum_names.hpp"
+#include "mesotherm/physics/potential_params.hpp"
 #include "mesotherm/system.hpp"
 
 namespace mesotherm {
@@ -91,6 +92,7 @@ private:
     std::vector<std::string> group_names_;
     std::vector<std::vector<char>> in_group_;   // [group][particle id]
     std::vector<ObservableSpec> specs_;
+    PotentialParams phase_;                     // alpha(T) of each particle id, for molten fractions
     std::vector<double> rates_;                 // group_rates at the last accepted step
     std::vector<double> work_, heat_;           // per group
     std::vector<double> sides_at_start_;        // [flux observable][particle id]

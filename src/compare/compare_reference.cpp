@@ -118,6 +118,12 @@ void hash_model(KeyHash& h, const ModelOptions& m) {
     h.integer(static_cast<std::int64_t>(m.velocity_block));
     h.real(m.compact_block_radius);
     h.real(m.rebalance_ghost_growth);
+    h.integer(static_cast<std::int64_t>(m.materials.size()));
+    for (const MaterialAssignment& a : m.materials) {
+        h.text(a.group);
+        const Material& x = a.material;
+        for (double value : {x.Tm, x.width, x.eta, x.zeta, x.capacity, x.conductivity}) h.real(value);
+    }
 }
 
 void hash_integrator(KeyHash& h, const IntegratorOptions& o) {

@@ -1,5 +1,6 @@
 // `[[body]]` entries: a shape (an inline table, nested for union and difference) filled with
 // a lattice of its own, with its own mass, temperature and velocities.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -217,6 +218,28 @@ void read_clearance(SectionReader& body, Case& c) {
                                    " (or it drops its own neighbours), got " + doc_number(spec.clearance));
 }
 
+const MaterialCaseSpec* material_of(const Case& c, const BodyCaseSpec& body) {
+    for (const MaterialCaseSpec& material : c.materials)
+        if (material.material.name == body.material) return &material;
+    return nullptr;
+}
+
+void read_material(SectionReader& body, Case& c) {
+    if (!body.has("material")) return;
+    const std::string name = body.text("material", "");
+    c.bodies.back().material = name;
+    if (material_of(c, c.bodies.back()) == nullptr) body.fail("material", "no [[material]] is named '" + name + "'");
+}
+
+// Each material some body is made of gives its particles, the group of its name, that material.
+void assign_materials(Case& c) {
+    for (const MaterialCaseSpec& material : c.materials) {
+        const bool used = std::any_of(c.bodies.begin(), c.bodies.end(),
+                                      [&](const BodyCaseSpec& body) { return body.material == material.material.name; });
+        if (used) c.model.materials.push_back({material.material.name, material.material});
+    }
+}
+
 void read_thermal(SectionReader& body, Case& c) {
     c.bodies.back().thermal_velocity = read_thermal_velocity_table(body);
 }
@@ -285,9 +308,20 @@ std::vector<OptionSpec> body_options() {
                       of_body([](const Case& c, const BodySpec& body) {
                           return vector_value(body.offset, c.system.dimension);
                       })),
-        custom_option(b, "mass", "number", "`system.mass`", "> 0", "mass of each of its particles", "3.0",
+        custom_option(b, "material", "string", "none: the default material", "the name of a [[material]]",
+                      "what its particles are made of: their melting, dissipation, heat and mass (docs/materials.md)",
+                      "\"steel\"", read_material,
+                      [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+                          if (k >= c.bodies.size() || c.bodies[k].material.empty()) return std::nullopt;
+                          return TomlValue(c.bodies[k].material);
+                      })
+            .with_context({"material.name=\"steel\""}),
+        custom_option(b, "mass", "number", "its material's `mass`, else `system.mass`", "> 0",
+                      "mass of each of its particles", "3.0",
                       [](SectionReader& body, Case& c) {
-                          current(c).mass = body.real("mass", c.system.mass, Range::positive());
+                          const MaterialCaseSpec* material = material_of(c, c.bodies.back());
+                          current(c).mass =
+                              body.real("mass", material ? material->mass : c.system.mass, Range::positive());
                       },
                       of_body([](const Case&, const BodySpec& body) { return TomlValue(body.mass); })),
         custom_option(b, "temperature", "number", "`system.temperature`", ">= 0",
@@ -337,6 +371,7 @@ void read_body_array(const CaseDocument& document, Case& result) {
         for (std::size_t other = 0; other + 1 < result.bodies.size(); ++other)
             if (result.bodies[other].body.name == name) body.fail("name", "body '" + name + "' is defined twice");
     }
+    assign_materials(result);
 }
 
 }  // namespace mesotherm

@@ -1,5 +1,6 @@
 // build_system: the initial System a case describes (lattice or initial_state file, then
 // the bodies), with masses, temperatures, thermal velocities and groups.
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -83,6 +84,20 @@ std::vector<int> body_members_in_region(const Case& c, const GroupSpec& group, c
     return members;
 }
 
+// The group of each material's particles (ModelOptions::materials names it): the particles of
+// every body made of it.
+void add_material_groups(const Case& c, const std::vector<BodyPlacement>& placements, System& system) {
+    for (const MaterialAssignment& assignment : c.model.materials) {
+        std::vector<int> members;
+        for (std::size_t k = 0; k < c.bodies.size(); ++k)
+            if (c.bodies[k].material == assignment.group)
+                members.insert(members.end(), placements[k].members.begin(), placements[k].members.end());
+        std::sort(members.begin(), members.end());
+        require(!members.empty(), "material '" + assignment.group + "': its bodies hold no particle");
+        system.add_group(assignment.group, std::move(members));
+    }
+}
+
 }  // namespace
 
 Box initial_box(const Case& c) {
@@ -102,8 +117,12 @@ System build_system(const Case& c, std::vector<BodyPlacement>* placements) {
             placed.push_back(place_body(system, body.body));
             apply_body_thermal_velocities(body, placed.back(), system);
         }
+        add_material_groups(c, placed, system);
         for (const GroupSpec& group : c.groups) {
             const std::string& name = group.condition.group;
+            for (const MaterialAssignment& material : c.model.materials)
+                require(material.group != name, "group '" + name + "': the name is taken by material '" + name +
+                                                    "' (its particles form a group of that name)");
             const Group& added = group.body.empty()
                                      ? system.add_group(name, group.region)
                                      : system.add_group(name, body_members_in_region(c, group, system, placed));

@@ -28,6 +28,7 @@ constexpr SectionEntry known_sections[] = {
     {"system", read_system_section, nullptr},
     {"dissipation", read_dissipation_section, nullptr},
     {"heat", read_heat_section, nullptr},
+    {"material", nullptr, read_material_array},
     {"body", nullptr, read_body_array},
     {"group", nullptr, read_group_array},
     {"wall", nullptr, read_wall_array},

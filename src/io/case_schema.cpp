@@ -18,7 +18,7 @@ namespace {
 
 std::vector<OptionSpec> all_declarations() {
     std::vector<OptionSpec> all;
-    for (auto declare : {potential_options, system_options, dissipation_options, heat_options, body_options, group_options,
+    for (auto declare : {potential_options, system_options, dissipation_options, heat_options, material_options, body_options, group_options,
                          wall_options, integrator_options, run_options})
         for (OptionSpec& option : declare()) all.push_back(std::move(option));
     return all;
@@ -137,10 +137,11 @@ std::string with_case_option_tables(const std::string& markdown) {
 std::string resolved_case_text(const Case& c) {
     std::string text;
     for (const std::string& section : sections_in_order()) {
-        if (section == "group" || section == "body" || section == "wall") {
-            const std::size_t entries = section == "group"  ? c.groups.size()
-                                        : section == "body" ? c.bodies.size()
-                                                            : c.model.walls.size();
+        if (section == "group" || section == "body" || section == "wall" || section == "material") {
+            const std::size_t entries = section == "group"      ? c.groups.size()
+                                        : section == "body"     ? c.bodies.size()
+                                        : section == "material" ? c.materials.size()
+                                                                : c.model.walls.size();
             for (std::size_t k = 0; k < entries; ++k)
                 text += (text.empty() ? "" : "\n") + ("[[" + section + "]]\n") + option_lines(c, section, k);
             continue;

@@ -18,6 +18,7 @@ std::vector<OptionSpec> potential_options();
 std::vector<OptionSpec> system_options();       ///< see potential_options()
 std::vector<OptionSpec> dissipation_options();  ///< see potential_options()
 std::vector<OptionSpec> heat_options();         ///< see potential_options()
+std::vector<OptionSpec> material_options();     ///< see potential_options()
 std::vector<OptionSpec> body_options();         ///< see potential_options()
 std::vector<OptionSpec> group_options();        ///< see potential_options()
 std::vector<OptionSpec> wall_options();         ///< see potential_options()
@@ -42,6 +43,8 @@ void read_system_section(SectionReader& section, Case& result);
 void read_dissipation_section(SectionReader& section, Case& result);
 /// `[heat]` into Case::model.heat.
 void read_heat_section(SectionReader& section, Case& result);
+/// Every `[[material]]` into Case::materials (its defaults come from the sections before it).
+void read_material_array(const CaseDocument& document, Case& result);
 /// Every `[[body]]` into Case::bodies (needs the dimension from `[system]`).
 void read_body_array(const CaseDocument& document, Case& result);
 /// Every `[[group]]` into Case::groups (needs the dimension from `[system]`).

@@ -11,6 +11,7 @@
 #include "mesotherm/physics/mixing.hpp"
 #include "mesotherm/physics/velocity_gradient.hpp"
 #include "model/model_impl.hpp"
+#include "model/particle_materials.hpp"
 
 namespace mesotherm {
 namespace {
@@ -21,7 +22,7 @@ int index_of(RhsPart part) { return static_cast<int>(part); }
 double builtin_range(const ModelOptions& o) {
     double range = std::max(o.potential.pair_cutoff, o.potential.kernel_radius) * o.potential.r0;
     if (o.dissipation_enabled) range = std::max(range, o.dissipation.radius * o.potential.r0);
-    if (o.heat.conductivity > 0.0) range = std::max(range, o.heat.radius * o.potential.r0);
+    if (o.conducts()) range = std::max(range, o.heat.radius * o.potential.r0);
     return range;
 }
 
@@ -54,6 +55,18 @@ void ModelOptions::validate() const {
             "model: compact_block_radius must be >= 1 (units of r0), got " + std::to_string(compact_block_radius));
     require(gravity.allFinite(), "model: gravity must be finite");
     for (const WallParams& wall : walls) wall.validate();
+    for (std::size_t k = 0; k < materials.size(); ++k) {
+        const MaterialAssignment& m = materials[k];
+        m.material.validate();
+        require(!m.group.empty(), "material '" + m.material.name + "': no group names its particles");
+        for (std::size_t other = 0; other < k; ++other)
+            require(materials[other].group != m.group,
+                    "materials '" + materials[other].material.name + "' and '" + m.material.name + "' name one group '" +
+                        m.group + "'");
+        require(potential.mixing == MixingMode::FirstOrder ||
+                    (m.material.Tm == potential.Tm && m.material.width == potential.width),
+                "material '" + m.material.name + "': a Tm or width of its own needs potential.mixing = \"first-order\"");
+    }
     for (const GroupCondition& c : conditions) {
         require(!c.group.empty(), "group condition: the group has no name");
         const std::string name = "group '" + c.group + "'";
@@ -73,6 +86,23 @@ void ModelOptions::validate() const {
     }
 }
 
+Material ModelOptions::default_material() const {
+    return {"default", potential.Tm, potential.width, dissipation.eta, dissipation.zeta, heat.capacity, heat.conductivity};
+}
+
+bool ModelOptions::dissipates() const {
+    if (!dissipation_enabled) return false;
+    bool any = dissipation.eta > 0.0 || dissipation.zeta > 0.0;
+    for (const MaterialAssignment& m : materials) any = any || m.material.eta > 0.0 || m.material.zeta > 0.0;
+    return any;
+}
+
+bool ModelOptions::conducts() const {
+    bool any = heat.conductivity > 0.0;
+    for (const MaterialAssignment& m : materials) any = any || m.material.conductivity > 0.0;
+    return any;
+}
+
 Model::Impl::Impl(const System& sys, const ModelOptions& opts, const std::vector<TermFactory>& host_terms,
                   std::vector<int> ids)
     : system(sys),
@@ -90,7 +120,7 @@ Model::Impl::Impl(const System& sys, const ModelOptions& opts, const std::vector
     owned = n;
     velocity_holder.assign(std::size_t(n) * dim, -1);
     temperature_holder.assign(std::size_t(n), -1);
-    capacity = Vector::Constant(n, options.heat.capacity);
+    capacity = assign_particle_materials(system, options);
     for (std::size_t k = 0; k < options.conditions.size(); ++k) {
         const GroupCondition& c = options.conditions[k];
         for (int i : system.group(c.group).members) {

@@ -18,6 +18,15 @@ double conduction_kernel_derivative(double r, double support, double r0) {
     return compact_bump_derivative(r, support) / compact_bump(r0, support);
 }
 
+void require_particle_conductivities(const HeatParams& params, int particles) {
+    require_that(params.particle_conductivity.empty() || params.particle_conductivity.size() == std::size_t(particles),
+                 [&] {
+                     return "conduction: particle_conductivity has " +
+                            std::to_string(params.particle_conductivity.size()) + " entries for " +
+                            std::to_string(particles) + " particles";
+                 });
+}
+
 namespace {
 
 /// Checks sizes and calls @p visit(i, j, d_ij, r_ij) for every pair inside the kernel.
@@ -28,6 +37,7 @@ void for_each_bond(const HeatParams& params, double r0, const Box& box, const Co
     require(r0 > 0.0 && std::isfinite(r0), "conduction: r0 must be positive");
     require(x.rows() == box.dim && T.size() == x.cols(),
             "conduction: positions must be D x N with one temperature per particle");
+    require_particle_conductivities(params, static_cast<int>(x.cols()));
     const double support = params.radius * r0;
     require_that(list.cutoff() >= support * (1.0 - 1e-12), [&] {
         return "conduction: neighbour cutoff " + std::to_string(list.cutoff()) +
@@ -47,15 +57,21 @@ void add_conduction(const HeatParams& params, double r0, const PairGeometry& pai
     const double support = params.radius * r0;
     require(pairs.range >= support * (1.0 - 1e-12),
             "conduction: the pair geometry's range is shorter than the conduction radius");
-    // Psi(r) = bump(r) / bump(r0): the bump's normalisation once, not per bond.
-    const double conductance = params.conductivity / compact_bump(r0, support);
     const int n = pairs.particles;
+    require_particle_conductivities(params, n);
+    // Psi(r) = bump(r) / bump(r0): the bump's normalisation once, not per bond. With one
+    // material the conductivity too is taken out of the bond loop.
+    const bool uniform = params.particle_conductivity.empty();
+    const double conductance = (uniform ? params.conductivity : 1.0) / compact_bump(r0, support);
 #pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
         double q = 0.0;
         for (std::int64_t e = pairs.offsets[i]; e < pairs.offsets[i + 1]; ++e) {
             const double r = pairs.distance[e];
-            if (r < support) q += compact_bump(r, support) * (T[pairs.neighbors[e]] - T[i]);
+            if (!(r < support)) continue;
+            const int j = pairs.neighbors[e];
+            const double kappa = uniform ? 1.0 : params.bond_conductivity_of(i, j);
+            q += kappa * compact_bump(r, support) * (T[j] - T[i]);
         }
         heat[i] += conductance * q;
     }
@@ -93,14 +109,15 @@ void add_conduction_jacobian(const HeatParams& params, double r0, const Box& box
     for_each_bond(params, r0, box, positions, temperatures, neighbors,
                   [&](int i, int j, const Vec3& d, double r) {
                       // flux f = kappa Psi(r) (T_j - T_i) enters Q_i with +, Q_j with -.
-                      const double g = params.conductivity * conduction_kernel(r, support, r0);
+                      const double kappa = params.bond_conductivity_of(i, j);
+                      const double g = kappa * conduction_kernel(r, support, r0);
                       const double plus = g, minus = -g;
                       sink.add(Output::Heat, Block::Temperature, i, j, &plus);
                       sink.add(Output::Heat, Block::Temperature, i, i, &minus);
                       sink.add(Output::Heat, Block::Temperature, j, i, &plus);
                       sink.add(Output::Heat, Block::Temperature, j, j, &minus);
                       if (!position_blocks_wanted) return;
-                      const double slope = params.conductivity *
+                      const double slope = kappa *
                                            conduction_kernel_derivative(r, support, r0) *
                                            (temperatures[j] - temperatures[i]) / r;
                       const Vec3 df_dxj = slope * d;  // dr/dx_j = d_ij / r

@@ -41,7 +41,7 @@ void evaluate_kernel(const PotentialParams& params, const PairPotential& pair, c
     const double kernel_radius = kernel.radius();
 #pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
-        w.alpha[i] = pair_weight(params, T[i]);
+        w.alpha[i] = pair_weight(params, T[i], i);
         w.scale[i] = attraction_scale(params, T[i]);
         double density = 0.0;
         for (std::int64_t e = g.offsets[i]; e < g.offsets[i + 1]; ++e) {
@@ -114,6 +114,9 @@ void ConservativePotential::evaluate(const PairGeometry& pairs, const double* T,
     }
     require(pairs.range + 1e-12 >= cutoff(), "conservative potential: the pair geometry's range is shorter "
                                              "than the potential's");
+    require(params_.particle_Tm.empty() || params_.particle_Tm.size() == std::size_t(pairs.particles),
+            "conservative potential: particle_Tm has " + std::to_string(params_.particle_Tm.size()) + " entries for " +
+                std::to_string(pairs.particles) + " particles");
     work.resize(pairs.particles);
     if (dim_ == 2)
         evaluate_kernel<2>(params_, pair_, kernel_, many_, pairs, T, work, force, temperature_gradient);

@@ -71,7 +71,9 @@ template <int Dim>
 void evaluate(const DissipationParams& p, HeatingMode heating, const GradientStencil& st, const ConstMatrixRef& v,
               const ConstVectorRef& w, DissipationEvaluation& out) {
     const int n = st.particles;
-    const Rheology<Dim> rheology{p.eta, p.zeta};
+    require(p.particle_eta.empty() || p.particle_eta.size() == std::size_t(n),
+            "dissipation: particle_eta has " + std::to_string(p.particle_eta.size()) + " entries for " +
+                std::to_string(n) + " particles");
     fit(out.per_particle, n);
     fit(out.weight_sensitivity, n);
     fit(out.form, n);
@@ -92,6 +94,7 @@ void evaluate(const DissipationParams& p, HeatingMode heating, const GradientSte
         for (std::int64_t e = st.offsets[i]; e < st.offsets[i + 1]; ++e)
             L.noalias() += Vec<Dim>(v.col(st.neighbors[e])) * Vec<Dim>(st.coefficient.col(e)).transpose();
         const Mat<Dim> S = symmetric<Dim>(L);
+        const Rheology<Dim> rheology = rheology_of<Dim>(p, i);
         const double Q = rheology.form(S);
         out.form[i] = Q;
         out.weight_sensitivity[i] = chi * Q;
@@ -155,13 +158,13 @@ CsrMatrix assemble_matrix(const DissipationParams& p, const GradientStencil& st,
             for (int l : cols[k])
                 for (int b = 0; b < Dim; ++b) C.col_index[pos++] = std::int64_t(l) * Dim + b;
         }
-    const Rheology<Dim> rheology{p.eta, p.zeta};
     std::vector<int> members;
     std::vector<double> coefficients;
     LocalStencil<Dim> local{members, coefficients};
     for (int i = 0; i < st.particles; ++i) {
         const double weight = w[i] * st.confidence[i];
         if (weight <= 0.0) continue;
+        const Rheology<Dim> rheology = rheology_of<Dim>(p, i);
         local.gather(st, i);
         for (int s = 0; s < local.size(); ++s) {
             const int k = local.particle[s];
@@ -203,7 +206,7 @@ template <int Dim>
 void position_blocks(const DissipationParams& p, HeatingMode heating, const GradientStencil& st,
                      const LocalStencil<Dim>& local, const ConstMatrixRef& v, double w_i, int i,
                      PositionBlocks<Dim>& blocks) {
-    const Rheology<Dim> rheology{p.eta, p.zeta};
+    const Rheology<Dim> rheology = rheology_of<Dim>(p, i);
     const Mat<Dim> Ainv = Eigen::Map<const Mat<Dim>>(st.inverse_moment.col(i).data());
     const double trace = st.moment_trace[i];
     const double rho = st.isotropy[i];
@@ -261,7 +264,6 @@ template <int Dim>
 void jacobian(const DissipationParams& p, HeatingMode heating, const GradientStencil& st,
               const ConstMatrixRef& v, const ConstVectorRef& w, DissipationJacobianWorkspace& work,
               JacobianSink& sink) {
-    const Rheology<Dim> rheology{p.eta, p.zeta};
     LocalStencil<Dim> local{work.members, work.coefficients};
     PositionBlocks<Dim> blocks{work.force_blocks, work.heat_blocks};
     Matrix& dD_dv = work.velocity_derivative;
@@ -272,6 +274,7 @@ void jacobian(const DissipationParams& p, HeatingMode heating, const GradientSte
     for (int i = 0; i < st.particles; ++i) {
         if (st.confidence[i] <= 0.0 || w[i] <= 0.0) continue;
         const double weight = w[i] * st.confidence[i];
+        const Rheology<Dim> rheology = rheology_of<Dim>(p, i);
         local.gather(st, i);
         const Mat<Dim> sigma = rheology.stress(symmetric<Dim>(local.gradient(v)));
         const int members = local.size();
@@ -375,14 +378,14 @@ void product(const DissipationParams& p, HeatingMode heating, const GradientSten
     fit(work.strain_change, Dim * Dim, n);
     fit(work.weight_change, n);
     product_changes<Dim>(st, v, w, dx, dv, dw, work);
-    const Rheology<Dim> rheology{p.eta, p.zeta};
     // dP for member coefficient c of stencil i, with dc = -M_i c + extra.
     const auto change = [&](int i, const Vec<Dim>& c, const Vec<Dim>& extra) -> Vec<Dim> {
         const double weight = w[i] * st.confidence[i];
         const double dweight = work.weight_change[i];
         if (st.confidence[i] <= 0.0 || (weight <= 0.0 && dweight == 0.0)) return Vec<Dim>::Zero();
         const Mat<Dim> sigma = Eigen::Map<const Mat<Dim>>(ev.stress.col(i).data());
-        const Mat<Dim> dsigma = rheology.stress(Eigen::Map<const Mat<Dim>>(work.strain_change.col(i).data()));
+        const Mat<Dim> dsigma =
+            rheology_of<Dim>(p, i).stress(Eigen::Map<const Mat<Dim>>(work.strain_change.col(i).data()));
         const Mat<Dim> M = Eigen::Map<const Mat<Dim>>(work.moment_change.col(i).data());
         return dweight * (sigma * c) + weight * (dsigma * c + sigma * (extra - M * c));
     };

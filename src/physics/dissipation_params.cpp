@@ -15,6 +15,8 @@ void DissipationParams::validate() const {
             "dissipation: isotropy_floor must lie in (0, 1)");
     require(std::isfinite(isotropy_full) && isotropy_full > isotropy_floor && isotropy_full <= 1.0,
             "dissipation: isotropy_full must lie in (isotropy_floor, 1]");
+    require(particle_eta.size() == particle_zeta.size(),
+            "dissipation: particle_eta and particle_zeta must have one entry per particle each");
 }
 
 DissipationWeight parse_dissipation_weight(const std::string& name) {

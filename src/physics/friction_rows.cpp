@@ -31,17 +31,16 @@ void add_stencil_row(const Rheology<Dim>& rheology, const GradientStencil& st, i
 
 template <int Dim>
 void friction_rows(const DissipationParams& p, const GradientStencil& st, const ConstVectorRef& w, JacobianSink& sink) {
-    const Rheology<Dim> rheology{p.eta, p.zeta};
     const int n = st.particles;
     const auto weight_of = [&](int i) { return st.confidence[i] > 0.0 ? w[i] * st.confidence[i] : 0.0; };
     const auto row = [&](int k) {
         // k's own stencil, then each stencil k belongs to (k in stencil(j) exactly when j is in k's).
         if (const double weight = weight_of(k); weight > 0.0)
-            add_stencil_row<Dim>(rheology, st, k, weight, -Vec<Dim>(st.coefficient_sum.col(k)), k, sink);
+            add_stencil_row<Dim>(rheology_of<Dim>(p, k), st, k, weight, -Vec<Dim>(st.coefficient_sum.col(k)), k, sink);
         for (std::int64_t e = st.offsets[k]; e < st.offsets[k + 1]; ++e) {
             const int j = st.neighbors[e];
             if (const double weight = weight_of(j); weight > 0.0)
-                add_stencil_row<Dim>(rheology, st, j, weight, st.coefficient.col(st.reverse[e]), k, sink);
+                add_stencil_row<Dim>(rheology_of<Dim>(p, j), st, j, weight, st.coefficient.col(st.reverse[e]), k, sink);
         }
     };
     if (sink.concurrent_rows()) {

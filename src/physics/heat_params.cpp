@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mesotherm/error.hpp"
+#include "mesotherm/physics/material.hpp"
 
 namespace mesotherm {
 
@@ -12,6 +13,11 @@ void HeatParams::validate() const {
             "heat: conductivity must be finite and >= 0");
     require(std::isfinite(radius) && radius > 1.0,
             "heat: radius must exceed 1 (units of r0): the kernel is normalised at r0");
+}
+
+double HeatParams::bond_conductivity_of(int i, int j) const {
+    if (particle_conductivity.empty()) return conductivity;
+    return bond_conductivity(particle_conductivity[std::size_t(i)], particle_conductivity[std::size_t(j)]);
 }
 
 HeatingMode parse_heating_mode(const std::string& name) { return parse_enum(heating_mode_names, name, "heating mode"); }

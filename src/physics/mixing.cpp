@@ -29,4 +29,12 @@ TemperatureFactor pair_weight(const PotentialParams& params, double temperature)
     return {1.0, 0.0, 0.0};
 }
 
+TemperatureFactor pair_weight(const PotentialParams& params, double temperature, int particle) {
+    if (params.particle_Tm.empty() || params.mixing != MixingMode::FirstOrder) return pair_weight(params, temperature);
+    const double Tm = params.particle_Tm[std::size_t(particle)];
+    const double half = 0.5 * params.particle_width[std::size_t(particle)];
+    const TemperatureFactor step = smootherstep(temperature, Tm - half, Tm + half);
+    return {1.0 - step.value, -step.first, -step.second};
+}
+
 }  // namespace mesotherm

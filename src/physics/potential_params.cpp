@@ -34,6 +34,8 @@ void PotentialParams::validate() const {
     require(std::isfinite(Tm) && Tm >= 0.0,
             "potential parameter 'Tm' must be non-negative, got " + std::to_string(Tm));
     require_positive(width, "width");
+    require(particle_Tm.size() == particle_width.size(),
+            "potential: particle_Tm and particle_width must have one entry per particle each");
 }
 
 PairForm parse_pair_form(const std::string& name) { return parse_enum(pair_form_names, name, "pair form"); }

@@ -4,6 +4,8 @@
 
 #include <Eigen/Dense>
 
+#include "mesotherm/physics/dissipation_params.hpp"
+
 namespace mesotherm {
 
 /// Q(S), sigma = dQ/dS and the blocks of C for strain rate S in Dim dimensions.
@@ -30,5 +32,12 @@ struct Rheology {
         return eta * (cs.dot(ct) * Mat::Identity() + ct * cs.transpose()) + (zeta - 2.0 * eta / Dim) * cs * ct.transpose();
     }
 };
+
+/// The rheology of particle @p i: its own (eta, zeta) when particles differ in material.
+template <int Dim>
+Rheology<Dim> rheology_of(const DissipationParams& p, int i) {
+    if (p.particle_eta.empty()) return {p.eta, p.zeta};
+    return {p.particle_eta[std::size_t(i)], p.particle_zeta[std::size_t(i)]};
+}
 
 }  // namespace mesotherm

@@ -8,6 +8,7 @@
 #include "mesotherm/error.hpp"
 #include "mesotherm/particle_model.hpp"
 #include "mesotherm/physics/mixing.hpp"
+#include "model/particle_materials.hpp"
 
 namespace mesotherm {
 namespace {
@@ -63,6 +64,10 @@ RunObservables::RunObservables(const ParticleModel& model, std::vector<Observabl
     }
     work_.assign(group_names_.size(), 0.0);
     heat_.assign(group_names_.size(), 0.0);
+    // The whole system's particles, indexed by id: each one's own melting, not a local model's.
+    ModelOptions options = model.options();
+    assign_particle_materials(system, options);
+    phase_ = options.potential;
 }
 
 std::vector<double> RunObservables::group_rates(ParticleModel& model, const ParticleLoads& loads) const {
@@ -199,7 +204,7 @@ std::map<std::string, double> RunObservables::values(ParticleModel& model, doubl
         for (int k = 0; k < layout.particles; ++k) {
             if (!spec.region.contains(folded(system.box(), x.col(k).data()).data(), dim_)) continue;
             s[0] += 1.0;
-            if (pair_weight(model.options().potential, T[k]).value < 0.5) s[1] += 1.0;
+            if (pair_weight(phase_, T[k], ids[k]).value < 0.5) s[1] += 1.0;
         }
     }
     model.sum_over_processes(sums.data(), static_cast<int>(sums.size()));

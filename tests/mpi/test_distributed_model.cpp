@@ -163,6 +163,31 @@ TEST(DistributedModel, LoadsAndWallsGiveTheSerialRowsAndFlows) {
     EXPECT_NEAR(fb.reservoir_heat, fa.reservoir_heat, 1e-12 * std::abs(fa.reservoir_heat) + 1e-300);
 }
 
+TEST(DistributedModel, MaterialsGiveTheSerialRows) {
+    // The left half is of a material of its own: each process's model finds it through the
+    // group, ghosts included (a bond across the cut conducts at its two particles' mean).
+    StirredCase s;
+    std::vector<int> left;
+    const double middle = 0.5 * (s.system.box().lo[0] + s.system.box().hi[0]);
+    for (int i = 0; i < s.system.size(); ++i)
+        if (s.system.positions()(0, i) < middle) left.push_back(i);
+    s.system.add_group("left", left);
+    Material m = s.c.model.default_material();
+    m.name = "left";
+    m.Tm += 0.1;
+    m.eta *= 3.0;
+    m.capacity *= 2.0;
+    m.conductivity = 2.0 * m.conductivity + 0.5;
+    s.c.model.materials = {{"left", m}};
+    Model serial(s.system, s.c.model);
+    DistributedModel dm(s.system, s.c.model, world());
+    const Vector local = dm.local_part(s.y.data());
+    Vector whole(s.y.size()), mine(local.size());
+    serial.rhs(0.0, s.y.data(), whole.data(), RhsPart::Full);
+    dm.rhs(0.0, local.data(), mine.data(), RhsPart::Full);
+    EXPECT_LT(largest_row_difference(dm, mine.data(), whole), 1e-12 * whole.cwiseAbs().maxCoeff());
+}
+
 TEST(DistributedModel, JacobianVectorProductRowsAreTheSerialRows) {
     StirredCase s;
     Model serial(s.system, s.c.model);

@@ -17,6 +17,7 @@
 #include "mesotherm/integrator.hpp"
 #include "mesotherm/lattice.hpp"
 #include "mesotherm/model_options.hpp"
+#include "mesotherm/physics/material.hpp"
 #include "mesotherm/physics/potential_params.hpp"
 #include "mesotherm/run_options.hpp"
 #include "mesotherm/system.hpp"
@@ -50,10 +51,17 @@ struct SystemSpec {
     Vec3 box_hi = Vec3::Zero();  ///< upper corner of system.box
 };
 
+/// One `[[material]]`: what a body's particles are made of (docs/materials.md).
+struct MaterialCaseSpec {
+    Material material;  ///< melting, dissipation, heat; unset keys take the case's own values
+    double mass = 1.0;  ///< mass of each particle of a body made of it (unless the body sets its own)
+};
+
 /// One `[[body]]`: a shape filled with a lattice of its own, with its initial state.
 struct BodyCaseSpec {
     BodySpec body;                         ///< shape, lattice, mass, temperature, velocity, clearance
     ThermalVelocitySpec thermal_velocity;  ///< random velocities of its own particles, when enabled
+    std::string material;                  ///< a [[material]] name; empty: the default material
 };
 
 /// One `[[group]]`: a named region of the initial state and what is done to it.
@@ -74,6 +82,7 @@ struct Case {
     std::string run_text;
     SystemSpec system;                    ///< `[system]`
     PotentialParams potential;            ///< `[potential]`, validated (also in model.potential)
+    std::vector<MaterialCaseSpec> materials;  ///< `[[material]]`, in file order
     std::vector<BodyCaseSpec> bodies;     ///< `[[body]]`, in file order
     std::vector<GroupSpec> groups;        ///< `[[group]]`, in file order
     ModelOptions model;                   ///< `[potential]`, `[dissipation]`, `[heat]`, group conditions

@@ -20,6 +20,9 @@ namespace mesotherm {
 
 /// Psi(r) = bump(r) / bump(r0) for support R = radius r0 (C2 at R, 1 at r0).
 double conduction_kernel(double r, double support, double r0);
+
+/// Throws mesotherm::Error unless params.particle_conductivity is empty or has @p particles entries.
+void require_particle_conductivities(const HeatParams& params, int particles);
 /// d Psi / dr.
 double conduction_kernel_derivative(double r, double support, double r0);
 

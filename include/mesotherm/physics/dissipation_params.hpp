@@ -3,6 +3,7 @@
 /// @brief Parameters of the dissipation function (docs/theory.md, Part II section 2), a plain struct.
 
 #include <string>
+#include <vector>
 
 #include "mesotherm/enum_names.hpp"
 
@@ -26,6 +27,10 @@ struct DissipationParams {
     /// (chi_i = 0); above isotropy_full chi_i = 1; in between a C2 quintic step.
     double isotropy_floor = 1e-3;
     double isotropy_full = 1e-2;     ///< see isotropy_floor
+    /// Per particle, when particles differ in material: each one's eta and zeta (D_i uses its
+    /// own). The model fills them from ModelOptions::materials (any value set here is replaced);
+    /// empty: eta and zeta for every particle.
+    std::vector<double> particle_eta, particle_zeta;
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.
     void validate() const;

@@ -3,6 +3,7 @@
 /// @brief Parameters of heating, heat conduction and the temperature closure (docs/theory.md, Part II sections 4, 6 and 7).
 
 #include <string>
+#include <vector>
 
 #include "mesotherm/enum_names.hpp"
 
@@ -27,6 +28,13 @@ struct HeatParams {
     double radius = 1.5;         ///< support of the conduction kernel Psi, in units of r0 (> 1)
     HeatingMode heating = HeatingMode::Local;   ///< which particle receives the dissipated heat
     HeatClosure closure = HeatClosure::Paper;   ///< how heat rates become temperature rates
+    /// Per particle, when particles differ in material: each one's conductivity; a bond conducts
+    /// at bond_conductivity() of its two (physics/material.hpp). The model fills it from
+    /// ModelOptions::materials (any value set here is replaced); empty: conductivity for every bond.
+    std::vector<double> particle_conductivity;
+
+    /// The conductivity of the bond between particles @p i and @p j.
+    double bond_conductivity_of(int i, int j) const;
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.
     void validate() const;

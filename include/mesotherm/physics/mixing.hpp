@@ -26,6 +26,10 @@ inline constexpr double kLinearCornerHalfWidth = 0.02;
 /// FirstOrder: 1 - smootherstep over [Tm - width/2, Tm + width/2] (C2; width -> 0 is the jump).
 TemperatureFactor pair_weight(const PotentialParams& params, double temperature);
 
+/// The pair weight of particle @p particle: as above, with its own Tm and width when
+/// params.particle_Tm is set (particles of several materials, first-order mixing).
+TemperatureFactor pair_weight(const PotentialParams& params, double temperature, int particle);
+
 /// The C2 ramp max(0, x) rounded over |x| < h: 0, 2h (t^3 - t^4/2) with t = (x + h)/(2h), x.
 TemperatureFactor smooth_ramp(double x, double h);
 

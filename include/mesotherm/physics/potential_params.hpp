@@ -3,6 +3,7 @@
 /// @brief Parameters of the conservative potential (docs/theory.md, Part I sections 1-3), a plain struct.
 
 #include <string>
+#include <vector>
 
 #include "mesotherm/enum_names.hpp"
 
@@ -43,6 +44,10 @@ struct PotentialParams {
     double Tc = 1.0;                          ///< critical temperature (linear mixing, Ostermeyer s(T))
     double Tm = 0.5;                          ///< melting temperature (first-order mixing)
     double width = 0.05;                      ///< smoothing width of the first-order step
+    /// Per particle, when particles differ in material (first-order mixing): each one's Tm and
+    /// width. The model fills them from ModelOptions::materials (any value set here is replaced);
+    /// empty: Tm and width for every particle.
+    std::vector<double> particle_Tm, particle_width;
 
     /// Throws mesotherm::Error naming the parameter when a value is out of range.
     void validate() const;

@@ -18,7 +18,7 @@ std::unique_ptr<Term> conservative(const TermContext& c) {
 
 std::unique_ptr<Term> dissipation(const TermContext& c) {
     const ModelOptions& o = c.options;
-    if (!o.dissipation_enabled || (o.dissipation.eta <= 0.0 && o.dissipation.zeta <= 0.0)) return nullptr;
+    if (!o.dissipates()) return nullptr;
     const ConservativeTerm* weights_from = find_built_term<ConservativeTerm>(c);
     require_invariant(weights_from != nullptr, "the dissipation term is built after the conservative term");
     return std::make_unique<DissipationTerm>(o.dissipation, o.heat.heating, o.potential.r0, o.potential.V0,
@@ -26,7 +26,7 @@ std::unique_ptr<Term> dissipation(const TermContext& c) {
 }
 
 std::unique_ptr<Term> conduction(const TermContext& c) {
-    if (c.options.heat.conductivity <= 0.0) return nullptr;
+    if (!c.options.conducts()) return nullptr;
     return std::make_unique<ConductionTerm>(c.options.heat, c.options.potential.r0);
 }
 

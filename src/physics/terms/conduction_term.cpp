@@ -9,8 +9,9 @@ namespace {
 
 /// dQ_i = sum_j kappa [Psi(r) (dT_j - dT_i) + Psi'(r) (T_j - T_i) d.(dx_j - dx_i) / r], owner computes.
 template <int Dim>
-void conduction_product(double conductance, double support, const PairGeometry& g, const double* T,
-                        const double* dx, const double* dT, double* dheat) {
+void conduction_product(const HeatParams& params, double conductance, double support, const PairGeometry& g,
+                        const double* T, const double* dx, const double* dT, double* dheat) {
+    const bool uniform = params.particle_conductivity.empty();
     const int n = g.particles;
 #pragma omp parallel for schedule(static) if (worth_threading(n))
     for (int i = 0; i < n; ++i) {
@@ -22,8 +23,9 @@ void conduction_product(double conductance, double support, const PairGeometry& 
             const double* d = g.displacement + e * Dim;
             double dr = 0.0;
             for (int a = 0; a < Dim; ++a) dr += d[a] * (dx[std::int64_t(j) * Dim + a] - dx[std::int64_t(i) * Dim + a]);
-            q += compact_bump(r, support) * (dT[j] - dT[i]) +
-                 compact_bump_derivative(r, support) * (T[j] - T[i]) * dr / r;
+            const double kappa = uniform ? 1.0 : params.bond_conductivity_of(i, j);
+            q += kappa * (compact_bump(r, support) * (dT[j] - dT[i]) +
+                          compact_bump_derivative(r, support) * (T[j] - T[i]) * dr / r);
         }
         dheat[i] += conductance * q;
     }
@@ -49,12 +51,14 @@ void ConductionTerm::add_jacobian(const TermState& state, JacobianSink& sink) {
 
 void ConductionTerm::apply_jacobian(const TermState& state, const TermDirection& direction, TermOutputs& d) {
     const double support = params_.radius * r0_;
-    const double conductance = params_.conductivity / compact_bump(r0_, support);
+    require_particle_conductivities(params_, state.pairs.particles);
+    const bool uniform = params_.particle_conductivity.empty();
+    const double conductance = (uniform ? params_.conductivity : 1.0) / compact_bump(r0_, support);
     if (state.pairs.dim == 2)
-        conduction_product<2>(conductance, support, state.pairs, state.T.data(), direction.dx.data(),
+        conduction_product<2>(params_, conductance, support, state.pairs, state.T.data(), direction.dx.data(),
                               direction.dT.data(), d.heat.data());
     else
-        conduction_product<3>(conductance, support, state.pairs, state.T.data(), direction.dx.data(),
+        conduction_product<3>(params_, conductance, support, state.pairs, state.T.data(), direction.dx.data(),
                               direction.dT.data(), d.heat.data());
 }
 
