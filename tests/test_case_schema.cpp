@@ -61,6 +61,9 @@ std::string case_text(const std::vector<std::string>& assignments) {
             const bool shaped = body.find("shape = ") != std::string::npos;
             text += "[[body]]\n" + std::string(named ? "" : "name = \"b\"\n") +
                     (shaped ? "" : "shape = {kind = \"disc\", center = [5.0, 5.0], radius = 2.0}\n") + body;
+        } else if (section == "material") {
+            const bool named = body.find("name = ") != std::string::npos;
+            text += "[[material]]\n" + std::string(named ? "" : "name = \"m\"\n") + body;
         } else if (section == "wall") {
             const bool oriented = body.find("normal = ") != std::string::npos;
             text += "[[wall]]\n" + std::string(oriented ? "" : "normal = [0.0, 1.0]\n") + body;
@@ -82,7 +85,7 @@ bool same_value(const TomlValue& read, const TomlValue& example) {
 std::string shown(const std::optional<TomlValue>& value) { return value ? toml_inline_text(*value) : "(not written)"; }
 
 TEST(CaseSchema, EverySectionReaderAndDocumentedSectionHasOptions) {
-    for (const char* section : {"potential", "system", "dissipation", "heat", "body", "group", "integrator", "run"})
+    for (const char* section : {"potential", "system", "dissipation", "heat", "material", "body", "group", "integrator", "run"})
         EXPECT_TRUE(is_declared_section(section)) << section;
     EXPECT_GE(case_schema().size(), 60u);
 }
@@ -130,7 +133,8 @@ bool needs_a_body(const OptionSpec& option) {
 // The same through `--set section.key=value` ([[group]], [[body]] and [[wall]] entries cannot be overridden).
 TEST(CaseSchema, EveryOptionOfATableSectionRoundTripsFromSet) {
     for (const OptionSpec& option : case_schema()) {
-        if (option.section == "group" || option.section == "body" || option.section == "wall" || needs_a_body(option))
+        if (option.section == "group" || option.section == "body" || option.section == "wall" ||
+            option.section == "material" || needs_a_body(option))
             continue;
         const std::string name = option.section + "." + option.key;
         SCOPED_TRACE(name + " = " + option.example);

@@ -239,32 +239,7 @@ TEST(MaterialCaseFile, ABodyNamesItsMaterial) {
     EXPECT_EQ(again.model.materials.size(), 1u);
 }
 
-std::string case_error(const std::string& text) {
-    try {
-        parse_case(text, "materials.toml");
-    } catch (const Error& error) {
-        return error.what();
-    }
-    return "(accepted)";
-}
-
-TEST(MaterialCaseFile, ErrorsNameTheKey) {
-    const std::string base = two_bodies;
-    const auto replaced = [&](const std::string& from, const std::string& to) {
-        std::string text = base;
-        text.replace(text.find(from), from.size(), to);
-        return text;
-    };
-    EXPECT_NE(case_error(replaced("material = \"steel\"", "material = \"iron\"")).find("body[1].material"), std::string::npos);
-    EXPECT_NE(case_error(replaced("mixing = \"first-order\"", "mixing = \"constant\"")).find("material[1].Tm"),
-              std::string::npos);
-    EXPECT_NE(case_error(replaced("conductivity = 2.0", "conductivity = -2.0")).find("material[1].conductivity"),
-              std::string::npos);
-    EXPECT_NE(case_error(replaced("mass = 7.5", "mass = 7.5\nspin = 1.0")).find("spin"), std::string::npos);
-    EXPECT_NE(case_error(base + "[[material]]\nname = \"steel\"\n").find("defined twice"), std::string::npos);
-    EXPECT_NE(case_error(base + "[[group]]\nname = \"steel\"\nregion = {hi = [5.0, 5.0]}\n").find("taken by material"),
-              std::string::npos);
-}
+// The errors of each new key: tests/data/cases/material_*.toml (BadCaseFile.*).
 
 }  // namespace
 }  // namespace mesotherm

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "mesotherm/io/lammps_export.hpp"
+#include "mesotherm/physics/mixing.hpp"
 #include "mesotherm/system.hpp"
 
 namespace mesotherm::cli {
@@ -32,6 +33,18 @@ int run_export_lammps(const ExportOptions& options) {
     const double temperature = uniform_temperature(
         exported, system, options.temperature_given ? &options.temperature : nullptr, "an eam/alloy table");
 
+    // One eam/alloy element carries one pair weight: materials melting apart cannot share it.
+    const double alpha = pair_weight(exported.potential, temperature).value;
+    for (const MaterialAssignment& m : exported.model.materials) {
+        PotentialParams own = exported.potential;
+        own.Tm = m.material.Tm;
+        own.width = m.material.width;
+        if (pair_weight(own, temperature).value != alpha)
+            throw InputError(fmt::format("{}: material '{}' has the pair weight {} at T = {} where the default has {}: "
+                                         "the export writes one eam/alloy element, one pair weight",
+                                         exported.name, m.material.name, pair_weight(own, temperature).value,
+                                         temperature, alpha));
+    }
     LammpsExportOptions export_options;
     export_options.comment = exported.name + (exported.overrides.empty() ? "" : " (with --set overrides)") +
                              fmt::format(", T = {}", temperature);

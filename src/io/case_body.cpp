@@ -315,7 +315,7 @@ std::vector<OptionSpec> body_options() {
                           if (k >= c.bodies.size() || c.bodies[k].material.empty()) return std::nullopt;
                           return TomlValue(c.bodies[k].material);
                       })
-            .with_context({"material.name=\"steel\""}),
+            .with_context({"material.name=\"steel\"", "body.name=\"b\"", "system.box={lo = [0.0, 0.0], hi = [12.0, 10.0]}"}),
         custom_option(b, "mass", "number", "its material's `mass`, else `system.mass`", "> 0",
                       "mass of each of its particles", "3.0",
                       [](SectionReader& body, Case& c) {
