@@ -153,7 +153,7 @@ TEST(CliProbe, TableNamesEveryQuantity) {
     EXPECT_EQ(outcome.err, "");
     for (const char* word : {"spacing", "kernel exponent", "energy", "bulk modulus", "shear modulus",
                              "pair", "many-body", "mixed", "surface energy", "close-packed row (10)",
-                             "surface energy, liquid",
+                             "surface energy, liquid", "surface energy (at T)",
                              "melting temperature", "melting range", "latent heat", "heat conductivity",
                              "diffusivity", "shear viscosity"})
         EXPECT_NE(outcome.out.find(word), std::string::npos) << word << " missing from:\n" << outcome.out;
@@ -166,6 +166,7 @@ TEST(CliProbe, JsonHasEveryKeyAndTheCaseTemperature) {
                                            "shear_pair", "shear_many", "shear_mix",
                                            "surface_energy", "surface_energy_unrelaxed",
                                            "liquid_surface_energy", "liquid_surface_energy_unrelaxed",
+                                           "surface_energy_at_temperature",
                                            "melting_temperature", "solidus", "liquidus", "latent_heat",
                                            "latent_heat_per_mass", "heat_capacity_per_volume", "conductivity",
                                            "thermal_diffusivity", "dissipation_weight", "shear_viscosity",

@@ -61,6 +61,13 @@ SurfaceEnergy probe_surface_energy(const PotentialParams& params, int dim);
 /// V*(n0), so the relaxed figure is zero (docs/applications.md, "Sintering of two grains").
 SurfaceEnergy probe_liquid_surface_energy(const PotentialParams& params, int dim);
 
+/// The same for the mixed model as @p params mixes it, every particle held at @p temperature
+/// (pair weight alpha(T), Ostermeyer's s(T)), at the zero-pressure spacing at that T. Inside
+/// a first-order melting window it is about alpha(T) times the pair solid's figure, the liquid
+/// branch adding nothing (docs/applications.md, "Sintering of two grains"). No bound crystal
+/// at that T (no zero-pressure spacing): energy, unrelaxed and spacing are NaN.
+SurfaceEnergy probe_surface_energy_at(const PotentialParams& params, int dim, double temperature);
+
 /// Where and how the model melts, from its energy and its shear stiffness (docs/theory.md,
 /// Part I section 5, "Melting"). Temperatures in V0 / k_B, energies per particle in V0.
 struct MeltingProperties {

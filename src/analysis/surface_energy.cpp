@@ -1,8 +1,10 @@
-// probe_surface_energy / probe_liquid_surface_energy: the energy of a free surface of the pure
-// pair solid at T = 0, and of the liquid branch (the many-body energy alone), from a slab relaxed
-// by damped Newton steps on the exact Hessian (docs/theory.md, Part I section 5).
+// probe_surface_energy / probe_liquid_surface_energy / probe_surface_energy_at: the energy of a
+// free surface of the pure pair solid at T = 0, of the liquid branch (the many-body energy alone),
+// and of the mixed model at a uniform temperature, from a slab relaxed by damped Newton steps on
+// the exact Hessian (docs/theory.md, Part I section 5).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -41,28 +43,31 @@ private:
     std::vector<Eigen::Triplet<double>> triplets_;
 };
 
-/// Energy, forces and Hessian of one configuration at one fixed pair weight (constant mixing),
-/// at T = 0: the pure pair solid (alpha = 1) or the liquid branch (alpha = 0).
-class FixedWeightSlab {
+/// Energy, forces and Hessian of one configuration with every particle at one temperature:
+/// the pure pair solid or the liquid branch (constant mixing, T = 0), or the case's own mixing
+/// at the probed T (the temperatures are held, so E(x, T) is what relaxes).
+class UniformTemperatureSlab {
 public:
-    FixedWeightSlab(const PotentialParams& params, int dim)
-        : potential_(params, dim), list_(potential_.cutoff(), kSkin) {}
+    UniformTemperatureSlab(const PotentialParams& params, int dim, double temperature)
+        : potential_(params, dim), list_(potential_.cutoff(), kSkin), temperature_(temperature) {}
     double range() const { return potential_.cutoff(); }
 
     PotentialEvaluation evaluate(const Box& box, const Matrix& x) {
         list_.build(box, x);
-        return potential_.evaluate(box, list_, x, Vector::Zero(x.cols()));
+        return potential_.evaluate(box, list_, x, temperatures(x));
     }
     Eigen::SparseMatrix<double> hessian(const Box& box, const Matrix& x) {
         list_.build(box, x);
         ForcePositionSink sink(box.dim);
-        potential_.add_jacobian(box, list_, x, Vector::Zero(x.cols()), sink);
+        potential_.add_jacobian(box, list_, x, temperatures(x), sink);
         return sink.hessian(static_cast<int>(x.size()));
     }
 
 private:
+    Vector temperatures(const Matrix& x) const { return Vector::Constant(x.cols(), temperature_); }
     ConservativePotential potential_;
     NeighborList list_;
+    double temperature_;
 };
 
 double largest_force(const Matrix& forces) { return forces.colwise().norm().maxCoeff(); }
@@ -70,7 +75,7 @@ double largest_force(const Matrix& forces) { return forces.colwise().norm().maxC
 /// Damped Newton (Levenberg-Marquardt on the Hessian): solve (H + mu I) dx = F, keep the step
 /// when the energy drops, else raise mu. The shift also removes the zero modes (translations).
 /// Returns the relaxed energy; @p x is updated in place, @p force_left the largest |F| left.
-double relax(FixedWeightSlab& solid, const Box& box, Matrix& x, double& force_left) {
+double relax(UniformTemperatureSlab& solid, const Box& box, Matrix& x, double& force_left) {
     PotentialEvaluation e = solid.evaluate(box, x);
     double mu = 1e-8;
     for (int iteration = 0; iteration < 200 && largest_force(e.forces) > 1e-11; ++iteration) {
@@ -105,14 +110,15 @@ int cells_for(double cell_edge, double range, int fewest) {
     return std::max(fewest, static_cast<int>(std::ceil(2.0 * (range + kSkin) / cell_edge)));
 }
 
-/// Relaxed and unrelaxed surface energy of @p fixed (constant mixing) on the reference
-/// lattice at its zero-pressure spacing at T = 0.
-SurfaceEnergy slab_surface_energy(const PotentialParams& fixed, int dim, const char* what) {
+/// Relaxed and unrelaxed surface energy of @p params at uniform @p temperature on the
+/// reference lattice at its zero-pressure spacing at that temperature.
+SurfaceEnergy slab_surface_energy(const PotentialParams& params, int dim, double temperature, const char* what) {
     SurfaceEnergy s;
-    s.spacing = probe_potential(fixed, dim, 0.0).spacing;
-    require(std::isfinite(s.spacing), std::string("probe: ") + what + " has no zero-pressure spacing at T = 0");
+    s.spacing = probe_potential(params, dim, temperature).spacing;
+    require(std::isfinite(s.spacing), std::string("probe: ") + what + " has no zero-pressure spacing at T = " +
+                                          std::to_string(temperature));
 
-    FixedWeightSlab solid(fixed, dim);
+    UniformTemperatureSlab solid(params, dim, temperature);
     LatticeSpec spec;
     spec.kind = reference_lattice(dim);
     spec.spacing = s.spacing;
@@ -153,13 +159,25 @@ void require_dimension(int dim) {
 SurfaceEnergy probe_surface_energy(const PotentialParams& params, int dim) {
     params.validate();
     require_dimension(dim);
-    return slab_surface_energy(with_fixed_weight(params, 1.0), dim, "the pair solid");
+    return slab_surface_energy(with_fixed_weight(params, 1.0), dim, 0.0, "the pair solid");
 }
 
 SurfaceEnergy probe_liquid_surface_energy(const PotentialParams& params, int dim) {
     params.validate();
     require_dimension(dim);
-    return slab_surface_energy(with_fixed_weight(params, 0.0), dim, "the liquid branch");
+    return slab_surface_energy(with_fixed_weight(params, 0.0), dim, 0.0, "the liquid branch");
+}
+
+SurfaceEnergy probe_surface_energy_at(const PotentialParams& params, int dim, double temperature) {
+    params.validate();
+    require_dimension(dim);
+    // Unbound at this T (Ostermeyer's pair above Tc with no many-body part): no surface, NaNs.
+    if (!std::isfinite(probe_potential(params, dim, temperature).spacing)) {
+        SurfaceEnergy none;
+        none.energy = none.unrelaxed = none.spacing = std::numeric_limits<double>::quiet_NaN();
+        return none;
+    }
+    return slab_surface_energy(params, dim, temperature, "the mixed model");
 }
 
 }  // namespace mesotherm

@@ -35,6 +35,7 @@ std::string json_number(double value) {
 struct MaterialConstants {
     SurfaceEnergy surface;
     SurfaceEnergy liquid_surface;  ///< the liquid branch's (many-body energy alone)
+    SurfaceEnergy surface_at_temperature;  ///< the mixed model's at the probed temperature
     MeltingProperties melting;
     ThermalProperties thermal;
     double mass = 1.0;  ///< mean particle mass of the case's initial state
@@ -46,6 +47,7 @@ MaterialConstants material_constants(const Case& probed, const System& system, d
     const int dim = probed.system.dimension;
     m.surface = probe_surface_energy(probed.potential, dim);
     m.liquid_surface = probe_liquid_surface_energy(probed.potential, dim);
+    m.surface_at_temperature = probe_surface_energy_at(probed.potential, dim, temperature);
     m.melting = probe_melting(probed.potential, dim);
     const double spacing = m.melting.melts ? m.melting.spacing : probe_potential(probed.potential, dim, 0.0).spacing;
     m.thermal = probe_thermal(probed.model.heat, probed.potential.r0, dim,
@@ -67,6 +69,7 @@ std::string format_json(const ProbeResult& result, const MaterialConstants& m) {
         {"surface_energy", m.surface.energy}, {"surface_energy_unrelaxed", m.surface.unrelaxed},
         {"liquid_surface_energy", m.liquid_surface.energy},
         {"liquid_surface_energy_unrelaxed", m.liquid_surface.unrelaxed},
+        {"surface_energy_at_temperature", m.surface_at_temperature.energy},
         {"melting_temperature", m.melting.temperature}, {"solidus", m.melting.solidus},
         {"liquidus", m.melting.liquidus},    {"latent_heat", m.melting.latent_heat},
         {"latent_heat_per_mass", m.melting.latent_heat / m.mass},
@@ -99,6 +102,10 @@ std::string format_table(const Case& probed, const ProbeResult& result, const Ma
     text += fmt::format("  {:<28}{:>16.10g}  bulk {:.10g}, kinematic {:.10g} (weight w = {:.10g}{})\n",
                         "shear viscosity (at T)", m.viscosity.shear, m.viscosity.bulk, m.viscosity.kinematic,
                         m.viscosity.weight, probed.model.dissipation_enabled ? "" : "; no [dissipation]");
+    text += fmt::format("  {:<28}{:>16.10g}  the mixed model at T, relaxed (unrelaxed {:.10g}, largest force "
+                        "left {:.2g})\n",
+                        "surface energy (at T)", m.surface_at_temperature.energy,
+                        m.surface_at_temperature.unrelaxed, m.surface_at_temperature.largest_force);
     const char* area = dim == 2 ? "length" : "area";
     text += fmt::format("\n  material constants (independent of T)\n");
     text += fmt::format("  {:<28}{:>16.10g}  per unit {}, {}, relaxed ({} particles; unrelaxed {:.10g})\n",
