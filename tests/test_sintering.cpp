@@ -3,7 +3,9 @@
 // of two grains"). The finding it pins down: the liquid the grains are in (first-order mixing
 // above the liquidus leaves the many-body energy alone) has no surface energy, so once its cut
 // surfaces have relaxed nothing drives the neck, and it stops, where the law with the pair
-// solid's surface energy would keep it growing.
+// solid's surface energy would keep it growing. Inside the melting window (0 < alpha(T) < 1) the
+// grains do have a surface energy, far above alpha times the solid's, but they are a solid that
+// yields: the neck creeps by slips, at about a third of Hopper's rate, and no regime follows it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "mesotherm/io/case_file.hpp"
+#include "mesotherm/physics/mixing.hpp"
 #include "mesotherm/probe.hpp"
 #include "mesotherm/simulation.hpp"
 
@@ -196,6 +199,83 @@ TEST(Sintering, MoltenGrainsStopOnceTheirCutSurfacesHaveRelaxed) {
     EXPECT_GT(law_pair, 4.0 * tolerance);                          // the pair's gamma would show, clearly
     EXPECT_LT(std::abs(excess.back()), 1e-3 * excess0);            // no surface energy left to drive the neck
     EXPECT_GT(necks[relaxed], necks.front());                      // the transient does widen the neck
+}
+
+// The surface energy of the mixed model at uniform T (probe_surface_energy_at): the pair solid's
+// below the solidus, the liquid branch's above the liquidus, and in between far above alpha(T)
+// times the solid's, because even a small pair weight stops the faces closing up to n0.
+TEST(Sintering, SurfaceEnergyInsideTheMeltingWindowIsFarAboveAlphaTimesTheSolids) {
+    const Case c = load_case(example);
+    const MeltingProperties melting = probe_melting(c.potential, 2);
+    const double gamma_pair = probe_surface_energy(c.potential, 2).energy;
+    EXPECT_NEAR(probe_surface_energy_at(c.potential, 2, melting.solidus - 0.01).energy, gamma_pair, 1e-9);
+    EXPECT_NEAR(probe_surface_energy_at(c.potential, 2, melting.liquidus + 0.01).energy, 0.0, 1e-9);
+    double previous = gamma_pair;
+    for (double T : {0.45, 0.46, 0.465, 0.47, 0.474}) {
+        const double alpha = pair_weight(c.potential, T).value;
+        const SurfaceEnergy mixed = probe_surface_energy_at(c.potential, 2, T);
+        std::printf("T = %.3f: alpha %.3g, gamma(T) %.4f (alpha gamma_pair %.3g), shear modulus %.3g, "
+                    "largest force left %.2g\n",
+                    T, alpha, mixed.energy, alpha * gamma_pair, probe_potential(c.potential, 2, T).shear_mix,
+                    mixed.largest_force);
+        EXPECT_LT(mixed.largest_force, 1e-10) << "T = " << T;
+        EXPECT_LT(mixed.energy, previous) << "T = " << T;  // falls across the window
+        // Ten times alpha gamma_pair and more once alpha < 0.1 (0.757 at alpha = 0.058, 0.055 at 8e-5).
+        EXPECT_GT(mixed.energy, (alpha < 0.1 ? 10.0 : 1.5) * alpha * gamma_pair) << "T = " << T;
+        previous = mixed.energy;
+    }
+}
+
+// The grains held inside the melting window, at T = 0.465 (alpha = 0.058; the heat capacity
+// raised to 1e4 so that the released surface energy, ~80, cannot carry them out of it). The
+// probe gives gamma(T) = 0.757, shear modulus alpha G = 1.81 and eta_s = 6.93. Hopper's law with
+// these takes the neck from 3.46 at t = 5 (after the cut faces' transient) to 7.7 at t = 60;
+// measured: it creeps by slips to 4.98 (0.36 of the law's growth) with 92% of the surface energy
+// it had at t = 5 still there to drive it. The test asserts under half of the law's growth (it fails if the neck
+// follows Hopper), at least two estimator particles of growth (it fails if the neck stops, as the
+// liquid's does), and more than half the surface energy left (the neck is held, not undriven).
+TEST(Sintering, GrainsInsideTheMeltingWindowCreepFarSlowerThanHopper) {
+    const double T = 0.465;
+    const Case c = load_case(example, {"system.temperature=0.465", "heat.capacity=1e4", "run.t_end=40.0"});
+    const System system = build_system(c);
+    const int dim = c.system.dimension;
+    const double alpha = pair_weight(c.potential, T).value;
+    ASSERT_GT(alpha, 0.01);
+    ASSERT_LT(alpha, 0.2);
+    const ProbeResult bulk = probe_potential(c.potential, dim, T);
+    const double e_bulk = alpha * bulk.energy_pair + (1.0 - alpha) * bulk.energy_many;
+    const double gamma = probe_surface_energy_at(c.potential, dim, T).energy;
+    const double eta_s = probe_viscosity(c.potential, c.model.dissipation, dim, T, c.system.mass).shear;
+    const double area_per_particle = std::sqrt(3.0) / 2.0 * bulk.spacing * bulk.spacing;
+    std::vector<int> left, right;
+    for (int i = 0; i < system.size(); ++i) (system.positions()(0, i) <= 22.0 + 1e-9 ? left : right).push_back(i);
+
+    Simulation simulation(system, c.model, c.integrator);
+    const double n = system.size();
+    const double excess0 = simulation.energy().potential - n * e_bulk;
+    const double t_start = 5.0, t_end = 40.0;
+    simulation.advance_to(t_start);
+    const double neck_start = neck_half_width(simulation.positions(), left, right, area_per_particle);
+    const double excess_start = simulation.energy().potential - n * e_bulk;
+    simulation.advance_to(t_end);
+    const double neck_end = neck_half_width(simulation.positions(), left, right, area_per_particle);
+    const double excess_end = simulation.energy().potential - n * e_bulk;
+    const double T_end = simulation.temperatures().mean();
+
+    const double measured = neck_end - neck_start;
+    const double law = HopperCoalescence(10.0, gamma, eta_s).neck_after(neck_start, t_end - t_start) - neck_start;
+    const double particle = 0.5 * area_per_particle / 2.0;  // one particle in the estimator's slab
+    std::printf("inside the window, T = %.3f (alpha %.4f, gamma(T) %.4f, shear modulus %.3f, eta_s %.4f; T at "
+                "the end %.5f): neck %.3f at t = %.0f -> %.3f at t = %.0f, growth %.3f = %.2f of Hopper's %.3f; "
+                "surface energy %.2f at t = 0, %.2f at t = %.0f, %.2f at t = %.0f\n",
+                T, alpha, gamma, bulk.shear_mix, eta_s, T_end, neck_start, t_start, neck_end, t_end, measured,
+                measured / law, law, excess0, excess_start, t_start, excess_end, t_end);
+    ASSERT_LT(std::abs(T_end - T), 1e-3) << "the grains left the temperature they were held at";
+    EXPECT_GT(law, 10.0 * particle) << "Hopper's law would not be told apart from the estimator's step";
+    EXPECT_LT(measured, 0.5 * law) << "the neck follows Hopper's viscous law (growth " << measured << " of "
+                                   << law << "): update docs/applications.md, the model's mushy grains now flow";
+    EXPECT_GT(measured, 2.0 * particle) << "the neck no longer creeps (growth " << measured << ")";
+    EXPECT_GT(excess_end, 0.5 * excess_start) << "the surface energy is used up: nothing is holding the neck";
 }
 
 }  // namespace
