@@ -227,13 +227,14 @@ TEST(Sintering, SurfaceEnergyInsideTheMeltingWindowIsFarAboveAlphaTimesTheSolids
 }
 
 // The grains held inside the melting window, at T = 0.465 (alpha = 0.058; the heat capacity
-// raised to 1e4 so that the released surface energy, ~80, cannot carry them out of it). The
+// raised to 1e4 so that the surface energy released, ~50, cannot carry them out of it). The
 // probe gives gamma(T) = 0.757, shear modulus alpha G = 1.81 and eta_s = 6.93. Hopper's law with
-// these takes the neck from 3.46 at t = 5 (after the cut faces' transient) to 7.7 at t = 60;
-// measured: it creeps by slips to 4.98 (0.36 of the law's growth) with 92% of the surface energy
-// it had at t = 5 still there to drive it. The test asserts under half of the law's growth (it fails if the neck
-// follows Hopper), at least two estimator particles of growth (it fails if the neck stops, as the
-// liquid's does), and more than half the surface energy left (the neck is held, not undriven).
+// these takes the neck from 3.46 at t = 5 (after the cut faces' transient) to 6.41 at t = 40;
+// measured: it creeps by slips to 4.33 (growth 0.87 = 0.29 of the law's 2.95) with 94% of the
+// surface energy it had at t = 5 (85.9 of 91.2) still there to drive it. Tolerance: the test
+// asserts under half of the law's growth (it fails if the neck follows Hopper), at least two
+// estimator particles of growth (it fails if the neck stops, as the liquid's does), and more
+// than half the surface energy left (the neck is held, not undriven).
 TEST(Sintering, GrainsInsideTheMeltingWindowCreepFarSlowerThanHopper) {
     const double T = 0.465;
     const Case c = load_case(example, {"system.temperature=0.465", "heat.capacity=1e4", "run.t_end=40.0"});
