@@ -262,4 +262,15 @@ TEST(CliProbe, ConstantMixingHasNoMeltingTemperature) {
     EXPECT_TRUE(std::isfinite(values.at("surface_energy")));
 }
 
+// The surface energy at the probed T: the pair solid's below the example's solidus, and null in
+// JSON where nothing is bound at that T (Ostermeyer's pair above its Tc), not a made-up figure.
+TEST(CliProbe, SurfaceEnergyAtTheTemperatureIsTheSolidsBelowTheSolidusAndNullWhenUnbound) {
+    EXPECT_NEAR(probe_json({"--temperature", "0.3"}).at("surface_energy_at_temperature"), 1.0, 1e-9);
+    const auto unbound = probe_json({"--set", "potential.pair=\"ostermeyer\"", "--set", "potential.mixing=\"constant\"",
+                                     "--set", "potential.Tc=0.4", "--temperature", "0.6"});
+    EXPECT_TRUE(std::isnan(unbound.at("spacing")));
+    EXPECT_TRUE(std::isnan(unbound.at("surface_energy_at_temperature")));
+    EXPECT_NEAR(unbound.at("surface_energy"), 1.0, 1e-9);  // the T = 0 figure stays
+}
+
 }  // namespace
