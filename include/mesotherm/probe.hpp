@@ -63,8 +63,9 @@ SurfaceEnergy probe_liquid_surface_energy(const PotentialParams& params, int dim
 
 /// The same for the mixed model as @p params mixes it, every particle held at @p temperature
 /// (pair weight alpha(T), Ostermeyer's s(T)), at the zero-pressure spacing at that T. Inside
-/// a first-order melting window it is about alpha(T) times the pair solid's figure, the liquid
-/// branch adding nothing (docs/applications.md, "Sintering of two grains"). No bound crystal
+/// a first-order melting window it is far above alpha(T) times the pair solid's figure: a small
+/// pair weight already keeps the faces from closing up to n0 (docs/applications.md, "Sintering
+/// of two grains"). No bound crystal
 /// at that T (no zero-pressure spacing): energy, unrelaxed and spacing are NaN.
 SurfaceEnergy probe_surface_energy_at(const PotentialParams& params, int dim, double temperature);
 
