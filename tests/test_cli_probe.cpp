@@ -153,7 +153,7 @@ TEST(CliProbe, TableNamesEveryQuantity) {
     EXPECT_EQ(outcome.err, "");
     for (const char* word : {"spacing", "kernel exponent", "energy", "bulk modulus", "shear modulus",
                              "pair", "many-body", "mixed", "surface energy", "close-packed row (10)",
-                             "surface energy, liquid",
+                             "surface energy, liquid", "surface energy (at T)",
                              "melting temperature", "melting range", "latent heat", "heat conductivity",
                              "diffusivity", "shear viscosity"})
         EXPECT_NE(outcome.out.find(word), std::string::npos) << word << " missing from:\n" << outcome.out;
@@ -166,6 +166,7 @@ TEST(CliProbe, JsonHasEveryKeyAndTheCaseTemperature) {
                                            "shear_pair", "shear_many", "shear_mix",
                                            "surface_energy", "surface_energy_unrelaxed",
                                            "liquid_surface_energy", "liquid_surface_energy_unrelaxed",
+                                           "surface_energy_at_temperature",
                                            "melting_temperature", "solidus", "liquidus", "latent_heat",
                                            "latent_heat_per_mass", "heat_capacity_per_volume", "conductivity",
                                            "thermal_diffusivity", "dissipation_weight", "shear_viscosity",
@@ -259,6 +260,17 @@ TEST(CliProbe, ConstantMixingHasNoMeltingTemperature) {
     EXPECT_TRUE(std::isnan(values.at("melting_temperature")));
     EXPECT_TRUE(std::isnan(values.at("latent_heat")));
     EXPECT_TRUE(std::isfinite(values.at("surface_energy")));
+}
+
+// The surface energy at the probed T: the pair solid's below the example's solidus, and null in
+// JSON where nothing is bound at that T (Ostermeyer's pair above its Tc), not a made-up figure.
+TEST(CliProbe, SurfaceEnergyAtTheTemperatureIsTheSolidsBelowTheSolidusAndNullWhenUnbound) {
+    EXPECT_NEAR(probe_json({"--temperature", "0.3"}).at("surface_energy_at_temperature"), 1.0, 1e-9);
+    const auto unbound = probe_json({"--set", "potential.pair=\"ostermeyer\"", "--set", "potential.mixing=\"constant\"",
+                                     "--set", "potential.Tc=0.4", "--temperature", "0.6"});
+    EXPECT_TRUE(std::isnan(unbound.at("spacing")));
+    EXPECT_TRUE(std::isnan(unbound.at("surface_energy_at_temperature")));
+    EXPECT_NEAR(unbound.at("surface_energy"), 1.0, 1e-9);  // the T = 0 figure stays
 }
 
 }  // namespace
