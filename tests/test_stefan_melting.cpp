@@ -3,59 +3,24 @@
 // St = c (T_w - Tm) / L, with L, Tm and D from the probe (docs/applications.md).
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
-#include <map>
 #include <vector>
 
 #include "mesotherm/io/case_file.hpp"
 #include "mesotherm/probe.hpp"
 #include "mesotherm/simulation.hpp"
+#include "support/stefan_front.hpp"
 
 namespace mesotherm {
 namespace {
 
+using testing::fit_root_time;
+using testing::front_position;
+using testing::layers_along;
+using testing::stefan_lambda;
+
 const std::string example = std::string(MESOTHERM_SOURCE_DIR) + "/examples/stefan-melting.toml";
-
-/// The root of lambda exp(lambda^2) erf(lambda) = St / sqrt(pi), by bisection (the left side
-/// increases from 0).
-double stefan_lambda(double stefan_number) {
-    const auto f = [&](double l) { return l * std::exp(l * l) * std::erf(l) - stefan_number / std::sqrt(M_PI); };
-    double lo = 0.0, hi = 4.0;
-    for (int it = 0; it < 200; ++it) (f(0.5 * (lo + hi)) < 0.0 ? lo : hi) = 0.5 * (lo + hi);
-    return 0.5 * (lo + hi);
-}
-
-/// Rows of the initial lattice: particle indices grouped by initial y, bottom first.
-std::vector<std::vector<int>> rows_of(const Matrix& positions) {
-    std::map<long, std::vector<int>> rows;
-    for (int i = 0; i < positions.cols(); ++i) rows[std::lround(positions(1, i) * 1000.0)].push_back(i);
-    std::vector<std::vector<int>> out;
-    for (auto& row : rows) out.push_back(row.second);
-    return out;
-}
-
-double row_mean(const std::vector<int>& row, const std::function<double(int)>& value) {
-    double sum = 0.0;
-    for (int i : row) sum += value(i);
-    return sum / row.size();
-}
-
-/// Where the row-mean temperature first falls below @p Tm, going up from the wall, linearly
-/// interpolated between row heights; measured from the top row of the wall.
-double front_position(const std::vector<std::vector<int>>& rows, int wall_rows, const Matrix& x, const Vector& T,
-                      double Tm) {
-    const auto y_of = [&](std::size_t k) { return row_mean(rows[k], [&](int i) { return x(1, i); }); };
-    const auto T_of = [&](std::size_t k) { return row_mean(rows[k], [&](int i) { return T[i]; }); };
-    for (std::size_t k = 1; k < rows.size(); ++k) {
-        if (T_of(k) >= Tm) continue;
-        const double f = (Tm - T_of(k - 1)) / (T_of(k) - T_of(k - 1));
-        return y_of(k - 1) + f * (y_of(k) - y_of(k - 1)) - y_of(wall_rows - 1);
-    }
-    return NAN;
-}
 
 TEST(StefanMelting, FrontFollowsTheOnePhaseStefanLaw) {
     const Case c = load_case(example);
@@ -68,25 +33,20 @@ TEST(StefanMelting, FrontFollowsTheOnePhaseStefanLaw) {
     const double lambda = stefan_lambda(stefan_number);
     const double law = 2.0 * lambda * std::sqrt(thermal.diffusivity);  // s = law * sqrt(t)
 
-    const std::vector<std::vector<int>> rows = rows_of(system.positions());
+    const std::vector<std::vector<int>> rows = layers_along(system.positions(), 1);
     const int wall_rows = 2;
     Simulation simulation(system, c.model, c.integrator);
-    std::vector<double> root_t, s;
+    std::vector<double> times, s;
     for (double t = 2.0; t <= c.run.t_end + 1e-9; t += 2.0) {
         simulation.advance_to(t);
-        root_t.push_back(std::sqrt(t));
-        s.push_back(front_position(rows, wall_rows, simulation.positions(), simulation.temperatures(),
+        times.push_back(t);
+        s.push_back(front_position(rows, wall_rows, 1, simulation.positions(), simulation.temperatures(),
                                    melting.temperature));
         ASSERT_TRUE(std::isfinite(s.back())) << "no front at t = " << t;
     }
     // Least squares s = s0 + B sqrt(t): s0 takes the discrete wall's offset (about half a row).
-    const double n = s.size();
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (std::size_t k = 0; k < s.size(); ++k) {
-        sx += root_t[k], sy += s[k], sxx += root_t[k] * root_t[k], sxy += root_t[k] * s[k];
-    }
-    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-    const double offset = (sy - slope * sx) / n;
+    const testing::RootTimeFit fit = fit_root_time(times, s);
+    const double slope = fit.slope, offset = fit.offset;
     const double tolerance = 0.05;
     std::printf("Stefan law: s = 2 lambda sqrt(D t), L = %.6f, Tm = %.4f, D = %.6f, St = %.4f, lambda = %.6f\n",
                 melting.latent_heat, melting.temperature, thermal.diffusivity, stefan_number, lambda);
