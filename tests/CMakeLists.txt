@@ -7,10 +7,11 @@ add_library(mesotherm_test_support STATIC ${MESOTHERM_TEST_SUPPORT})
 target_link_libraries(mesotherm_test_support PUBLIC mesotherm GTest::gtest)
 target_include_directories(mesotherm_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/src)
-# The five application validations integrate whole examples for minutes; every term and load they
+# The application validations integrate whole examples for minutes; every term and load they
 # use is also exercised by the faster tests above, so the sanitized build leaves them to the Release
 # pass (docs/hardening.md lists what that pass leaves out) and keeps CI within its time.
-set(MESOTHERM_RELEASE_ONLY_TESTS test_extrusion test_fracture test_friction test_sintering test_stefan_melting)
+set(MESOTHERM_RELEASE_ONLY_TESTS test_extrusion test_fracture test_friction test_sintering test_stefan_melting
+  test_stefan_melting_3d)
 foreach(source ${MESOTHERM_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   if((MESOTHERM_SANITIZE OR MESOTHERM_FUZZ) AND name IN_LIST MESOTHERM_RELEASE_ONLY_TESTS)
