@@ -62,7 +62,10 @@ TEST(StefanMelting3D, FrontFollowsTheOnePhaseStefanLaw) {
     std::printf("measured s = %.3f + %.4f sqrt(t) over t = %g..%g; law slope 2 lambda sqrt(D) = %.4f; "
                 "ratio %.4f (tolerance %.0f%%); front at t_end %.2f r0\n",
                 fit.offset, fit.slope, times.front(), c.run.t_end, law, fit.slope / law, 100 * tolerance, s.back());
-    EXPECT_NEAR(fit.slope / law, 1.0, tolerance) << "measured slope " << fit.slope << " against the law's " << law;
+    EXPECT_NEAR(fit.slope / law, 1.0, tolerance)
+        << "one-phase Stefan: measured s = " << fit.offset << " + " << fit.slope << " sqrt(t), the law's slope "
+        << "2 lambda sqrt(D) = " << law << " (St = " << stefan_number << ", lambda = " << lambda
+        << "); tolerance " << 100 * tolerance << "%";
     const double layer = melting.spacing / std::sqrt(2.0);
     EXPECT_LT(std::abs(fit.offset), layer) << "the fit's offset is more than one layer from the wall";
     EXPECT_GT(s.back(), 7.0 * layer) << "the front crossed fewer than 7 layers";
