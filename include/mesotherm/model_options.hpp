@@ -25,6 +25,11 @@ namespace mesotherm {
 /// heat reservoir (heater or cooler). An external force acts on every free component of the
 /// group's particles (on prescribed components it is taken up by the holder). Each prescribed
 /// value is constant, or follows its schedule (piecewise-linear in t) when that is not empty.
+///
+/// A rigid group moves as one body (translation only) on its rigid axes (rigid_axes, less the
+/// axes hold_axes holds): every member's velocity component there has the rate
+/// (sum over members of F_axis) / (sum of member masses), F including the group's force. Members
+/// start at the group's mass-weighted mean velocity on those axes (Model::initial_state).
 struct GroupCondition {
     std::string group;                   ///< name of a System group
     bool hold_velocity = false;          ///< true: the group's velocities are prescribed (on hold_axes)
@@ -37,6 +42,15 @@ struct GroupCondition {
     TimeFunction temperature_schedule;   ///< non-empty: the reservoir temperature as a function of t
     Vec3 force = Vec3::Zero();           ///< external force per particle
     VectorTimeFunction force_schedule;   ///< non-empty: the force per particle as a function of t
+    bool rigid = false;                  ///< true: the group moves as one body on its rigid axes
+    /// The axes on which a rigid group moves as one (x, y, z); an axis hold_axes holds is held instead.
+    std::array<bool, 3> rigid_axes{{true, true, true}};
+
+    /// True when the group moves as one body along @p axis (rigid there and not held there).
+    bool rigid_on(int axis) const {
+        const std::size_t a = std::size_t(axis);
+        return rigid && rigid_axes[a] && !(hold_velocity && hold_axes[a]);
+    }
 
     /// The prescribed velocity at @p t (velocity, or its schedule's value).
     Vec3 velocity_at(double t) const { return velocity_schedule.empty() ? velocity : velocity_schedule.value(t); }

@@ -95,6 +95,8 @@ void hash_model(KeyHash& h, const ModelOptions& m) {
         h.real(c.temperature);
         h.vec3(c.force);
         for (bool held : c.hold_axes) h.integer(held);
+        h.integer(c.rigid);
+        for (bool rigid : c.rigid_axes) h.integer(rigid);
         hash_schedule(h, c.velocity_schedule);
         hash_schedule(h, c.force_schedule);
         h.integer(static_cast<std::int64_t>(c.temperature_schedule.times.size()));

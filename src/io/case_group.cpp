@@ -17,19 +17,19 @@ GroupSpec& current(Case& c) { return c.groups.back(); }
 
 constexpr const char* axis_names[] = {"x", "y", "z"};
 
-// hold_axes = ["x", ...]: distinct names of axes of the system, at least one.
-std::array<bool, 3> read_hold_axes(SectionReader& group, int dim) {
-    const std::vector<std::string> names = group.texts("hold_axes", {});
-    if (names.empty()) group.fail("hold_axes", "names no axis (give at least one of \"x\", \"y\"" +
-                                                   std::string(dim == 3 ? ", \"z\")" : ")"));
+// hold_axes (or rigid_axes) = ["x", ...]: distinct names of axes of the system, at least one.
+std::array<bool, 3> read_axes(SectionReader& group, const std::string& key, int dim) {
+    const std::vector<std::string> names = group.texts(key, {});
+    if (names.empty()) group.fail(key, "names no axis (give at least one of \"x\", \"y\"" +
+                                           std::string(dim == 3 ? ", \"z\")" : ")"));
     std::array<bool, 3> held{{false, false, false}};
     for (const std::string& name : names) {
         int axis = 0;
         while (axis < dim && name != axis_names[axis]) ++axis;
         if (axis == dim)
-            group.fail("hold_axes", "unknown axis \"" + name + "\" in " + std::to_string(dim) + "D (known: " +
-                                        (dim == 3 ? "x, y, z)" : "x, y)"));
-        if (held[std::size_t(axis)]) group.fail("hold_axes", "axis \"" + name + "\" is named twice");
+            group.fail(key, "unknown axis \"" + name + "\" in " + std::to_string(dim) + "D (known: " +
+                                (dim == 3 ? "x, y, z)" : "x, y)"));
+        if (held[std::size_t(axis)]) group.fail(key, "axis \"" + name + "\" is named twice");
         held[std::size_t(axis)] = true;
     }
     return held;
@@ -158,6 +158,22 @@ void check_held_axes(SectionReader& group, const GroupCondition& condition, int 
         group.fail("hold_axes", "the held velocity has a non-zero entry on a free axis (write 0 there)");
 }
 
+// rigid_axes needs rigid and names no axis hold_axes holds; a rigid group moves on some axis.
+void check_rigid_axes(SectionReader& group, const GroupCondition& condition, int dim) {
+    if (group.has("rigid_axes")) {
+        if (!condition.rigid) group.fail("rigid_axes", "needs `rigid = true`");
+        for (int axis = 0; axis < dim; ++axis)
+            if (condition.rigid_axes[std::size_t(axis)] && condition.hold_velocity &&
+                condition.hold_axes[std::size_t(axis)])
+                group.fail("rigid_axes", std::string("axis \"") + axis_names[axis] +
+                                             "\" is held (hold_axes): an axis is held or rigid, not both");
+    }
+    if (!condition.rigid) return;
+    bool moves = false;
+    for (int axis = 0; axis < dim; ++axis) moves = moves || condition.rigid_on(axis);
+    if (!moves) group.fail("rigid", "the group is held on every axis: nothing is left to move as one body");
+}
+
 }  // namespace
 
 Vec3 read_vector(SectionReader& group, const std::string& key, int dim) {
@@ -279,7 +295,7 @@ std::vector<OptionSpec> group_options() {
                       "[\"x\"]",
                       [](SectionReader& group, Case& c) {
                           if (group.has("hold_axes"))
-                              current(c).condition.hold_axes = read_hold_axes(group, c.system.dimension);
+                              current(c).condition.hold_axes = read_axes(group, "hold_axes", c.system.dimension);
                       },
                       [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
                           const GroupCondition& condition = c.groups[k].condition;
@@ -291,6 +307,40 @@ std::vector<OptionSpec> group_options() {
                           return TomlValue(names);
                       })
             .with_context({"group.velocity=[0.5, 0.0]"}),
+        custom_option(g, "rigid", "boolean", "false", "",
+                      "the group moves as one rigid body (translation only) on `rigid_axes`: each member's velocity "
+                      "component there changes at (sum of the members' forces, `force` included) / (sum of their "
+                      "masses). Members start at the group's mass-weighted mean velocity there. Not with MPI "
+                      "(docs/loads.md, \"Rigid groups\")",
+                      "true",
+                      [](SectionReader& group, Case& c) { current(c).condition.rigid = group.boolean("rigid", false); },
+                      [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+                          if (!c.groups[k].condition.rigid) return std::nullopt;
+                          return TomlValue(true);
+                      }),
+        custom_option(g, "rigid_axes", "array of strings", "every axis `hold_axes` does not hold",
+                      "distinct names of `\"x\"`, `\"y\"`, `\"z\"` (3D); none held by `hold_axes`",
+                      "the axes on which a `rigid` group moves as one body; on the others its members move freely",
+                      "[\"y\"]",
+                      [](SectionReader& group, Case& c) {
+                          GroupCondition& condition = current(c).condition;
+                          if (group.has("rigid_axes"))
+                              condition.rigid_axes = read_axes(group, "rigid_axes", c.system.dimension);
+                      },
+                      [](const Case& c, std::size_t k) -> std::optional<TomlValue> {
+                          const GroupCondition& condition = c.groups[k].condition;
+                          if (!condition.rigid) return std::nullopt;
+                          TomlValue::array_type names;
+                          bool all_free_axes = true;
+                          for (int axis = 0; axis < c.system.dimension; ++axis) {
+                              if (condition.rigid_on(axis)) names.emplace_back(axis_names[axis]);
+                              const bool held = condition.hold_velocity && condition.hold_axes[std::size_t(axis)];
+                              all_free_axes = all_free_axes && (condition.rigid_on(axis) || held);
+                          }
+                          if (all_free_axes) return std::nullopt;
+                          return TomlValue(names);
+                      })
+            .with_context({"group.rigid=true"}),
         custom_option(g, "velocity_ramp", "table `{from = [...], time = t1}`", "none", "D numbers; time > 0",
                       "the held velocity goes linearly from `from` at t = 0 to `velocity` at t = `time`, then stays",
                       "{from = [0.0, 0.0], time = 2.0}",
@@ -394,6 +444,7 @@ void read_group_array(const CaseDocument& document, Case& result) {
         read_declared_options("group", group, result);
         group.finish();
         check_held_axes(group, result.groups.back().condition, result.system.dimension);
+        check_rigid_axes(group, result.groups.back().condition, result.system.dimension);
         const std::string& name = result.groups.back().condition.group;
         if (name.empty()) group.fail("name", "every [[group]] needs a name");
         for (std::size_t other = 0; other + 1 < result.groups.size(); ++other)

@@ -70,6 +70,8 @@ void ModelOptions::validate() const {
                 name + ": a temperature schedule needs hold_temperature");
         require(!c.hold_velocity || c.hold_axes[0] || c.hold_axes[1] || c.hold_axes[2],
                 name + ": hold_velocity holds no axis");
+        require(!c.rigid || c.rigid_on(0) || c.rigid_on(1) || c.rigid_on(2),
+                name + ": rigid on no axis (every rigid axis is held by hold_axes)");
     }
 }
 
@@ -100,6 +102,7 @@ Model::Impl::Impl(const System& sys, const ModelOptions& opts, const std::vector
             if (c.hold_temperature) temperature_holder[std::size_t(i)] = static_cast<int>(k);
         }
     }
+    rigid = RigidBodies(system, options.conditions, velocity_holder);
     // The built-in terms, then the host's; evaluation follows this order.
     for (const TermFactory& factory : builtin_term_factories())
         if (std::unique_ptr<Term> term = build_term(factory)) register_term(std::move(term));
@@ -324,6 +327,8 @@ Vector Model::initial_state() const {
         const int holder = m.temperature_holder[std::size_t(i)];
         if (holder >= 0) m.layout.temperatures(y.data())[i] = conditions[holder].temperature_at(0.0);
     }
+    // Rigid members start as one body: at their mass-weighted mean velocity (momentum kept).
+    m.rigid.equalize(m.system.masses(), m.layout.velocities(y.data()));
     return y;
 }
 
@@ -368,6 +373,8 @@ void Model::rhs(double t, const double* y, double* ydot, RhsPart part) {
         else
             Tdot[i] = prescribed_rates ? m.held_temperature_rate(i, t) : 0.0;
     }
+    // A rigid body's members share its acceleration: the sum of their forces (of this part) / M.
+    m.rigid.set_member_rates(m.outputs.force, vdot);
     if (!Eigen::Map<const Eigen::VectorXd>(ydot, L.size()).allFinite()) {
         throw Error("model: the right-hand side is not finite at t = " + std::to_string(t));
     }

@@ -9,6 +9,7 @@
 
 #include "linear/block_solver.hpp"
 #include "model/neighbourhoods.hpp"
+#include "model/rigid_bodies.hpp"
 #include "mesotherm/model.hpp"
 #include "mesotherm/neighbors.hpp"
 #include "mesotherm/pair_geometry.hpp"
@@ -78,6 +79,7 @@ struct Model::Impl {
     double held_temperature_rate(int i, double t) const {
         return options.conditions[temperature_holder[std::size_t(i)]].temperature_rate_at(t);
     }
+    RigidBodies rigid;                    // the rigid groups (their axes are free, not held)
     Vector capacity;                      // c_i
     Vector effective_capacity;            // c_i, or c_i + dE/dT_i (consistent closure), at the evaluated state
 
@@ -198,6 +200,8 @@ struct Model::Impl {
     /// Has every term f_part needs add its Jacobian blocks at (t, y) (after evaluate) to @p sink,
     /// setting @p on (the sink's channel switches) to that term's channels first.
     void add_term_jacobians(double t, const double* y, RhsPart part, DerivativeChannels& on, JacobianSink& sink);
+    /// Copies each rigid body's leader rows (its axes' v rows) into its other members' rows.
+    void copy_rigid_rows(const CsrMatrix& pat, double* values) const;
     /// Writes the Jacobian of f_part at (t, y) into @p values (entries of the pattern).
     void assemble_into(double t, const double* y, RhsPart part, double* values);
     /// The Jacobian values of f_part at (t, y), cached (reused when the same point is asked again).

@@ -24,6 +24,7 @@ public:
     const Matrix* force_scale = nullptr;  // D x N
     const Vector* heat_scale = nullptr;
     const Vector* gradient_scale = nullptr;
+    const RigidBodies* rigid = nullptr;
     DerivativeChannels on;
 
     void add(Output out, Block var, int i, int j, const double* block) override {
@@ -58,9 +59,13 @@ public:
         const std::int64_t segment = var == Block::Position ? 0 : var == Block::Velocity ? hood * dim : 2 * hood * dim;
         const Block row_block = out == Output::Force ? Block::Velocity : Block::Temperature;
         for (int r = 0; r < rows; ++r) {
-            // Force rows scale per component: a held component's row is dropped.
+            // Force rows scale per component: a held component's row is dropped. On a rigid
+            // body's axis the row is its leader's (every member's hood is the body's, so the
+            // slot is the same): the sum of the members' force rows, copied to the others later.
             const double row_scale = out == Output::Force ? (*force_scale)(r, i) : scale;
-            double* row = values_ + pattern_.row_start[layout_.index(row_block, i, r)] + segment + slot * cols;
+            const int body = out == Output::Force ? rigid->body_of(i, r) : -1;
+            const int row_particle = body >= 0 ? rigid->bodies()[std::size_t(body)].leader : i;
+            double* row = values_ + pattern_.row_start[layout_.index(row_block, row_particle, r)] + segment + slot * cols;
             for (int c = 0; c < cols; ++c) row[c] += row_scale * block[c * rows + r];
         }
     }
@@ -136,6 +141,7 @@ void Model::Impl::rebuild_pattern() {
 const Neighbourhoods& Model::Impl::current_hoods() {
     if (hoods_built_at != neighbors.build_count()) {
         hoods.build_two_hop(neighbors, layout.particles);
+        rigid.merge_neighbourhoods(hoods);
         hoods_built_at = neighbors.build_count();
     }
     return hoods;
@@ -153,8 +159,11 @@ void Model::Impl::update_row_scales() {
     gradient_scale.resize(n);
     for (int i = 0; i < n; ++i) {
         const double c = effective_capacity[i];
-        for (int axis = 0; axis < layout.dim; ++axis)
-            force_scale(axis, i) = held_component(i, axis) ? 0.0 : 1.0 / system.masses()[i];
+        for (int axis = 0; axis < layout.dim; ++axis) {
+            const int body = rigid.body_of(i, axis);
+            const double mass = body >= 0 ? rigid.bodies()[std::size_t(body)].mass : system.masses()[i];
+            force_scale(axis, i) = held_component(i, axis) ? 0.0 : 1.0 / mass;
+        }
         heat_scale[i] = held_temperature(i) ? 0.0 : 1.0 / c;
         gradient_scale[i] = held_temperature(i) ? 0.0 : -outputs.heat[i] / (c * c);
     }
@@ -171,7 +180,23 @@ void Model::Impl::assemble_into(double t, const double* y, RhsPart part, double*
     sink.force_scale = &force_scale;
     sink.heat_scale = &heat_scale;
     sink.gradient_scale = &gradient_scale;
+    sink.rigid = &rigid;
     add_term_jacobians(t, y, part, sink.on, sink);
+    copy_rigid_rows(pat, values);
+}
+
+void Model::Impl::copy_rigid_rows(const CsrMatrix& pat, double* values) const {
+    for (const RigidBody& body : rigid.bodies())
+        for (int axis = 0; axis < layout.dim; ++axis) {
+            if (!body.axes[std::size_t(axis)]) continue;
+            const std::int64_t from = pat.row_start[layout.index(Block::Velocity, body.leader, axis)];
+            const std::int64_t length = pat.row_start[layout.index(Block::Velocity, body.leader, axis) + 1] - from;
+            for (int i : body.members) {
+                if (i == body.leader) continue;
+                const std::int64_t to = pat.row_start[layout.index(Block::Velocity, i, axis)];
+                std::copy(values + from, values + from + length, values + to);
+            }
+        }
 }
 
 void Model::Impl::add_term_jacobians(double t, const double* y, RhsPart part, DerivativeChannels& on,
@@ -255,6 +280,7 @@ void Model::jacobian_times_vector(double t, const double* y, const double* v, do
         }
         jT[i] = dT;
     }
+    m.rigid.set_member_rates(m.products.force, jvv);
 }
 
 }  // namespace mesotherm

@@ -145,6 +145,11 @@ DistributedModel::Impl::Impl(const System& sys, const ModelOptions& opts, const 
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
     options.validate();
+    // A rigid body's acceleration sums forces over all its members: a reduction inside the RHS
+    // that the local models do not make. Refused rather than answered wrongly.
+    for (const GroupCondition& c : options.conditions)
+        require(!c.rigid || size == 1, "group '" + c.group + "': a rigid group runs on one process only (this run has " +
+                                           std::to_string(size) + ")");
     system.validate(0.5 * options.potential.r0);
     cut(system.positions());
     global_amg = options.block_solver != BlockSolver::SparseLu;

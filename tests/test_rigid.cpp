@@ -1,0 +1,370 @@
+// Rigid groups: members that translate as one body, driven by the sum of the forces on them
+// (the rest of the system's and the applied ones) over the sum of their masses. The Jacobian
+// stays exact, the energy budget closed, and a lone body follows Newton's law for one mass.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "mesotherm/io/case_file.hpp"
+#include "mesotherm/jacobian_check.hpp"
+#include "mesotherm/model.hpp"
+#include "mesotherm/simulation.hpp"
+#include "support/configurations.hpp"
+#include "support/energy_rates.hpp"
+
+namespace mesotherm {
+namespace {
+
+bool contains(const std::vector<int>& members, int i) {
+    return std::find(members.begin(), members.end(), i) != members.end();
+}
+
+double mass_of(const System& system, const std::vector<int>& members) {
+    double mass = 0.0;
+    for (int i : members) mass += system.masses()[i];
+    return mass;
+}
+
+// A disordered crystal with a slider along the bottom (held on x, its speed ramping up, rigid on
+// the other axes under a normal load) and a rigid piston on top under a scheduled force; gravity.
+System rigid_system(int dim) {
+    System s = testing::disordered_crystal(testing::small_spec(dim, dim == 2 ? 5 : 3, true), 0.08, 11, 0.1, 0.8, 0.3);
+    Region bottom;
+    bottom.hi[1] = s.box().lo[1] + 1.0;
+    Region top;
+    top.lo[1] = s.box().hi[1] - 1.2;
+    s.add_group("bottom", bottom);
+    s.add_group("top", top);
+    for (int i = 0; i < s.size(); ++i) s.masses()[i] = 1.0 + 0.1 * (i % 3);
+    return s;
+}
+
+ModelOptions rigid_options(HeatClosure closure) {
+    ModelOptions o = testing::viscous_conducting_options();
+    o.potential.mixing = MixingMode::Linear;
+    o.potential.Tc = 1.0;
+    o.potential.Tm = 0.5;
+    o.potential.width = 0.2;
+    o.heat.closure = closure;
+    o.heat.capacity = 25.0;
+    GroupCondition slider;
+    slider.group = "bottom";
+    slider.hold_velocity = true;
+    slider.hold_axes = {{true, false, false}};
+    slider.velocity = Vec3(0.3, 0.0, 0.0);
+    slider.velocity_schedule = VectorTimeFunction::ramp(Vec3::Zero(), slider.velocity, 2.0);
+    slider.rigid = true;  // on y (and z): the axes hold_axes leaves free
+    slider.force = Vec3(0.0, -0.2, 0.05);
+    slider.hold_temperature = true;
+    slider.temperature = 0.6;
+    slider.temperature_schedule = TimeFunction::ramp(0.2, 0.6, 3.0);
+    GroupCondition piston;
+    piston.group = "top";
+    piston.rigid = true;
+    piston.force_schedule =
+        VectorTimeFunction{{0.0, 1.0, 3.0}, {Vec3::Zero(), Vec3(0.1, -0.05, 0.02), Vec3(0.0, -0.1, 0.0)}};
+    o.conditions = {slider, piston};
+    o.gravity = Vec3(0.0, -0.05, 0.01);
+    return o;
+}
+
+struct RigidCase {
+    int dim;
+    HeatClosure closure;
+};
+
+class RigidModel : public ::testing::TestWithParam<RigidCase> {};
+
+TEST_P(RigidModel, JacobianMatchesFiniteDifferencesMidRamp) {
+    // A rigid row is the sum of the members' force rows over M: a wrong sum, scale or
+    // pattern shows as a v-block error here (and in the product, block "Jv").
+    const RigidCase c = GetParam();
+    Model model(rigid_system(c.dim), rigid_options(c.closure));
+    const Vector y = model.initial_state();
+    const double t = 1.3;
+    for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
+        JacobianCheckOptions o;
+        o.part = part;
+        const JacobianCheckResult r = check_jacobian(model, t, y.data(), o);
+        ASSERT_FALSE(r.block_error.empty());
+        for (const auto& [block, error] : r.block_error) EXPECT_LT(error, 1e-6) << "part " << int(part) << " " << block;
+    }
+}
+
+TEST_P(RigidModel, ExplicitAndImplicitPartsSumToTheWhole) {
+    const RigidCase c = GetParam();
+    Model model(rigid_system(c.dim), rigid_options(c.closure));
+    const Vector y = model.initial_state();
+    const double t = 1.3;
+    Vector full(y.size()), fe(y.size()), fi(y.size());
+    model.rhs(t, y.data(), full.data(), RhsPart::Full);
+    model.rhs(t, y.data(), fe.data(), RhsPart::Explicit);
+    model.rhs(t, y.data(), fi.data(), RhsPart::Implicit);
+    EXPECT_LT((fe + fi - full).cwiseAbs().maxCoeff(), 1e-12 * full.cwiseAbs().maxCoeff());
+}
+
+TEST_P(RigidModel, MembersStartAtTheMeanVelocityAndShareTheBodysAcceleration) {
+    const RigidCase c = GetParam();
+    const System system = rigid_system(c.dim);
+    Model model(system, rigid_options(c.closure));
+    const Vector y = model.initial_state();
+    const StateLayout L = model.layout();
+    const double t = 1.3;
+    Vector f(y.size());
+    model.rhs(t, y.data(), f.data(), RhsPart::Full);
+    const Matrix forces = model.total_forces(y.data(), t);
+    for (const char* name : {"bottom", "top"}) {
+        const std::vector<int>& members = system.group(name).members;
+        ASSERT_GT(members.size(), 1u) << name;
+        const double mass = mass_of(system, members);
+        const int first_rigid_axis = std::string(name) == "bottom" ? 1 : 0;  // the slider is held on x
+        for (int axis = first_rigid_axis; axis < c.dim; ++axis) {
+            double momentum = 0.0, force = 0.0;
+            for (int i : members) {
+                momentum += system.masses()[i] * system.velocities()(axis, i);
+                force += forces(axis, i);
+            }
+            EXPECT_GT(std::abs(force), 1e-3) << name << " axis " << axis;
+            for (int i : members) {
+                EXPECT_NEAR(L.velocities(y.data())(axis, i), momentum / mass, 1e-14) << name;
+                EXPECT_NEAR(L.velocities(f.data())(axis, i), force / mass, 1e-12) << name << " axis " << axis;
+            }
+        }
+    }
+    // The slider's x rows still follow its ramp; particles of no rigid group move as F / m.
+    const std::vector<int>& slider = system.group("bottom").members;
+    const std::vector<int>& top = system.group("top").members;
+    for (int i : slider) EXPECT_DOUBLE_EQ(L.velocities(f.data())(0, i), 0.3 / 2.0);
+    for (int i = 0; i < system.size(); ++i) {
+        if (contains(slider, i) || contains(top, i)) continue;
+        for (int axis = 0; axis < c.dim; ++axis)
+            EXPECT_DOUBLE_EQ(L.velocities(f.data())(axis, i), forces(axis, i) / system.masses()[i]);
+    }
+}
+
+TEST_P(RigidModel, EnergyChangesOnlyByTheBoundaryFlowsMidRamp) {
+    // The members' constraint forces m_i a - F_i sum to zero along a rigid axis, where the
+    // members share one velocity: they do no work, and dH/dt is the flows' rate as without them.
+    const RigidCase c = GetParam();
+    Model model(rigid_system(c.dim), rigid_options(c.closure));
+    Vector y = model.initial_state();
+    const StateLayout L = model.layout();
+    const double t = 1.3;
+    for (int i : model.system().group("bottom").members) {
+        L.velocities(y.data())(0, i) = 0.3 * t / 2.0;
+        L.temperatures(y.data())[i] = 0.2 + 0.4 * t / 3.0;
+    }
+    const testing::EnergyRates rates = testing::energy_rates(model, t, y);
+    EXPECT_GT(std::abs(rates.flows.external_work), 0.0);
+    EXPECT_NEAR(rates.along_flow, rates.of_flows, 1e-6 * (std::abs(rates.along_flow) + 1.0))
+        << "dH/dt " << rates.along_flow << " flows " << rates.of_flows;
+}
+
+INSTANTIATE_TEST_SUITE_P(Rigid, RigidModel,
+                         ::testing::Values(RigidCase{2, HeatClosure::Consistent}, RigidCase{2, HeatClosure::Paper},
+                                           RigidCase{3, HeatClosure::Consistent}),
+                         [](const auto& info) {
+                             return std::to_string(info.param.dim) + "D" +
+                                    (info.param.closure == HeatClosure::Consistent ? "Consistent" : "Paper");
+                         });
+
+IntegratorOptions tight(Method method, LinearSolver solver = LinearSolver::Automatic) {
+    IntegratorOptions o;
+    o.method = method;
+    o.linear_solver = solver;
+    o.rtol = 1e-8;
+    o.atol_position = o.atol_velocity = o.atol_temperature = 1e-10;
+    o.max_steps = 1000000;
+    return o;
+}
+
+struct Solver {
+    Method method;
+    LinearSolver linear;
+    const char* name;
+};
+
+class FreeBlock : public ::testing::TestWithParam<Solver> {};
+
+TEST_P(FreeBlock, AcceleratesAsTotalForceOverTotalMass) {
+    // A block of viscous, conducting, unevenly heavy particles started with different velocities,
+    // pushed by f on each of its n particles: it starts at its mean velocity V0 and, its internal
+    // forces summing to zero, every member moves by V0 t + (n f / M) t^2 / 2. The applied force's
+    // work n f . dX is its kinetic energy gained: the energy budget closes.
+    System system = testing::disordered_crystal(testing::small_spec(2, 3, false), 0.05, 5, 0.2, 0.7, 0.4);
+    for (int i = 0; i < system.size(); ++i) system.masses()[i] = 1.0 + 0.25 * (i % 4);
+    std::vector<int> all(std::size_t(system.size()));
+    for (int i = 0; i < system.size(); ++i) all[std::size_t(i)] = i;
+    system.add_group("block", all);
+    ModelOptions options = testing::viscous_conducting_options();
+    GroupCondition block;
+    block.group = "block";
+    block.rigid = true;
+    block.force = Vec3(0.02, -0.05, 0.0);
+    options.conditions = {block};
+    const double mass = system.masses().sum();
+    const Eigen::Vector2d momentum = system.velocities() * system.masses();
+    const Vec3 V0 = Vec3(momentum.x(), momentum.y(), 0.0) / mass;
+    ASSERT_GT(system.velocities().rowwise().maxCoeff().x() - system.velocities().rowwise().minCoeff().x(), 0.1);
+    const Vec3 a = double(system.size()) * block.force / mass;
+
+    Simulation sim(system, options, tight(GetParam().method, GetParam().linear));
+    const double h0 = sim.energy().total();
+    const double t = 3.0;
+    sim.advance_to(t);
+    const Matrix x = sim.positions(), v = sim.velocities();
+    const Vec3 moved = V0 * t + 0.5 * a * t * t;
+    const double tolerance = GetParam().method == Method::ArkodeErk ? 1e-9 : 2e-6;
+    double spread = 0.0;
+    for (int i = 0; i < system.size(); ++i)
+        for (int axis = 0; axis < 2; ++axis) {
+            EXPECT_NEAR(x(axis, i) - system.positions()(axis, i), moved[axis], tolerance) << i;
+            EXPECT_NEAR(v(axis, i), V0[axis] + a[axis] * t, tolerance) << i;
+            spread = std::max(spread, std::abs(v(axis, i) - v(axis, 0)));
+        }
+    std::printf("%s: displacement error %.2e, member velocity spread %.2e, steps %lld\n", GetParam().name,
+                std::abs(x(1, 0) - system.positions()(1, 0) - moved[1]), spread,
+                static_cast<long long>(sim.stats().steps));
+    EXPECT_LT(spread, 1e-9);
+    const double work = double(system.size()) * block.force.head(2).dot(moved.head(2));
+    EXPECT_NEAR(sim.flows().external_work, work, 1e-6 * std::abs(work));
+    EXPECT_NEAR(sim.energy().total() - h0, sim.flows().supplied(), 1e-6 * std::abs(work));
+}
+
+INSTANTIATE_TEST_SUITE_P(Rigid, FreeBlock,
+                         ::testing::Values(Solver{Method::ArkodeErk, LinearSolver::Automatic, "ArkodeErk"},
+                                           Solver{Method::CvodeBdf, LinearSolver::Gmres, "CvodeBdfGmres"},
+                                           Solver{Method::CvodeBdf, LinearSolver::Klu, "CvodeBdfKlu"}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Rigid, PistonOnAHarmonicWallOscillatesAboutItsBalance) {
+    // Two rows of three: only the lower row reaches the wall (U = eps (h - c)^2 for h < c), so it
+    // carries the whole load n f of both. The body balances at n_low 2 eps (c - h*) = -n f_y
+    // and, undamped, oscillates about h* at omega^2 = 2 eps n_low / M. Without the rigid
+    // coupling the upper row would fall freely.
+    Box box;
+    box.dim = 2;
+    box.lo = Vec3(0, 0, 0);
+    box.hi = Vec3(6, 6, 0);
+    box.boundary = {Boundary::Free, Boundary::Free, Boundary::Free};
+    const double h0 = 1.4;
+    Matrix x(2, 6);
+    x << 1.5, 2.5, 3.5, 1.5, 2.5, 3.5, h0, h0, h0, h0 + 1.0, h0 + 1.0, h0 + 1.0;
+    System system(box, x);
+    system.add_group("piston", std::vector<int>{0, 1, 2, 3, 4, 5});
+    ModelOptions options;
+    WallParams wall;
+    wall.point = Vec3::Zero();
+    wall.normal = Vec3(0, 1, 0);
+    wall.potential = WallPotential::Harmonic;
+    wall.strength = 2.0;
+    wall.cutoff = 1.5;
+    options.walls = {wall};
+    GroupCondition piston;
+    piston.group = "piston";
+    piston.rigid = true;
+    piston.force = Vec3(0.0, -0.5, 0.0);
+    options.conditions = {piston};
+    const double mass = 6.0, stiffness = 3 * 2.0 * wall.strength;
+    const double balance = wall.cutoff - 6 * 0.5 / stiffness;  // 1.25: the lower row stays in range
+    const double omega = std::sqrt(stiffness / mass);
+    Simulation sim(system, options, tight(Method::CvodeBdf));
+    for (const double t : {1.0, 2.5, 4.0}) {
+        sim.advance_to(t);
+        const double expected = balance + (h0 - balance) * std::cos(omega * t);
+        for (int i = 0; i < 6; ++i) {
+            EXPECT_NEAR(sim.positions()(1, i) - (i < 3 ? 0.0 : 1.0), expected, 1e-6) << "t " << t << " particle " << i;
+            EXPECT_NEAR(sim.positions()(0, i), x(0, i), 1e-9);  // the internal forces cancel on x too
+        }
+    }
+}
+
+TEST(Rigid, OverlappingRigidGroupsAndHeldRigidAxesAreRejected) {
+    System system = testing::disordered_crystal(testing::small_spec(2, 3, true), 0.05, 5);
+    Region low;
+    low.hi[1] = system.box().lo[1] + 1.5;
+    system.add_group("low", low);
+    system.add_group("all", Region{});
+    GroupCondition a;
+    a.group = "low";
+    a.rigid = true;
+    GroupCondition b = a;
+    b.group = "all";
+    ModelOptions options;
+    options.conditions = {a, b};
+    try {
+        Model model(system, options);
+        ADD_FAILURE() << "two rigid groups sharing particles were accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("group 'all': particle"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("also in rigid group 'low'"), std::string::npos) << e.what();
+    }
+    GroupCondition clamp;
+    clamp.group = "all";
+    clamp.hold_velocity = true;
+    clamp.hold_axes = {{false, true, false}};
+    options.conditions = {a, clamp};
+    try {
+        Model model(system, options);
+        ADD_FAILURE() << "a rigid axis held by another group was accepted";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("group 'low': group 'all' holds the velocity"), std::string::npos)
+            << e.what();
+    }
+    // Held by its own hold_axes on every axis: nothing is rigid.
+    GroupCondition held = a;
+    held.hold_velocity = true;
+    options.conditions = {held};
+    EXPECT_THROW(options.validate(), Error);
+}
+
+const char* const rigid_case = R"(
+[system]
+cells = [6, 4]
+
+[[group]]
+name = "slider"
+region = {hi = [inf, 1.0]}
+velocity = [0.1, 0.0]
+hold_axes = ["x"]
+rigid = true
+force = [0.0, -0.3]
+
+[[group]]
+name = "piston"
+region = {lo = [-inf, 3.0]}
+rigid = true
+rigid_axes = ["y"]
+force_ramp = {from = [0.0, 0.0], time = 1.5}
+force = [0.0, -0.1]
+)";
+
+TEST(RigidKeys, CaseKeysReadAndResolveBackToTheSameGroups) {
+    const Case c = parse_case(rigid_case, "rigid.toml");
+    ASSERT_EQ(c.model.conditions.size(), 2u);
+    const GroupCondition& slider = c.model.conditions[0];
+    EXPECT_TRUE(slider.rigid);
+    EXPECT_FALSE(slider.rigid_on(0));  // held there
+    EXPECT_TRUE(slider.rigid_on(1));
+    const GroupCondition& piston = c.model.conditions[1];
+    EXPECT_TRUE(piston.rigid);
+    EXPECT_FALSE(piston.rigid_on(0));
+    EXPECT_TRUE(piston.rigid_on(1));
+    // The slider's rigid axes are its default (every axis not held): not written back.
+    EXPECT_NE(c.run_text.find("rigid_axes = [\"y\"]"), std::string::npos) << c.run_text;
+    EXPECT_EQ(c.run_text.find("rigid_axes"), c.run_text.rfind("rigid_axes")) << c.run_text;
+    const Case again = parse_case(c.run_text, "resolved.toml");
+    ASSERT_EQ(again.model.conditions.size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k)
+        for (int axis = 0; axis < 2; ++axis)
+            EXPECT_EQ(again.model.conditions[k].rigid_on(axis), c.model.conditions[k].rigid_on(axis));
+    EXPECT_EQ(again.run_text, c.run_text);
+    const Case plain = parse_case("[system]\ncells = [6, 4]\n[[group]]\nname = \"g\"\nforce = [0.0, -0.1]\n", "plain.toml");
+    EXPECT_FALSE(plain.model.conditions[0].rigid);
+    EXPECT_EQ(plain.run_text.find("rigid"), std::string::npos) << plain.run_text;
+}
+
+}  // namespace
+}  // namespace mesotherm
