@@ -8,11 +8,14 @@
 #include <cmath>
 
 #include "mesotherm/io/case_file.hpp"
+#include "mesotherm/io/h5md_reader.hpp"
+#include "mesotherm/run.hpp"
 #include "mesotherm/jacobian_check.hpp"
 #include "mesotherm/model.hpp"
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
 #include "support/energy_rates.hpp"
+#include "support/test_files.hpp"
 
 namespace mesotherm {
 namespace {
@@ -74,6 +77,16 @@ struct RigidCase {
     int dim;
     HeatClosure closure;
 };
+
+IntegratorOptions tight(Method method, LinearSolver solver = LinearSolver::Automatic) {
+    IntegratorOptions o;
+    o.method = method;
+    o.linear_solver = solver;
+    o.rtol = 1e-8;
+    o.atol_position = o.atol_velocity = o.atol_temperature = 1e-10;
+    o.max_steps = 1000000;
+    return o;
+}
 
 class RigidModel : public ::testing::TestWithParam<RigidCase> {};
 
@@ -162,6 +175,41 @@ TEST_P(RigidModel, EnergyChangesOnlyByTheBoundaryFlowsMidRamp) {
         << "dH/dt " << rates.along_flow << " flows " << rates.of_flows;
 }
 
+class RigidRun : public ::testing::TestWithParam<Method> {};
+
+TEST_P(RigidRun, EnergyBudgetClosesAndMembersMoveAsOne) {
+    // H(t) - H(0) = reservoir heat + holder's work + the loads' and gravity's work, through the
+    // ramps and the table's kink, while the slider slides on x and both bodies move on y.
+    const System system = rigid_system(2);
+    const ModelOptions options = rigid_options(HeatClosure::Consistent);
+    Simulation sim(system, options, tight(GetParam()));
+    const double h0 = sim.energy().total();
+    sim.advance_to(2.2);  // past the table's kink and the velocity ramp's end, mid temperature ramp
+    const EnergyFlows flows = sim.flows();
+    const double change = sim.energy().total() - h0;
+    const Matrix x = sim.positions(), v = sim.velocities();
+    double spread = 0.0, travel = 0.0;
+    for (const char* name : {"bottom", "top"}) {
+        const std::vector<int>& members = system.group(name).members;
+        const int first = members.front();
+        travel = std::max(travel, std::abs(x(1, first) - system.positions()(1, first)));
+        for (int i : members) {
+            spread = std::max(spread, std::abs(v(1, i) - v(1, first)));
+            spread = std::max(spread, std::abs((x(1, i) - system.positions()(1, i)) - (x(1, first) - system.positions()(1, first))));
+        }
+    }
+    std::printf("H change %.6e, supplied %.6e (external %.4e); rigid spread %.2e over a travel of %.3e\n", change,
+                flows.supplied(), flows.external_work, spread, travel);
+    EXPECT_GT(travel, 1e-3);
+    EXPECT_LT(spread, 1e-7);
+    EXPECT_GT(std::abs(flows.external_work), 1e-3);
+    EXPECT_NEAR(change, flows.supplied(), 1e-5 * (std::abs(flows.reservoir_heat) + std::abs(flows.prescribed_work) +
+                                                  std::abs(flows.external_work)));
+}
+
+INSTANTIATE_TEST_SUITE_P(Rigid, RigidRun, ::testing::Values(Method::CvodeBdf, Method::ArkodeImex),
+                         [](const auto& info) { return to_string(info.param) == "cvode-bdf" ? "CvodeBdf" : "ArkodeImex"; });
+
 INSTANTIATE_TEST_SUITE_P(Rigid, RigidModel,
                          ::testing::Values(RigidCase{2, HeatClosure::Consistent}, RigidCase{2, HeatClosure::Paper},
                                            RigidCase{3, HeatClosure::Consistent}),
@@ -170,15 +218,6 @@ INSTANTIATE_TEST_SUITE_P(Rigid, RigidModel,
                                     (info.param.closure == HeatClosure::Consistent ? "Consistent" : "Paper");
                          });
 
-IntegratorOptions tight(Method method, LinearSolver solver = LinearSolver::Automatic) {
-    IntegratorOptions o;
-    o.method = method;
-    o.linear_solver = solver;
-    o.rtol = 1e-8;
-    o.atol_position = o.atol_velocity = o.atol_temperature = 1e-10;
-    o.max_steps = 1000000;
-    return o;
-}
 
 struct Solver {
     Method method;
@@ -278,6 +317,130 @@ TEST(Rigid, PistonOnAHarmonicWallOscillatesAboutItsBalance) {
             EXPECT_NEAR(sim.positions()(1, i) - (i < 3 ? 0.0 : 1.0), expected, 1e-6) << "t " << t << " particle " << i;
             EXPECT_NEAR(sim.positions()(0, i), x(0, i), 1e-9);  // the internal forces cancel on x too
         }
+    }
+}
+
+// A crystal column on a clamped base, periodic across, its top row a rigid piston pushed down by
+// f_y on each of its n particles; viscous, so it comes to rest.
+struct Column {
+    System system;
+    ModelOptions options;
+};
+
+Column column_under_piston(double f_y) {
+    LatticeSpec spec = testing::small_spec(2, 5, true);
+    spec.cells[1] = 3;
+    spec.boundary[1] = Boundary::Free;
+    Column c{System::from_lattice(spec), testing::viscous_conducting_options()};
+    const double top = c.system.positions().row(1).maxCoeff(), bottom = c.system.positions().row(1).minCoeff();
+    Region base, lid;
+    base.hi[1] = bottom + 0.5;
+    lid.lo[1] = top - 0.5;
+    c.system.add_group("base", base);
+    c.system.add_group("piston", lid);
+    GroupCondition clamp;
+    clamp.group = "base";
+    clamp.hold_velocity = true;
+    GroupCondition piston;
+    piston.group = "piston";
+    piston.rigid = true;
+    piston.rigid_axes = {{false, true, false}};
+    piston.force = Vec3(0.0, f_y, 0.0);
+    c.options.conditions = {clamp, piston};
+    c.options.dissipation.eta = c.options.dissipation.zeta = 3.0;  // settles within t = 30
+    return c;
+}
+
+struct Settled {
+    double height = 0.0;     // the piston's mean y
+    double speed = 0.0;      // its largest |v_y|
+    double imbalance = 0.0;  // |sum of the forces on its members, y| (applied included)
+    double load = 0.0;       // |n f_y|
+};
+
+Settled settle(double f_y, LinearSolver solver, double t_end) {
+    const Column c = column_under_piston(f_y);
+    IntegratorOptions o = tight(Method::CvodeBdf, solver);
+    o.rtol = 1e-7;
+    Simulation sim(c.system, c.options, o);
+    sim.advance_to(t_end);
+    const std::vector<int>& piston = c.system.group("piston").members;
+    Model model(c.system, c.options);
+    const Matrix forces = model.total_forces(sim.state(), t_end);
+    Settled s;
+    for (int i : piston) {
+        s.height += sim.positions()(1, i) / double(piston.size());
+        s.speed = std::max(s.speed, std::abs(sim.velocities()(1, i)));
+        s.imbalance += forces(1, i);
+    }
+    s.imbalance = std::abs(s.imbalance);
+    s.load = std::abs(f_y) * double(piston.size());
+    std::printf("f_y %.3f (%s): piston height %.6f, speed %.2e, force imbalance %.2e of load %.3f, steps %lld\n", f_y,
+                solver == LinearSolver::Klu ? "klu" : "gmres", s.height, s.speed, s.imbalance, s.load,
+                static_cast<long long>(sim.stats().steps));
+    return s;
+}
+
+TEST(Rigid, PistonOnACrystalColumnSettlesWhereTheColumnCarriesItsLoad) {
+    // At rest the column's push on the piston balances the load: the sum of the forces on its
+    // members (applied included) vanishes. The compression beyond the unloaded column's is
+    // linear in a small load: twice the load, twice the compression.
+    const double t_end = 30.0;
+    const Settled free = settle(0.0, LinearSolver::Gmres, t_end);
+    const Settled once = settle(-0.05, LinearSolver::Gmres, t_end);
+    const Settled twice = settle(-0.10, LinearSolver::Klu, t_end);
+    for (const Settled* s : {&once, &twice}) {
+        EXPECT_LT(s->speed, 1e-8);
+        EXPECT_LT(s->imbalance, 1e-8 * s->load);
+    }
+    const double first = free.height - once.height, second = free.height - twice.height;
+    EXPECT_GT(first, 1e-3);
+    EXPECT_NEAR(second / first, 2.0, 0.05);  // measured 1.99
+}
+
+TEST(Rigid, GroupObservablesOfAFreeBlockAreItsLoadAndTheLoadsWork) {
+    // A crystal given thermal velocities, made one rigid body pushed by f on each of its 40
+    // particles: it starts at its mean velocity (all the kinetic energy is the body's), the sum
+    // of its forces is n f (the internal ones cancel), and the work of those forces, the group's
+    // `work`, is the applied force's work (external_work) and the kinetic energy gained.
+    Case c = parse_case(R"(
+[system]
+lattice = "hex"
+cells = [5, 4]
+spacing = 1.0
+boundary = ["periodic", "free"]
+temperature = 0.05
+thermal_velocity = {temperature = 0.2, seed = 3}
+[dissipation]
+eta = 0.5
+zeta = 0.5
+[[group]]
+name = "block"
+rigid = true
+force = [0.01, -0.02]
+[integrator]
+method = "cvode-bdf"
+rtol = 1e-9
+[run]
+t_end = 2.0
+output_interval = 0.5
+)",
+                        "rigid-block.toml");
+    c.run.output = (testing::process_scratch("rigid-") / "block.h5").string();
+    c.run.checkpoint.clear();
+    Simulation sim(build_system(c), c.model, c.integrator);
+    run_simulation(sim, c.run, c.run_text);
+    const H5mdReader reader(c.run.output);
+    const std::vector<double> kinetic = reader.observable("kinetic_energy").values;
+    const std::vector<double> work = reader.observable("block.work").values;
+    const std::vector<double> external = reader.observable("external_work").values;
+    const std::vector<double> force_y = reader.observable("block.force_y").values;
+    ASSERT_EQ(work.size(), 5u);
+    EXPECT_GT(kinetic.back() - kinetic.front(), 1e-3);
+    for (std::size_t k = 0; k < work.size(); ++k) {
+        EXPECT_NEAR(work[k], kinetic[k] - kinetic.front(), 1e-7) << "frame " << k;
+        EXPECT_NEAR(work[k], external[k], 1e-7) << "frame " << k;
+        EXPECT_NEAR(force_y[k], -0.02 * 40, 1e-9) << "frame " << k;
     }
 }
 

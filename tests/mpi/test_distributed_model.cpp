@@ -234,6 +234,26 @@ TEST(DistributedSimulation, DirectLinearSolversAreRefusedByName) {
     }
 }
 
+TEST(DistributedModel, RigidGroupsAreRefusedOnMoreThanOneProcess) {
+    // A rigid body's acceleration sums over all its members, which the local models do not.
+    StirredCase s;
+    GroupCondition piston;
+    piston.group = "floor";
+    piston.rigid = true;
+    s.c.model.conditions = {piston};
+    int size = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    ASSERT_GT(size, 1);
+    try {
+        DistributedModel dm(s.system, s.c.model, world());
+        ADD_FAILURE() << "a rigid group was accepted on " << size << " processes";
+    } catch (const Error& error) {
+        EXPECT_NE(std::string(error.what()).find("group 'floor': a rigid group runs on one process only"),
+                  std::string::npos)
+            << error.what();
+    }
+}
+
 /// The distributed preconditioner: BoomerAMG across the processes (auto, amg) or restricted
 /// additive Schwarz with each process's sparse LU (lu).
 class DistributedPreconditioner : public ::testing::TestWithParam<BlockSolver> {};
