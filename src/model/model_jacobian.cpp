@@ -63,7 +63,7 @@ public:
             // body's axis the row is its leader's (every member's hood is the body's, so the
             // slot is the same): the sum of the members' force rows, copied to the others later.
             const double row_scale = out == Output::Force ? (*force_scale)(r, i) : scale;
-            const int body = out == Output::Force ? rigid->body_of(i, r) : -1;
+            const int body = out == Output::Force && rigid != nullptr ? rigid->body_of(i, r) : -1;
             const int row_particle = body >= 0 ? rigid->bodies()[std::size_t(body)].leader : i;
             double* row = values_ + pattern_.row_start[layout_.index(row_block, row_particle, r)] + segment + slot * cols;
             for (int c = 0; c < cols; ++c) row[c] += row_scale * block[c * rows + r];
