@@ -445,7 +445,7 @@ output_interval = 0.5
 }
 
 TEST(Rigid, OverlappingRigidGroupsAndHeldRigidAxesAreRejected) {
-    System system = testing::disordered_crystal(testing::small_spec(2, 3, true), 0.05, 5);
+    System system = testing::disordered_crystal(testing::small_spec(2, 5, true), 0.05, 5);
     Region low;
     low.hi[1] = system.box().lo[1] + 1.5;
     system.add_group("low", low);
@@ -476,6 +476,14 @@ TEST(Rigid, OverlappingRigidGroupsAndHeldRigidAxesAreRejected) {
         EXPECT_NE(std::string(e.what()).find("group 'low': group 'all' holds the velocity"), std::string::npos)
             << e.what();
     }
+    // An empty rigid group is no body (a distributed model's range probe has empty groups).
+    Region nowhere;
+    nowhere.lo[0] = system.box().hi[0] + 1.0;
+    system.add_group("nowhere", nowhere);
+    GroupCondition empty = a;
+    empty.group = "nowhere";
+    options.conditions = {empty};
+    EXPECT_NO_THROW(Model(system, options));
     // Held by its own hold_axes on every axis: nothing is rigid.
     GroupCondition held = a;
     held.hold_velocity = true;

@@ -21,7 +21,7 @@ RigidBodies::RigidBodies(const System& system, const std::vector<GroupCondition>
                 name + ": rigid on no axis of the system (every rigid axis is held)");
         body.members = system.group(c.group).members;
         std::sort(body.members.begin(), body.members.end());
-        require(!body.members.empty(), name + ": a rigid group needs at least one particle");
+        if (body.members.empty()) continue;  // no body to move (a model of a few particles, as for a range probe)
         for (int i : body.members) {
             if (in_body[std::size_t(i)] >= 0)
                 throw Error(name + ": particle " + std::to_string(i) + " is also in rigid group '" +
