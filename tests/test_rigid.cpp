@@ -195,7 +195,8 @@ TEST_P(RigidRun, EnergyBudgetClosesAndMembersMoveAsOne) {
         travel = std::max(travel, std::abs(x(1, first) - system.positions()(1, first)));
         for (int i : members) {
             spread = std::max(spread, std::abs(v(1, i) - v(1, first)));
-            spread = std::max(spread, std::abs((x(1, i) - system.positions()(1, i)) - (x(1, first) - system.positions()(1, first))));
+            const double moved = x(1, i) - system.positions()(1, i), leader_moved = x(1, first) - system.positions()(1, first);
+            spread = std::max(spread, std::abs(moved - leader_moved));
         }
     }
     std::printf("H change %.6e, supplied %.6e (external %.4e); rigid spread %.2e over a travel of %.3e\n", change,
@@ -532,7 +533,8 @@ TEST(RigidKeys, CaseKeysReadAndResolveBackToTheSameGroups) {
         for (int axis = 0; axis < 2; ++axis)
             EXPECT_EQ(again.model.conditions[k].rigid_on(axis), c.model.conditions[k].rigid_on(axis));
     EXPECT_EQ(again.run_text, c.run_text);
-    const Case plain = parse_case("[system]\ncells = [6, 4]\n[[group]]\nname = \"g\"\nforce = [0.0, -0.1]\n", "plain.toml");
+    const Case plain =
+        parse_case("[system]\ncells = [6, 4]\n[[group]]\nname = \"g\"\nforce = [0.0, -0.1]\n", "plain.toml");
     EXPECT_FALSE(plain.model.conditions[0].rigid);
     EXPECT_EQ(plain.run_text.find("rigid"), std::string::npos) << plain.run_text;
 }

@@ -65,7 +65,8 @@ public:
             const double row_scale = out == Output::Force ? (*force_scale)(r, i) : scale;
             const int body = out == Output::Force && rigid != nullptr ? rigid->body_of(i, r) : -1;
             const int row_particle = body >= 0 ? rigid->bodies()[std::size_t(body)].leader : i;
-            double* row = values_ + pattern_.row_start[layout_.index(row_block, row_particle, r)] + segment + slot * cols;
+            const std::int64_t row_start = pattern_.row_start[layout_.index(row_block, row_particle, r)];
+            double* row = values_ + row_start + segment + slot * cols;
             for (int c = 0; c < cols; ++c) row[c] += row_scale * block[c * rows + r];
         }
     }
