@@ -42,7 +42,7 @@ TomlValue parse_value(const std::string& toml_value) {
 
 // A case file setting each `section.key=value` assignment (sections grouped; "group"
 // becomes one [[group]] with a name, "body" one [[body]] with a name and a shape, "wall" one
-// [[wall]] with a normal).
+// [[wall]] with a normal unless it has a shape).
 std::string case_text(const std::vector<std::string>& assignments) {
     std::map<std::string, std::string> sections;
     for (const std::string& assignment : assignments) {
@@ -62,7 +62,7 @@ std::string case_text(const std::vector<std::string>& assignments) {
             text += "[[body]]\n" + std::string(named ? "" : "name = \"b\"\n") +
                     (shaped ? "" : "shape = {kind = \"disc\", center = [5.0, 5.0], radius = 2.0}\n") + body;
         } else if (section == "wall") {
-            const bool oriented = body.find("normal = ") != std::string::npos;
+            const bool oriented = body.find("normal = ") != std::string::npos || body.find("shape = ") != std::string::npos;
             text += "[[wall]]\n" + std::string(oriented ? "" : "normal = [0.0, 1.0]\n") + body;
         } else {
             text += "[" + section + "]\n" + body;

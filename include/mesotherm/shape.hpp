@@ -5,7 +5,8 @@
 ///
 /// A Shape is a small value: one kind, its parameters, and for union and difference the
 /// shapes it is made of. contains() tells whether a point lies inside (boundary included);
-/// bounds() is an axis-aligned box around it (infinite where the shape is unbounded).
+/// bounds() is an axis-aligned box around it (infinite where the shape is unbounded);
+/// signed_distance() the distance from its surface with two derivatives (for walls).
 
 #include <string>
 #include <vector>
@@ -34,6 +35,16 @@ std::string shape_kind_name(ShapeKind kind, int dim);
 struct Bounds {
     Vec3 lo;  ///< lower corner
     Vec3 hi;  ///< upper corner
+};
+
+/// The signed distance of a point from a shape's surface, negative inside, with its gradient
+/// and Hessian in the point (entries past D are zero). Where the nearest surface point jumps
+/// (the medial axis: a box's diagonals inside, the seam of a union or difference) the value is
+/// continuous but the gradient is not; either side's derivatives are returned there.
+struct SurfaceDistance {
+    double value = 0.0;                                 ///< < 0 inside, 0 on the surface, > 0 outside
+    Vec3 gradient = Vec3::Zero();                       ///< d value / dx: the unit outward normal where smooth
+    Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();  ///< d2 value / dx2 (symmetric)
 };
 
 /// A solid in D = 2 or 3 dimensions. Build one with the named constructors.
@@ -70,6 +81,13 @@ struct Shape {
 
     /// True when @p x (first D entries used) lies inside or on the boundary.
     bool contains(const Vec3& x) const;
+    /// The signed distance of @p x from the surface (src/core/shape_distance.cpp): exact for a
+    /// box, ball, cylinder, half-space and polygon (the nearest face, edge or vertex). A union
+    /// takes its parts' minimum, a difference A - B the maximum of A's and of -B's (the usual
+    /// composition): exact where the chosen part's nearest point lies on the whole shape's
+    /// surface, otherwise an estimate of the right sign. Zero gradient at a ball's centre or
+    /// on a cylinder's axis, where every direction is nearest.
+    SurfaceDistance signed_distance(const Vec3& x) const;
     /// A box containing the shape (a difference: its first part's); infinite where unbounded.
     Bounds bounds() const;
 };

@@ -72,6 +72,19 @@ void hash_schedule(KeyHash& h, const VectorTimeFunction& schedule) {
 }
 
 // Every field of ModelOptions: a field added there must be added here (docs/comparing.md).
+// Every parameter of a shape, its parts' recursively.
+void hash_shape(KeyHash& h, const Shape& s) {
+    h.integer(static_cast<std::int64_t>(s.kind));
+    h.integer(s.dim);
+    for (const Vec3& v : {s.lo, s.hi, s.center, s.axis, s.point, s.normal}) h.vec3(v);
+    h.real(s.radius);
+    h.real(s.length);
+    h.integer(static_cast<std::int64_t>(s.vertices.size()));
+    for (const Vec3& v : s.vertices) h.vec3(v);
+    h.integer(static_cast<std::int64_t>(s.parts.size()));
+    for (const Shape& part : s.parts) hash_shape(h, part);
+}
+
 void hash_model(KeyHash& h, const ModelOptions& m) {
     const PotentialParams& p = m.potential;
     for (double x : {p.V0, p.r0, p.pair_cutoff, p.kernel_radius, p.alpha, p.Tc, p.Tm, p.width}) h.real(x);
@@ -111,6 +124,9 @@ void hash_model(KeyHash& h, const ModelOptions& m) {
         h.vec3(w.velocity);
         h.integer(static_cast<std::int64_t>(w.potential));
         for (double x : {w.strength, w.sigma, w.cutoff}) h.real(x);
+        h.integer(w.shape.has_value());
+        if (w.shape) hash_shape(h, *w.shape);
+        h.integer(static_cast<std::int64_t>(w.side));
     }
     h.real(m.skin);
     h.integer(m.implicit_kinematics);

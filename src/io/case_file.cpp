@@ -1,5 +1,6 @@
 #include "mesotherm/io/case_file.hpp"
 
+#include <algorithm>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -114,6 +115,22 @@ void check_bodies(const CaseDocument& document, const Case& result) {
     }
 }
 
+// A shape wall must fit the box along its periodic axes (the reader checks a plane's normal).
+void check_shape_walls(const CaseDocument& document, const Case& result) {
+    const std::vector<WallParams>& walls = result.model.walls;
+    if (std::none_of(walls.begin(), walls.end(), [](const WallParams& w) { return w.shape.has_value(); })) return;
+    const Box box = initial_box(result);
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+        if (!walls[k].shape) continue;
+        try {
+            check_wall_fits(walls[k], box);
+        } catch (const Error& error) {
+            const std::string entry = "wall[" + std::to_string(k + 1) + "]";
+            document.fail(entry + ".shape", entry_value(document, "wall", k, "shape"), error.what());
+        }
+    }
+}
+
 // Checks that need several sections, then builds the initial System once so that every
 // problem with the particles is found before a command writes anything.
 void check_relations(CaseDocument& document, Case& result) {
@@ -141,6 +158,7 @@ void check_relations(CaseDocument& document, Case& result) {
         if (model.heat.conductivity > 0.0) reach("heat.radius", model.heat.radius);
     }
     check_bodies(document, result);
+    check_shape_walls(document, result);
     build_system(result);
 }
 

@@ -1,6 +1,7 @@
 #include "mesotherm/physics/wall_params.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "mesotherm/error.hpp"
 
@@ -30,6 +31,27 @@ void WallParams::validate() const {
     require(std::isfinite(strength) && strength > 0.0, "wall: strength must be finite and > 0");
     require(std::isfinite(sigma) && sigma > 0.0, "wall: sigma must be finite and > 0");
     require(std::isfinite(cutoff) && cutoff > 0.0, "wall: cutoff must be finite and > 0");
+    require(!shape || shape->dim == 2 || shape->dim == 3, "wall: shape must be 2D or 3D");
+}
+
+std::string to_string(WallSide side) { return name_of(wall_side_names, side); }
+WallSide parse_wall_side(const std::string& name) { return parse_enum(wall_side_names, name, "wall side"); }
+
+void check_wall_fits(const WallParams& wall, const Box& box) {
+    for (int axis = 0; axis < box.dim; ++axis) {
+        if (!box.periodic(axis)) continue;
+        if (!wall.shape) {
+            require(wall.normal[axis] == 0.0,
+                    "wall: the normal has a component along periodic axis " + std::to_string(axis));
+            continue;
+        }
+        const Bounds b = wall.shape->bounds();
+        require(wall.velocity[axis] == 0.0, "wall: the shape moves along periodic axis " + std::to_string(axis) +
+                                                " (a shape is not repeated across a periodic axis)");
+        require(b.lo[axis] - wall.cutoff >= box.lo[axis] && b.hi[axis] + wall.cutoff <= box.hi[axis],
+                "wall: the shape, widened by its cutoff, leaves the box along periodic axis " + std::to_string(axis) +
+                    " (a shape is not repeated across a periodic axis: set system.boundary free there)");
+    }
 }
 
 WallEnergy WallParams::energy(double h) const {

@@ -65,16 +65,11 @@ std::unique_ptr<Term> loads(const TermContext& c) {
     return std::make_unique<LoadTerm>(std::move(force), std::move(free), std::move(scheduled));
 }
 
-/// The [[wall]] potentials. A wall's normal must lie across the free axes: positions along a
-/// periodic axis wrap, a distance along it would not.
+/// The [[wall]] potentials, each fitting the box (check_wall_fits).
 std::unique_ptr<Term> walls(const TermContext& c) {
     if (c.options.walls.empty()) return nullptr;
-    const Box& box = c.system.box();
-    for (const WallParams& wall : c.options.walls)
-        for (int axis = 0; axis < box.dim; ++axis)
-            require(!box.periodic(axis) || wall.normal[axis] == 0.0,
-                    "wall: the normal has a component along periodic axis " + std::to_string(axis));
-    return std::make_unique<WallTerm>(c.options.walls, c.particle_ids);
+    for (const WallParams& wall : c.options.walls) check_wall_fits(wall, c.system.box());
+    return std::make_unique<WallTerm>(c.options.walls, c.particle_ids, c.system.box());
 }
 
 std::unique_ptr<Term> kinematics(const TermContext& c) {

@@ -1,7 +1,8 @@
 #pragma once
-// Smooth walls ([[wall]] of a case) as a model term: a conservative force -U'(h) n on every
-// particle within a wall's cutoff, its energy in the potential energy (explicit, like the
-// conservative forces). A moving wall does work on the particles: its external power.
+// Smooth walls ([[wall]] of a case) as a model term: a conservative force -U'(h) grad h on every
+// particle within a wall's cutoff, h its distance from the plane or the shape's surface, its
+// energy in the potential energy (explicit, like the conservative forces). A moving wall does
+// work on the particles: its external power.
 
 #include <vector>
 
@@ -13,7 +14,9 @@ namespace mesotherm {
 class WallTerm final : public Term {
 public:
     /// @p walls are validated; their normals are normalised here. @p ids name particles in errors.
-    WallTerm(std::vector<WallParams> walls, std::vector<int> ids);
+    /// A shape wall sees positions folded into @p box along its periodic axes (positions are
+    /// stored unwrapped; check_wall_fits keeps the shape and its reach inside the box there).
+    WallTerm(std::vector<WallParams> walls, std::vector<int> ids, const Box& box);
 
     const char* name() const override { return "walls"; }
     TermParts parts() const override {
@@ -22,18 +25,21 @@ public:
         return p;
     }
     void evaluate(const TermState& state, TermOutputs& out) override;
-    /// d F_i / d x_i = -U''(h) n n^T for each wall within reach.
+    /// d F_i / d x_i = -U''(h) grad h grad h^T - U'(h) Hess h for each wall within reach (a
+    /// plane: Hess h = 0).
     void add_jacobian(const TermState& state, JacobianSink& sink) override;
     void apply_jacobian(const TermState& state, const TermDirection& direction, TermOutputs& d) override;
     /// sum over the owned particles and walls of F_i . w (a resting wall does no work).
     double external_power(const TermState& state) const override;
 
 private:
-    /// The distance of particle @p i from wall @p wall at @p state (throws for lj93 at h <= 0).
-    double distance(const TermState& state, const WallParams& wall, int i) const;
+    /// The distance h of particle @p i from @p wall at @p state with dh/dx_i and d2h/dx_i^2
+    /// (throws for lj93 at h <= 0).
+    SurfaceDistance distance(const TermState& state, const WallParams& wall, int i) const;
 
     std::vector<WallParams> walls_;
     std::vector<int> ids_;
+    Box box_;
 };
 
 }  // namespace mesotherm
