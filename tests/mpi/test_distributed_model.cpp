@@ -163,6 +163,38 @@ TEST(DistributedModel, LoadsAndWallsGiveTheSerialRowsAndFlows) {
     EXPECT_NEAR(fb.reservoir_heat, fa.reservoir_heat, 1e-12 * std::abs(fa.reservoir_heat) + 1e-300);
 }
 
+TEST(DistributedModel, AShapeWallGivesTheSerialRowsAndFlows) {
+    // A harmonic disc indenter, moving down, presses on the top rows (every process's model
+    // has the wall through its term factory, the shape folded into the same box).
+    StirredCase s;
+    const Matrix& x = s.system.positions();
+    const Box& box = s.system.box();
+    WallParams indenter;
+    indenter.potential = WallPotential::Harmonic;
+    indenter.shape = Shape::ball(2, Vec3(0.5 * (box.lo[0] + box.hi[0]), x.row(1).maxCoeff() + 1.7, 0.0), 1.5);
+    indenter.side = WallSide::Outside;
+    indenter.velocity = Vec3(0.0, -0.1, 0.0);
+    indenter.cutoff = 1.0;
+    s.c.model.walls = {indenter};
+    const double t = 0.8;
+    Model serial(s.system, s.c.model);
+    DistributedModel dm(s.system, s.c.model, world());
+    const Vector local = dm.local_part(s.y.data());
+    Vector whole(s.y.size()), mine(local.size());
+    serial.rhs(t, s.y.data(), whole.data(), RhsPart::Full);
+    dm.rhs(t, local.data(), mine.data(), RhsPart::Full);
+    EXPECT_LT(largest_row_difference(dm, mine.data(), whole), 1e-12 * whole.cwiseAbs().maxCoeff());
+    const EnergyParts a = serial.energy_parts(s.y.data(), t), b = dm.energy_parts(local.data(), t);
+    EXPECT_NEAR(b.potential, a.potential, 1e-12 * std::abs(a.potential));
+    serial.reset_flows(t, s.y.data());
+    serial.step_accepted(t + 1e-3, s.y.data());
+    dm.reset_flows(t, local.data());
+    dm.step_accepted(t + 1e-3, local.data());
+    EXPECT_GT(std::abs(serial.flows().external_work), 0.0);
+    EXPECT_NEAR(dm.flows().external_work, serial.flows().external_work,
+                1e-12 * std::abs(serial.flows().external_work) + 1e-300);
+}
+
 TEST(DistributedModel, JacobianVectorProductRowsAreTheSerialRows) {
     StirredCase s;
     Model serial(s.system, s.c.model);
