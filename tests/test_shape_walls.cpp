@@ -14,6 +14,7 @@
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
 #include "support/energy_rates.hpp"
+#include "support/test_files.hpp"
 
 namespace mesotherm {
 namespace {
@@ -329,6 +330,39 @@ TEST(ShapeWallBox, PeriodicAxesFoldPositionsAndRefuseShapesReachingAcross) {
     wall.shape = Shape::ball(2, Vec3(5, 5, 0), 2.0);
     wall.velocity = Vec3(0.1, 0.0, 0.0);
     EXPECT_THROW(check_wall_fits(wall, box), Error);
+}
+
+// examples/die-wall.toml at three times the billet's speed: the die block (a harmonic wall,
+// outside a box minus the slot) stops the rows beside the slot at its face, the middle rows
+// enter the slot, no particle gets into the block, and the energy budget closes (the wall is
+// conservative and at rest: no work; the example's paper closure makes its defect).
+TEST(DieWallExample, TheDieBlockStopsTheRowsBesideTheSlotAndTheMiddleEntersIt) {
+    const std::string example = std::string(MESOTHERM_SOURCE_DIR) + "/examples/die-wall.toml";
+    Case c = parse_case(testing::case_text_with(example, "velocity = [0.2, 0.0]", "velocity = [0.6, 0.0]"), example);
+    ASSERT_EQ(c.model.walls.size(), 1u);
+    const Shape die = *c.model.walls[0].shape;
+    Simulation sim(build_system(c), c.model, c.integrator);
+    const double h0 = sim.energy().total();
+    double deepest = 1e300, beside = 0.0, inside = 0.0;  // deepest: the least distance from the block
+    for (double t = 1.0; t <= 12.0; t += 1.0) {
+        sim.advance_to(t);
+        const Matrix& x = sim.positions();
+        for (Eigen::Index i = 0; i < x.cols(); ++i) {
+            const Vec3 p(x(0, i), x(1, i), 0.0);
+            deepest = std::min(deepest, die.signed_distance(p).value);
+            const bool in_slot_rows = p[1] > 9.0 && p[1] < 15.0;
+            (in_slot_rows ? inside : beside) = std::max(in_slot_rows ? inside : beside, p[0]);
+        }
+    }
+    const EnergyFlows flows = sim.flows();
+    const double balance = sim.energy().total() - h0 - flows.supplied() - flows.closure_defect;
+    std::printf("front beside the slot %.3f (face 22), in the slot %.3f, least distance from the block %.3f, "
+                "H - H0 - supplied - closure defect %.2e (dissipated %.3f)\n",
+                beside, inside, deepest, balance, flows.dissipated);
+    EXPECT_LT(beside, 22.0);
+    EXPECT_GT(inside, 23.0);
+    EXPECT_GT(deepest, 0.0);  // no particle was ever inside the block
+    EXPECT_NEAR(balance, 0.0, 1e-5 * std::abs(h0));
 }
 
 TEST(ShapeWallKeys, CaseKeysReadAndResolve) {
