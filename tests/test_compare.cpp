@@ -283,6 +283,27 @@ TEST(Compare, KeyChangesWithEveryKindOfInput) {
     EXPECT_NE(reference_key(system, model, reference, 2 * kEnd), key);
 }
 
+// A shape wall's shape (down to a nested part) and side are inputs of the reference.
+TEST(Compare, KeyChangesWithAShapeWallsShapeAndSide) {
+    const System system = small_crystal();
+    const IntegratorOptions reference = reference_integrator_options(base_options(), CompareOptions{});
+    ModelOptions model = dissipative_model();
+    WallParams wall;
+    wall.potential = WallPotential::Harmonic;
+    wall.shape = Shape::difference_of({Shape::box(2, Vec3(-1, -1, 0), Vec3(20, 20, 0)), Shape::ball(2, Vec3(3, 3, 0), 1.0)});
+    model.walls = {wall};
+    const std::string key = reference_key(system, model, reference, kEnd);
+    ModelOptions outside = model;
+    outside.walls[0].side = WallSide::Outside;
+    EXPECT_NE(reference_key(system, outside, reference, kEnd), key);
+    ModelOptions wider = model;
+    wider.walls[0].shape->parts[1].radius = 1.1;
+    EXPECT_NE(reference_key(system, wider, reference, kEnd), key);
+    ModelOptions plane = model;
+    plane.walls[0].shape.reset();
+    EXPECT_NE(reference_key(system, plane, reference, kEnd), key);
+}
+
 TEST(Compare, RefusesToOverwriteAFileThatIsNotItsCache) {
     const std::string cache = temp_path("not-a-cache.h5");
     { std::ofstream(cache) << "precious data\n"; }
