@@ -290,7 +290,8 @@ TEST(Compare, KeyChangesWithAShapeWallsShapeAndSide) {
     ModelOptions model = dissipative_model();
     WallParams wall;
     wall.potential = WallPotential::Harmonic;
-    wall.shape = Shape::difference_of({Shape::box(2, Vec3(-1, -1, 0), Vec3(20, 20, 0)), Shape::ball(2, Vec3(3, 3, 0), 1.0)});
+    wall.shape =
+        Shape::difference_of({Shape::box(2, Vec3(-1, -1, 0), Vec3(20, 20, 0)), Shape::ball(2, Vec3(3, 3, 0), 1.0)});
     model.walls = {wall};
     const std::string key = reference_key(system, model, reference, kEnd);
     ModelOptions outside = model;

@@ -107,7 +107,8 @@ TEST(ShapeDistance, PolygonAndBoxDistancesAreTheNearestBoundaryPoint) {
         if (s.name != "polygon" && s.name != "box") continue;
         std::vector<Vec3> corners = s.shape.vertices;
         if (s.name == "box")
-            corners = {s.shape.lo, Vec3(s.shape.hi[0], s.shape.lo[1], 0), s.shape.hi, Vec3(s.shape.lo[0], s.shape.hi[1], 0)};
+            corners = {s.shape.lo, Vec3(s.shape.hi[0], s.shape.lo[1], 0), s.shape.hi,
+                       Vec3(s.shape.lo[0], s.shape.hi[1], 0)};
         std::vector<Vec3> boundary;
         for (std::size_t k = 0; k < corners.size(); ++k)
             for (int j = 0; j < 4000; ++j)
@@ -400,7 +401,8 @@ point = [0.0, -2.0]
     ASSERT_EQ(again.model.walls.size(), 3u);
     for (std::size_t k = 0; k < 2; ++k)
         for (const Vec3& x : {Vec3(3.0, 8.5, 0), Vec3(0.5, 4.0, 0), Vec3(3.5, 10.0, 0)})
-            EXPECT_EQ(again.model.walls[k].shape->signed_distance(x).value, c.model.walls[k].shape->signed_distance(x).value);
+            EXPECT_EQ(again.model.walls[k].shape->signed_distance(x).value,
+                      c.model.walls[k].shape->signed_distance(x).value);
 }
 
 }  // namespace

@@ -49,8 +49,10 @@ SurfaceDistance from_excesses(const SurfaceDistance* q, int count) {
     double squares = 0.0;
     for (int k = 0; k < count; ++k)
         if (q[k].value > 0.0) squares += q[k].value * q[k].value;
-    if (squares == 0.0) return *std::max_element(q, q + count, [](const auto& a, const auto& b) { return a.value < b.value; });
-    // f = sqrt(sum q_k^2): grad f = sum q_k grad q_k / f, Hess f = (sum grad q_k grad q_k^T + q_k Hess q_k - grad f grad f^T) / f.
+    const auto lower = [](const SurfaceDistance& a, const SurfaceDistance& b) { return a.value < b.value; };
+    if (squares == 0.0) return *std::max_element(q, q + count, lower);
+    // f = sqrt(sum q_k^2): grad f = sum q_k grad q_k / f,
+    // Hess f = (sum (grad q_k grad q_k^T + q_k Hess q_k) - grad f grad f^T) / f.
     SurfaceDistance d;
     d.value = std::sqrt(squares);
     Mat3 sum = Mat3::Zero();

@@ -12,7 +12,6 @@ namespace {
 
 std::string entries_word(int dim) { return std::to_string(dim) + " entries in " + std::to_string(dim) + "D"; }
 
-// A point or direction given as exactly D numbers.
 }  // namespace
 
 Vec3 read_point(SectionReader& table, const std::string& key, int dim, const Vec3& fallback) {
@@ -185,9 +184,9 @@ TomlValue shape_value(const Shape& s) {
 
 std::string shape_table_rule() {
     return "`kind` one of `\"box\"` (`lo`, `hi`), `\"disc\"` 2D / `\"sphere\"` 3D (`center`, `radius`), "
-                      "`\"cylinder\"` 3D (`center`, `axis`, `radius`, optional `length`), `\"half_space\"` "
-                      "(`point`, outward `normal`), `\"polygon\"` 2D (`vertices`), `\"union\"` / `\"difference\"` "
-                      "(`of = [shapes]`)";
+           "`\"cylinder\"` 3D (`center`, `axis`, `radius`, optional `length`), `\"half_space\"` "
+           "(`point`, outward `normal`), `\"polygon\"` 2D (`vertices`), `\"union\"` / `\"difference\"` "
+           "(`of = [shapes]`)";
 }
 
 }  // namespace mesotherm

@@ -16,7 +16,8 @@ WallParams& current(Case& c) { return c.model.walls.back(); }
 
 // A plane wall's key (point, normal): a shape wall has neither.
 void refuse_with_a_shape(SectionReader& wall, const std::string& key) {
-    if (wall.has(key) && wall.has("shape")) wall.fail(key, "a wall on a shape has no " + key + " (it is the shape's surface)");
+    if (wall.has(key) && wall.has("shape"))
+        wall.fail(key, "a wall on a shape has no " + key + " (it is the shape's surface)");
 }
 
 // A vector key of the wall: read when given.
@@ -75,7 +76,8 @@ std::vector<OptionSpec> wall_options() {
         });
     OptionSpec potential = custom_option(
         "wall", "potential", "string", "`\"lj93\"`", doc_choices({"lj93", "harmonic"}),
-        "U(h) of the distance h from the plane or the shape's surface: lj93 eps [(2/15)(sigma/h)^9 - (sigma/h)^3] shifted to 0 at the "
+        "U(h) of the distance h from the plane or the shape's surface: lj93 eps [(2/15)(sigma/h)^9 - "
+        "(sigma/h)^3] shifted to 0 at the "
         "cutoff, harmonic eps (h - cutoff)^2 (LAMMPS fix wall/lj93, wall/harmonic)",
         "\"harmonic\"",
         [](SectionReader& wall, Case& c) { current(c).potential = wall.choice("potential", "lj93", parse_wall_potential); },
@@ -128,7 +130,8 @@ std::vector<OptionSpec> wall_options() {
     options.push_back(
         positive_option("sigma", &WallParams::sigma, "sigma of lj93 (its minimum lies at (2/5)^(1/6) sigma)", "0.8"));
     options.push_back(positive_option("cutoff", &WallParams::cutoff,
-                                      "the wall acts on particles closer than this to the plane or the shape's surface", "1.5"));
+                                      "the wall acts on particles closer than this to the plane or the shape's surface",
+                                      "1.5"));
     for (OptionSpec& option : options) {
         std::vector<std::string> context = option.example_context;
         option = with_free_y(std::move(option));
@@ -148,7 +151,7 @@ void read_wall_array(const CaseDocument& document, Case& result) {
         read_declared_options("wall", wall, result);
         wall.finish();
         // (An initial_state file's box is checked when the model is built.)
-        // (A shape wall is checked against the box when the model is built.)
+        // (A shape wall is checked against the box by check_shape_walls, case_file.cpp.)
         const bool lattice = result.system.initial_state.empty() && !result.model.walls.back().shape;
         for (int axis = 0; lattice && axis < result.system.dimension; ++axis)
             if (result.system.lattice.boundary[std::size_t(axis)] == Boundary::Periodic &&
