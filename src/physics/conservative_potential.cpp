@@ -114,9 +114,10 @@ void ConservativePotential::evaluate(const PairGeometry& pairs, const double* T,
     }
     require(pairs.range + 1e-12 >= cutoff(), "conservative potential: the pair geometry's range is shorter "
                                              "than the potential's");
-    require(params_.particle_Tm.empty() || params_.particle_Tm.size() == std::size_t(pairs.particles),
-            "conservative potential: particle_Tm has " + std::to_string(params_.particle_Tm.size()) + " entries for " +
-                std::to_string(pairs.particles) + " particles");
+    require_that(params_.particle_Tm.empty() || params_.particle_Tm.size() == std::size_t(pairs.particles), [&] {
+        return "conservative potential: particle_Tm has " + std::to_string(params_.particle_Tm.size()) +
+               " entries for " + std::to_string(pairs.particles) + " particles";
+    });
     work.resize(pairs.particles);
     if (dim_ == 2)
         evaluate_kernel<2>(params_, pair_, kernel_, many_, pairs, T, work, force, temperature_gradient);

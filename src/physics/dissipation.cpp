@@ -71,9 +71,10 @@ template <int Dim>
 void evaluate(const DissipationParams& p, HeatingMode heating, const GradientStencil& st, const ConstMatrixRef& v,
               const ConstVectorRef& w, DissipationEvaluation& out) {
     const int n = st.particles;
-    require(p.particle_eta.empty() || p.particle_eta.size() == std::size_t(n),
-            "dissipation: particle_eta has " + std::to_string(p.particle_eta.size()) + " entries for " +
-                std::to_string(n) + " particles");
+    require_that(p.particle_eta.empty() || p.particle_eta.size() == std::size_t(n), [&] {
+        return "dissipation: particle_eta has " + std::to_string(p.particle_eta.size()) + " entries for " +
+               std::to_string(n) + " particles";
+    });
     fit(out.per_particle, n);
     fit(out.weight_sensitivity, n);
     fit(out.form, n);
