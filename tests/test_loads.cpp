@@ -189,8 +189,10 @@ TEST_P(Slider, HeldOnXFollowsTheRampWhileYMoves) {
     // slope, a constant per segment), so its x position is the integral: 0.15 t^2 / 2 during the
     // ramp, then 0.3 (t - 1). Its y velocity is free and moves under the load. The held values
     // are integrated like any other (their rates are exact): at rtol 1e-8 they stay within 1e-9
-    // of the schedule before the first knot; a step across a knot leaves an error of the
-    // tolerance's order (measured: 1e-7 with BDF, 2e-6 with IMEX).
+    // of the schedule, after the knot at t = 2 too, because Simulation::advance_to stops at the
+    // knot and starts afresh there, the held rates at each end being the segment's (measured
+    // after the knot: speed 5e-15, travel 6e-13 with BDF; before that fix a step across the
+    // knot left 1.8e-7 with BDF and 2e-6 with IMEX).
     const System system = loaded_system(2);
     const ModelOptions options = loaded_options(HeatClosure::Consistent);
     Simulation sim(system, options, tight(GetParam()));
@@ -205,7 +207,7 @@ TEST_P(Slider, HeldOnXFollowsTheRampWhileYMoves) {
                     std::abs(sim.temperatures()[slider[0]] - options.conditions[0].temperature_at(t)));
         const Matrix x = sim.positions(), v = sim.velocities();
         for (int i : slider) {
-            const double tolerance = t < 2.0 ? 1e-9 : 3e-6;
+            const double tolerance = 1e-9;
             EXPECT_NEAR(v(0, i), speed, tolerance) << "t " << t;
             EXPECT_NEAR(x(0, i) - system.positions()(0, i), travelled, tolerance) << "t " << t;
             EXPECT_NEAR(sim.temperatures()[i], options.conditions[0].temperature_at(t), tolerance) << "t " << t;

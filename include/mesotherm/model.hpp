@@ -99,6 +99,7 @@ public:
     /// StopRequested between terms, so a stop need not wait for a long evaluation to end;
     /// energy_parts(), particle_fields() and total_forces() always complete.
     void set_stop_flag(const std::atomic<bool>* flag) override;
+    void set_schedule_interval(double from, double to) override;
     /// True: one process holds every particle.
     bool stops_within_steps() const override { return true; }
     bool any_process(bool value) const override { return value; }

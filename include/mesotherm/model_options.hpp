@@ -162,6 +162,10 @@ struct ModelOptions {
     bool dissipates() const;
     /// True when some bond conducts heat: conductivity > 0 in some material.
     bool conducts() const;
+    /// The times at which the right-hand side jumps in t, sorted and unique: the knots of the
+    /// held velocity and temperature schedules (their rates are piecewise constant). A force
+    /// schedule is continuous in t, so its knots are not among them.
+    std::vector<double> rate_jumps() const;
 };
 
 }  // namespace mesotherm

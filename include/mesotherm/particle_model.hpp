@@ -114,6 +114,11 @@ public:
     /// Watches @p flag (null: none) inside evaluations, where the model can stop alone
     /// (stops_within_steps()); see Model::set_stop_flag.
     virtual void set_stop_flag(const std::atomic<bool>* flag) = 0;
+    /// The next advance runs from @p from to @p to inside one segment of every held schedule
+    /// (Simulation stops at their knots, ModelOptions::rate_jumps). At those two times the held
+    /// rates are that segment's: a step ending at a knot must not see the rate after it, nor one
+    /// starting there the rate before it. Elsewhere the rates are the schedules' own.
+    virtual void set_schedule_interval(double from, double to) = 0;
     /// True when this process may abandon a step on its own when a stop is raised: the model
     /// needs no other process to finish an evaluation. False for a distributed model, whose
     /// processes agree on a stop between advances (any_process) instead.

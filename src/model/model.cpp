@@ -105,6 +105,18 @@ bool ModelOptions::conducts() const {
     return any;
 }
 
+std::vector<double> ModelOptions::rate_jumps() const {
+    std::vector<double> times;
+    for (const GroupCondition& c : conditions) {
+        if (c.hold_velocity) times.insert(times.end(), c.velocity_schedule.times.begin(), c.velocity_schedule.times.end());
+        if (c.hold_temperature)
+            times.insert(times.end(), c.temperature_schedule.times.begin(), c.temperature_schedule.times.end());
+    }
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    return times;
+}
+
 Model::Impl::Impl(const System& sys, const ModelOptions& opts, const std::vector<TermFactory>& host_terms,
                   std::vector<int> ids)
     : system(sys),
@@ -411,6 +423,14 @@ void Model::rhs(double t, const double* y, double* ydot, RhsPart part) {
 }
 
 void Model::set_stop_flag(const std::atomic<bool>* flag) { impl_->stop_flag = flag; }
+
+void Model::set_schedule_interval(double from, double to) {
+    require(from <= to, "model: a schedule interval must not end before it starts");
+    impl_->schedule_from = from;
+    impl_->schedule_to = to;
+    impl_->evaluated_part = -1;  // a rate at an end point may change
+    impl_->last_full.valid = false;
+}
 
 void Model::Impl::throw_if_stop_requested() const {
     if (stop_flag != nullptr && stop_flag->load(std::memory_order_relaxed))

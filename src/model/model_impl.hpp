@@ -4,6 +4,7 @@
 #include <Eigen/SparseCore>
 #include <array>
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -72,12 +73,19 @@ struct Model::Impl {
     bool held_component(int i, int axis) const { return velocity_holder[std::size_t(i) * layout.dim + axis] >= 0; }
     bool held_temperature(int i) const { return temperature_holder[std::size_t(i)] >= 0; }
     /// d/dt of the prescribed velocity component (i, axis) at @p t (it must be held).
+    // set_schedule_interval(): at its ends a held rate is the interval's (its midpoint's).
+    double schedule_from = std::numeric_limits<double>::quiet_NaN();
+    double schedule_to = std::numeric_limits<double>::quiet_NaN();
+    double schedule_time(double t) const {
+        return t == schedule_from || t == schedule_to ? 0.5 * (schedule_from + schedule_to) : t;
+    }
     double held_velocity_rate(int i, int axis, double t) const {
-        return options.conditions[velocity_holder[std::size_t(i) * layout.dim + axis]].velocity_rate_at(t)[axis];
+        return options.conditions[velocity_holder[std::size_t(i) * layout.dim + axis]]
+            .velocity_rate_at(schedule_time(t))[axis];
     }
     /// d/dt of the prescribed temperature of particle @p i at @p t (it must be held).
     double held_temperature_rate(int i, double t) const {
-        return options.conditions[temperature_holder[std::size_t(i)]].temperature_rate_at(t);
+        return options.conditions[temperature_holder[std::size_t(i)]].temperature_rate_at(schedule_time(t));
     }
     RigidBodies rigid;                    // the rigid groups (their axes are free, not held)
     Vector capacity;                      // c_i

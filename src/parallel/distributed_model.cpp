@@ -1,6 +1,8 @@
 #include "mesotherm/parallel/distributed_model.hpp"
 
 #include <algorithm>
+#include <optional>
+#include <utility>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -72,6 +74,7 @@ struct DistributedModel::Impl {
     std::vector<int> owned_ids;
     StateLayout owned_layout;
     std::vector<std::vector<int>> group_members_of;  // per global particle: the groups it belongs to
+    std::optional<std::pair<double, double>> schedule_interval;  // set_schedule_interval(), for a rebuilt local model
     std::vector<int> owner_of, index_at_owner;       // per global particle (fixed for the run)
     std::vector<std::int64_t> first_particle;        // per rank: its first particle in the solver numbering
 
@@ -225,6 +228,7 @@ void DistributedModel::Impl::rebuild(double t, const double* y_owned, bool keep_
     mesotherm::agree_on_failure(comm, [&] {
         auto fresh = std::make_unique<Model>(local_system(y.data()), options, host_terms, local_ids);
         fresh->set_owned_particles(owned_layout.particles);
+        if (schedule_interval) fresh->set_schedule_interval(schedule_interval->first, schedule_interval->second);
         fresh->reset_flows(t, y.data());
         if (keep_flows) fresh->restore_flows(flows);
         // The integrator may go on with the preconditioner it set up (its jok): the new local
@@ -606,6 +610,11 @@ void DistributedModel::add_term(std::unique_ptr<Term>) {
 }
 
 void DistributedModel::set_stop_flag(const std::atomic<bool>*) {}
+
+void DistributedModel::set_schedule_interval(double from, double to) {
+    impl_->schedule_interval = {from, to};
+    impl_->local->set_schedule_interval(from, to);
+}
 
 bool DistributedModel::any_process(bool value) const { return !all_ranks(impl_->comm, !value); }
 

@@ -1,5 +1,7 @@
 #include "mesotherm/simulation.hpp"
 
+#include <algorithm>
+
 #include "mesotherm/error.hpp"
 #include "mesotherm/parallel/communicator.hpp"
 
@@ -36,7 +38,8 @@ IntegratorStats add_integrations(const IntegratorStats& earlier, IntegratorStats
 struct Simulation::Impl {
     Impl(const System& system, const ModelOptions& model_options, const IntegratorOptions& options, double t0,
          const Communicator* communicator)
-        : options(options), model(make_particle_model(system, model_options, communicator)) {
+        : options(options), model(make_particle_model(system, model_options, communicator)),
+          rate_jumps(model_options.rate_jumps()) {
         const Vector y0 = model->initial_state();
         model->reset_flows(t0, y0.data());
         integrator = Integrator::create(*model, options, t0, y0.data());
@@ -59,6 +62,7 @@ struct Simulation::Impl {
 
     IntegratorOptions options;
     std::unique_ptr<ParticleModel> model;
+    std::vector<double> rate_jumps;  // ModelOptions::rate_jumps(): where advance_to() restarts
     std::unique_ptr<Integrator> integrator;
     IntegratorStats earlier;  // of the integrators replaced by migrations since the last restart
     const std::atomic<bool>* stop_flag = nullptr;
@@ -81,6 +85,22 @@ void Simulation::advance_to(double t) {
     const bool stop_here = m.stop_flag != nullptr && m.stop_flag->load();
     if (m.model->any_process(stop_here))
         throw StopRequested("simulation: stopped on request at t = " + std::to_string(time()));
+    // A held schedule's rate jumps at its knots: stop there and start afresh, so no step spans
+    // the jump (its error would stay in the held values). A fixed-step method steps through.
+    if (m.options.stop_at_output && m.options.method != Method::Verlet && !m.rate_jumps.empty()) {
+        // The end of the schedule segment that starts at @p from, or t.
+        const auto segment_end = [&](double from) {
+            const auto next = std::upper_bound(m.rate_jumps.begin(), m.rate_jumps.end(), from);
+            return next == m.rate_jumps.end() ? t : std::min(t, *next);
+        };
+        m.model->set_schedule_interval(time(), segment_end(time()));
+        while (segment_end(time()) < t) {
+            const double knot = segment_end(time());
+            m.integrator->advance_to(knot);
+            m.model->set_schedule_interval(knot, segment_end(knot));
+            m.start_integrator(knot, state());  // its first evaluation sees the new segment
+        }
+    }
     m.integrator->advance_to(t);
     if (m.model->rebalance_due(state())) {
         const double now = time();

@@ -78,6 +78,7 @@ public:
     void add_term(std::unique_ptr<Term> term) override;
     /// Ignored: a stop is agreed between advances (stops_within_steps() is false).
     void set_stop_flag(const std::atomic<bool>* flag) override;
+    void set_schedule_interval(double from, double to) override;
     bool stops_within_steps() const override { return false; }
     bool any_process(bool value) const override;
     int largest_on_any_process(int value) const override;
