@@ -143,7 +143,7 @@ TEST(CompositeWall, SteadyFluxAndProfileFollowTheSeriesLaw) {
     const Profile p = row_profile(testing::layers_along(x0, 1), simulation.positions(), simulation.temperatures());
     const Line fit_a = fit_rows(p, y_hot, y_interface), fit_b = fit_rows(p, y_interface, y_cold);
     const double jump = fit_a.at(y_interface) - fit_b.at(y_interface);  // = q R_interface
-    const double r_interface = jump / q_law;
+    const double r_interface = jump / q_cold;
     double profile_error = 0.0;  // largest row deviation from the law's profile, in units of T_hot - T_cold
     for (std::size_t k = 0; k < p.y.size(); ++k) {
         if (p.y[k] <= y_hot || p.y[k] >= y_cold) continue;
