@@ -9,11 +9,13 @@
 // b. The profile is linear in each material, with slopes -q / K, in the ratio K_b / K_a.
 //
 // On a perfect lattice with nearest-neighbour conduction the discrete steady state is exactly
-// that piecewise-linear profile, so the law holds to the solver's tolerance: measured, the flux
-// is the law's to 1e-7 and the interface resistance is below 1e-6 of the wall's. The tolerance,
-// 0.1% of the flux and of the wall's resistance, is far above that and far below what the
-// arithmetic mean (k_a + k_b) / 2 would give: an interface bond of 2.5 instead of 1.6, an
-// interface resistance of -0.1125 / 9.5625 = -1.2% of the wall's, the flux 1.2% above the law.
+// that piecewise-linear profile, so the law holds to the solver's tolerance: measured (Release,
+// 0.4 s), the flux is the law's to 1.3e-9, the interface resistance 6e-12 of the wall's, every
+// row on the profile to 1.4e-10 of dT. The tolerance, 0.1% of the flux, the slopes, the profile
+// and the wall's resistance, is far above that and far below what the arithmetic mean
+// (k_a + k_b) / 2 gives: an interface bond of 2.5 instead of 1.6, R_interface = -0.1125 of the
+// wall's 9.5625 per unit width; tried (bond_conductivity changed, then restored), the flux was
+// 1.0119 of the law, R_interface -1.19% of the wall's, rows 0.87% of dT off: four checks fail.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -182,6 +184,8 @@ TEST(CompositeWall, SteadyFluxAndProfileFollowTheSeriesLaw) {
                 stored += capacity * (simulation.temperatures()[i] - system.temperatures()[i]);
     }
     const double given = -reader.observable("hot.heat").values.back() - reader.observable("cold.heat").values.back();
+    std::printf("the reservoirs gave %.6f, the bar stored %.6f (%.1e apart; tolerance 1e-3)\n", given, stored,
+                stored / given - 1.0);
     EXPECT_NEAR(stored / given, 1.0, 1e-3) << "the bar stored " << stored << ", the reservoirs gave " << given;
 }
 
