@@ -39,6 +39,12 @@ namespace {
 const std::string example = std::string(MESOTHERM_SOURCE_DIR) + "/examples/composite-wall.toml";
 const double tolerance = 1e-3;  // relative, on the flux, the slopes and the interface resistance
 
+const GroupCondition& group_named(const Case& c, const std::string& name) {
+    for (const GroupSpec& g : c.groups)
+        if (g.condition.group == name) return g.condition;
+    throw Error("composite-wall.toml has no group '" + name + "'");
+}
+
 const MaterialCaseSpec& material_named(const Case& c, const std::string& name) {
     for (const MaterialCaseSpec& m : c.materials)
         if (m.material.name == name) return m;
@@ -56,6 +62,10 @@ double probed_conductivity(const Case& c, double k) {
 
 TEST(CompositeWall, ProbedConductivityIsLinearInTheBondConductivity) {
     const Case c = load_case(example);
+    // The probe's K is the lattice's at its zero-pressure spacing: the bodies are built at it.
+    const double spacing = probe_potential(c.potential, c.system.dimension, 0.0).spacing;
+    for (const BodyCaseSpec& body : c.bodies)
+        EXPECT_NEAR(body.body.spacing, spacing, 1e-9) << "body '" << body.body.name << "' is not at the probe's spacing";
     const double unit = probed_conductivity(c, 1.0);
     EXPECT_NEAR(unit, std::sqrt(3.0), 1e-12);  // hex, nearest neighbours: K = sqrt(3) kappa Psi(r0), Psi(r0) = 1
     for (double k : {0.25, 1.0, 4.0, 10.0})
@@ -122,7 +132,7 @@ TEST(CompositeWall, SteadyFluxAndProfileFollowTheSeriesLaw) {
     const Matrix& x0 = system.positions();
     const double width = system.box().length(0);  // the bar's cross-section (periodic along x)
 
-    const double T_hot = c.groups.at(0).condition.temperature, T_cold = c.groups.at(2).condition.temperature;
+    const double T_hot = group_named(c, "hot").temperature, T_cold = group_named(c, "cold").temperature;
     const double y_hot = max_y(system, "hot"), y_cold = min_y(system, "cold");  // the reservoirs' inner rows
     const double y_interface = 0.5 * (max_y(system, "a") + min_y(system, "b"));
     const double L_a = y_interface - y_hot, L_b = y_cold - y_interface;
