@@ -1,8 +1,12 @@
 """ctest check: ParaView's default reader opens mesotherm's 2D, 3D and checkpoint sidecars.
 
 Runs the small cases of this directory with the mesotherm CLI, opens every sidecar with pvbatch
-(paraview_read.py) and compares each frame's points, temperature and velocity arrays, the
-per-particle fields of [run] fields (2D run) and the time steps with the H5MD file as h5py reads it.
+(paraview_read.py, all four in one pvbatch) and compares each frame's points, temperature and
+velocity arrays, the per-particle fields of [run] fields (2D run) and the time steps with the H5MD
+file as h5py reads it. paraview_read.py also renders each sidecar's last frame (Point Gaussian,
+coloured by temperature, white background) and fails unless the picture holds the colour map's
+colours of the coldest and the hottest particle and the same scene with the particles hidden holds
+only the background (docs/output.md, "What the ParaView check verifies").
     check_paraview.py MESOTHERM_CLI WORK_DIR
 """
 import json
@@ -104,29 +108,40 @@ def main():
             server.wait()
 
 
+def run_pvbatch(pvbatch, sidecars):
+    """paraview_read.py on every (xmf, png, npz) in one pvbatch (one start-up). pvbatch under Xvfb
+    now and then aborts creating its GLX window ("bad X server connection", a signal, before it
+    reads anything); such a crash is retried, a failed check (exit 1) is not."""
+    arguments = [path for sidecar in sidecars for path in sidecar]
+    for attempt in range(3):
+        result = subprocess.run(pvbatch + [os.path.join(HERE, "paraview_read.py")] + arguments,
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if result.returncode >= 0 or "CreateAWindow" not in result.stdout:
+            break
+        print("check_paraview: pvbatch aborted creating its window; retrying")
+    pictures = [line for line in result.stdout.splitlines() if line.startswith(("picture:", "paraview_read:"))]
+    print("\n".join(pictures))
+    if result.returncode != 0 or not all(os.path.exists(npz) for _, _, npz in sidecars):
+        print(result.stdout[-3000:])
+        fail("pvbatch failed on %s (exit %d)" % (" ".join(xmf for xmf, _, _ in sidecars), result.returncode))
+
+
 def check_all(cli, work):
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     pvbatch = pvbatch_command()
+    sidecars, expected_fields = [], []
     for case in ("small-2d", "small-3d"):
         h5 = os.path.join(work, case + ".h5")
         fields = FIELDS if case == "small-2d" else []
         subprocess.run([cli, "run", os.path.join(HERE, case + ".toml"), "--output", h5,
                         "--set", "run.fields=%s" % json.dumps(fields)], check=True, stdout=subprocess.DEVNULL)
         for stem in (case, case + ".checkpoint"):
-            xmf, png, npz = (os.path.join(work, stem + suffix) for suffix in (".xmf", ".png", ".npz"))
-            # pvbatch under Xvfb now and then aborts creating its GLX window (a signal, before it
-            # reads anything); such a crash is retried, a failed check (exit 1) is not.
-            for attempt in range(3):
-                result = subprocess.run(pvbatch + [os.path.join(HERE, "paraview_read.py"), xmf, png, npz],
-                                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-                if result.returncode >= 0 or "CreateAWindow" not in result.stdout:
-                    break
-                print("check_paraview: pvbatch aborted creating its window on %s; retrying" % xmf)
-            if result.returncode != 0 or not os.path.exists(npz):
-                print(result.stdout[-3000:])
-                fail("pvbatch failed on %s (exit %d)" % (xmf, result.returncode))
-            compare(os.path.join(work, stem + ".h5"), npz, fields if stem == case else [])  # checkpoints: none
+            sidecars.append(tuple(os.path.join(work, stem + suffix) for suffix in (".xmf", ".png", ".npz")))
+            expected_fields.append(fields if stem == case else [])  # checkpoints: none
+    run_pvbatch(pvbatch, sidecars)
+    for (xmf, _, npz), fields in zip(sidecars, expected_fields):
+        compare(xmf[:-len(".xmf")] + ".h5", npz, fields)
     shutil.rmtree(work)
     print("check_paraview: OK")
 
