@@ -45,9 +45,12 @@ def start_a_display():
     for number in range(100 + os.getpid() % 400, 1000):
         if os.path.exists("/tmp/.X%d-lock" % number) or os.path.exists("/tmp/.X11-unix/X%d" % number):
             continue
+        # -noreset: by default the server resets when its last client leaves and drops the
+        # connections that arrive meanwhile; pvbatch closes its capability probe's connection and
+        # opens its window's, which then failed ("bad X server connection") in about 1 of 10 runs.
         server = subprocess.Popen([xvfb, ":%d" % number, "-screen", "0", "1024x768x24", "+extension", "GLX",
-                                   "-nolisten", "tcp"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                  start_new_session=True)
+                                   "-nolisten", "tcp", "-noreset"], stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.DEVNULL, start_new_session=True)
         for _ in range(300):  # up to 30 s: a loaded machine starts it slowly
             if os.path.exists("/tmp/.X11-unix/X%d" % number) or server.poll() is not None:
                 break
@@ -109,9 +112,9 @@ def main():
 
 
 def run_pvbatch(pvbatch, sidecars):
-    """paraview_read.py on every (xmf, png, npz) in one pvbatch (one start-up). pvbatch under Xvfb
-    now and then aborts creating its GLX window ("bad X server connection", a signal, before it
-    reads anything); such a crash is retried, a failed check (exit 1) is not."""
+    """paraview_read.py on every (xmf, png, npz) in one pvbatch (one start-up). Should pvbatch
+    still abort creating its window ("bad X server connection", a signal, before it reads
+    anything; see start_a_display), it is retried; a failed check (exit 1) is not."""
     arguments = [path for sidecar in sidecars for path in sidecar]
     for attempt in range(3):
         result = subprocess.run(pvbatch + [os.path.join(HERE, "paraview_read.py")] + arguments,
