@@ -6,6 +6,7 @@
 // declared once; their defaults are the structs' own, from which the schema's are generated.
 #include <pybind11/stl.h>
 
+#include <map>
 #include <stdexcept>
 #include <vector>
 
@@ -161,6 +162,21 @@ void bind_heat(py::module_& m) {
         .named("closure", &HeatParams::closure, parse_heat_closure);
 }
 
+void bind_material(py::module_& m) {
+    py::class_<Material> c(m, "Material",
+                           "What a group's particles are made of: a [[material]] table of a case file "
+                           "(docs/materials.md). Unset properties are the Material() defaults, not the case's.");
+    def_keyword_init<Material>(c, "Material", [](const Material& x) { x.validate(); });
+    DeclaredProperties<Material>(c, "Material", "material")
+        .value("name", &Material::name)
+        .number("Tm", &Material::Tm)
+        .number("width", &Material::width)
+        .number("eta", &Material::eta)
+        .number("zeta", &Material::zeta)
+        .number("capacity", &Material::capacity)
+        .number("conductivity", &Material::conductivity);
+}
+
 py::object optional_point(bool given, const Vec3& v) { return given ? py::object(point_tuple(v, 3)) : py::none(); }
 
 Vec3 condition_vector(const py::object& value, const std::string& what) {
@@ -241,6 +257,20 @@ dissipation_enabled=False is given too. The nested options are live references:
         "conditions", [](const ModelOptions& o) { return py::tuple(py::cast(o.conditions)); },
         [](ModelOptions& o, const std::vector<GroupCondition>& conditions) { o.conditions = conditions; },
         "Group conditions (a tuple of mesotherm.GroupCondition; assign a list to change them).");
+    c.def_property(
+        "materials",
+        [](const ModelOptions& o) {
+            py::dict by_group;
+            for (const MaterialAssignment& a : o.materials) by_group[py::str(a.group)] = a.material;
+            return by_group;
+        },
+        [](ModelOptions& o, const std::map<std::string, Material>& by_group) {
+            o.materials.clear();
+            for (const auto& [group, material] : by_group) o.materials.push_back({group, material});
+        },
+        "Materials of System groups: a dict {group name: mesotherm.Material} (a copy; assign a dict to change "
+        "them). A particle in no material group has the default material: potential.Tm and width, "
+        "dissipation.eta and zeta, heat.capacity and conductivity.");
     DeclaredProperties<ModelOptions>(c, "ModelOptions", "integrator")
         .number("skin", &ModelOptions::skin)
         .value("implicit_kinematics", &ModelOptions::implicit_kinematics)
@@ -366,6 +396,7 @@ void bind_options(py::module_& m) {
     bind_potential(m);
     bind_dissipation(m);
     bind_heat(m);
+    bind_material(m);
     bind_group_condition(m);
     bind_model_options(m);
     bind_integrator_options(m);

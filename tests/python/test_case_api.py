@@ -90,3 +90,29 @@ def test_every_example_case_loads_and_says_its_size(source_dir, name):
     if stated:
         assert len(system) == int(stated.group(1).replace(",", "")), name
     assert case.run.output.startswith("results/"), f"{name} writes outside results/"
+
+
+def test_materials_reach_the_model_from_python_and_from_a_case(source_dir):
+    """A Material on a group changes that group's heat rates as the series rule says; the case's
+    [[material]] arrives as ModelOptions.materials."""
+    system = mesotherm.System.from_lattice("hex", cells=(4, 4), boundary="free", temperature=0.2)
+    system.temperatures[:] = np.linspace(0.1, 0.5, len(system))
+    right = [i for i in range(len(system)) if system.positions[i, 0] > 2.0]
+    system.add_group("right", members=right)
+    plain = mesotherm.ModelOptions(heat=mesotherm.Heat(conductivity=0.5))
+    with_material = mesotherm.ModelOptions(heat=mesotherm.Heat(conductivity=0.5))
+    with_material.materials = {"right": mesotherm.Material(name="tin", conductivity=0.5, capacity=4.0)}
+    assert with_material.materials["right"].capacity == 4.0
+    a = mesotherm.Model(system, plain)
+    b = mesotherm.Model(system, with_material)
+    y = a.initial_state()
+    temperature = slice(2 * 2 * len(system), None)  # [x, v, T] in 2D
+    rate_a, rate_b = a.rhs(0.0, y)[temperature], b.rhs(0.0, y)[temperature]
+    # Same conductivity, capacity 4 instead of 1 on the right: the right's rates are a quarter.
+    assert np.allclose(rate_b[right], rate_a[right] / 4.0, rtol=1e-12, atol=1e-15)
+    left = [i for i in range(len(system)) if i not in right]
+    assert np.allclose(rate_b[left], rate_a[left], rtol=1e-12, atol=1e-15)
+    with pytest.raises(ValueError):
+        mesotherm.Material(name="bad", capacity=-1.0)
+    case = mesotherm.load_case(source_dir / "examples" / "composite-wall.toml")
+    assert sorted(m.name for m in case.model.materials.values()) == ["a", "b"]
