@@ -15,6 +15,7 @@
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
 #include "support/energy_rates.hpp"
+#include "support/loaded_crystal.hpp"
 #include "support/test_files.hpp"
 
 namespace mesotherm {
@@ -30,46 +31,14 @@ double mass_of(const System& system, const std::vector<int>& members) {
     return mass;
 }
 
-// A disordered crystal with a slider along the bottom (held on x, its speed ramping up, rigid on
-// the other axes under a normal load) and a rigid piston on top under a scheduled force; gravity.
-System rigid_system(int dim) {
-    System s = testing::disordered_crystal(testing::small_spec(dim, dim == 2 ? 5 : 3, true), 0.08, 11, 0.1, 0.8, 0.3);
-    Region bottom;
-    bottom.hi[1] = s.box().lo[1] + 1.0;
-    Region top;
-    top.lo[1] = s.box().hi[1] - 1.2;
-    s.add_group("bottom", bottom);
-    s.add_group("top", top);
-    for (int i = 0; i < s.size(); ++i) s.masses()[i] = 1.0 + 0.1 * (i % 3);
-    return s;
-}
+// The loaded crystal (support/loaded_crystal.hpp) with its slider rigid on the axes it does not
+// hold (y, and z in 3D) under its normal load, and its top a rigid piston under the scheduled force.
+System rigid_system(int dim) { return testing::loaded_system(dim); }
 
 ModelOptions rigid_options(HeatClosure closure) {
-    ModelOptions o = testing::viscous_conducting_options();
-    o.potential.mixing = MixingMode::Linear;
-    o.potential.Tc = 1.0;
-    o.potential.Tm = 0.5;
-    o.potential.width = 0.2;
-    o.heat.closure = closure;
-    o.heat.capacity = 25.0;
-    GroupCondition slider;
-    slider.group = "bottom";
-    slider.hold_velocity = true;
-    slider.hold_axes = {{true, false, false}};
-    slider.velocity = Vec3(0.3, 0.0, 0.0);
-    slider.velocity_schedule = VectorTimeFunction::ramp(Vec3::Zero(), slider.velocity, 2.0);
-    slider.rigid = true;  // on y (and z): the axes hold_axes leaves free
-    slider.force = Vec3(0.0, -0.2, 0.05);
-    slider.hold_temperature = true;
-    slider.temperature = 0.6;
-    slider.temperature_schedule = TimeFunction::ramp(0.2, 0.6, 3.0);
-    GroupCondition piston;
-    piston.group = "top";
-    piston.rigid = true;
-    piston.force_schedule =
-        VectorTimeFunction{{0.0, 1.0, 3.0}, {Vec3::Zero(), Vec3(0.1, -0.05, 0.02), Vec3(0.0, -0.1, 0.0)}};
-    o.conditions = {slider, piston};
-    o.gravity = Vec3(0.0, -0.05, 0.01);
+    ModelOptions o = testing::loaded_options(closure);
+    o.conditions[0].rigid = true;  // on y (and z): the axes hold_axes leaves free
+    o.conditions[1].rigid = true;
     return o;
 }
 
@@ -78,15 +47,7 @@ struct RigidCase {
     HeatClosure closure;
 };
 
-IntegratorOptions tight(Method method, LinearSolver solver = LinearSolver::Automatic) {
-    IntegratorOptions o;
-    o.method = method;
-    o.linear_solver = solver;
-    o.rtol = 1e-8;
-    o.atol_position = o.atol_velocity = o.atol_temperature = 1e-10;
-    o.max_steps = 1000000;
-    return o;
-}
+using testing::tight;
 
 class RigidModel : public ::testing::TestWithParam<RigidCase> {};
 
