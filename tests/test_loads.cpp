@@ -11,6 +11,7 @@
 #include "mesotherm/simulation.hpp"
 #include "mesotherm/time_function.hpp"
 #include "support/configurations.hpp"
+#include "support/jacobian_checks.hpp"
 #include "support/energy_rates.hpp"
 #include "support/loaded_crystal.hpp"
 
@@ -49,12 +50,7 @@ TEST_P(LoadedModel, JacobianMatchesFiniteDifferencesMidRamp) {
     Model model(loaded_system(c.dim), loaded_options(c.closure));
     const Vector y = model.initial_state();
     const double t = 1.3;  // inside every ramp and table segment
-    for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
-        JacobianCheckOptions o;
-        o.part = part;
-        const JacobianCheckResult r = check_jacobian(model, t, y.data(), o);
-        for (const auto& [block, error] : r.block_error) EXPECT_LT(error, 1e-6) << "part " << int(part) << " " << block;
-    }
+    testing::expect_exact_jacobian(model, t, y);
 }
 
 TEST_P(LoadedModel, ExplicitAndImplicitPartsSumToTheWholeMidRamp) {
@@ -63,11 +59,7 @@ TEST_P(LoadedModel, ExplicitAndImplicitPartsSumToTheWholeMidRamp) {
     Model model(loaded_system(c.dim), loaded_options(c.closure));
     const Vector y = model.initial_state();
     const double t = 1.3;
-    Vector full(y.size()), fe(y.size()), fi(y.size());
-    model.rhs(t, y.data(), full.data(), RhsPart::Full);
-    model.rhs(t, y.data(), fe.data(), RhsPart::Explicit);
-    model.rhs(t, y.data(), fi.data(), RhsPart::Implicit);
-    EXPECT_LT((fe + fi - full).cwiseAbs().maxCoeff(), 1e-12 * full.cwiseAbs().maxCoeff());
+    testing::expect_parts_sum_to_whole(model, t, y);
 }
 
 TEST_P(LoadedModel, HeldComponentsFollowTheScheduleAndFreeOnesTheForces) {

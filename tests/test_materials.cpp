@@ -13,6 +13,7 @@
 #include "mesotherm/jacobian_check.hpp"
 #include "mesotherm/model.hpp"
 #include "support/configurations.hpp"
+#include "support/jacobian_checks.hpp"
 #include "support/energy_rates.hpp"
 
 namespace mesotherm {
@@ -64,12 +65,7 @@ TEST_P(TwoMaterials, JacobianMatchesFiniteDifferences) {
     const System s = two_material_crystal(GetParam().dim);
     Model model(s, two_material_options(GetParam().closure));
     const Vector y = model.initial_state();
-    for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
-        JacobianCheckOptions o;
-        o.part = part;
-        const JacobianCheckResult r = check_jacobian(model, 0.0, y.data(), o);
-        for (const auto& [block, error] : r.block_error) EXPECT_LT(error, 1e-6) << "part " << int(part) << " " << block;
-    }
+    testing::expect_exact_jacobian(model, 0.0, y);
 }
 
 TEST_P(TwoMaterials, EnergyBudgetCloses) {

@@ -14,6 +14,7 @@
 #include "mesotherm/model.hpp"
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
+#include "support/jacobian_checks.hpp"
 #include "support/energy_rates.hpp"
 #include "support/loaded_crystal.hpp"
 #include "support/test_files.hpp"
@@ -58,13 +59,7 @@ TEST_P(RigidModel, JacobianMatchesFiniteDifferencesMidRamp) {
     Model model(rigid_system(c.dim), rigid_options(c.closure));
     const Vector y = model.initial_state();
     const double t = 1.3;
-    for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
-        JacobianCheckOptions o;
-        o.part = part;
-        const JacobianCheckResult r = check_jacobian(model, t, y.data(), o);
-        ASSERT_FALSE(r.block_error.empty());
-        for (const auto& [block, error] : r.block_error) EXPECT_LT(error, 1e-6) << "part " << int(part) << " " << block;
-    }
+    testing::expect_exact_jacobian(model, t, y);
 }
 
 TEST_P(RigidModel, ExplicitAndImplicitPartsSumToTheWhole) {
@@ -72,11 +67,7 @@ TEST_P(RigidModel, ExplicitAndImplicitPartsSumToTheWhole) {
     Model model(rigid_system(c.dim), rigid_options(c.closure));
     const Vector y = model.initial_state();
     const double t = 1.3;
-    Vector full(y.size()), fe(y.size()), fi(y.size());
-    model.rhs(t, y.data(), full.data(), RhsPart::Full);
-    model.rhs(t, y.data(), fe.data(), RhsPart::Explicit);
-    model.rhs(t, y.data(), fi.data(), RhsPart::Implicit);
-    EXPECT_LT((fe + fi - full).cwiseAbs().maxCoeff(), 1e-12 * full.cwiseAbs().maxCoeff());
+    testing::expect_parts_sum_to_whole(model, t, y);
 }
 
 TEST_P(RigidModel, MembersStartAtTheMeanVelocityAndShareTheBodysAcceleration) {

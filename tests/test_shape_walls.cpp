@@ -13,6 +13,7 @@
 #include "mesotherm/model.hpp"
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
+#include "support/jacobian_checks.hpp"
 #include "support/energy_rates.hpp"
 #include "support/test_files.hpp"
 
@@ -184,13 +185,7 @@ TEST_P(ShapeWalled, JacobianMatchesFiniteDifferences) {
         EXPECT_GT((model.total_forces(y.data()) - without.total_forces(y.data())).norm(), 1e-3) << "wall " << k;
     }
     for (double t : {0.0, 0.7}) {
-        for (RhsPart part : {RhsPart::Full, RhsPart::Explicit, RhsPart::Implicit}) {
-            JacobianCheckOptions o;
-            o.part = part;
-            const JacobianCheckResult r = check_jacobian(model, t, y.data(), o);
-            for (const auto& [block, error] : r.block_error)
-                EXPECT_LT(error, 1e-6) << "t " << t << " part " << int(part) << " " << block;
-        }
+        testing::expect_exact_jacobian(model, t, y);
     }
 }
 
