@@ -14,6 +14,7 @@
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
 #include "support/jacobian_checks.hpp"
+#include "support/wall_checks.hpp"
 #include "support/energy_rates.hpp"
 #include "support/test_files.hpp"
 
@@ -178,15 +179,8 @@ TEST_P(ShapeWalled, JacobianMatchesFiniteDifferences) {
     const System s = free_crystal(GetParam());
     Model model(s, shape_walled_options(s));
     const Vector y = model.initial_state();
-    for (std::size_t k = 0; k < 2; ++k) {
-        ModelOptions one = shape_walled_options(s);
-        one.walls.erase(one.walls.begin() + static_cast<std::ptrdiff_t>(k));
-        Model without(s, one);
-        EXPECT_GT((model.total_forces(y.data()) - without.total_forces(y.data())).norm(), 1e-3) << "wall " << k;
-    }
-    for (double t : {0.0, 0.7}) {
-        testing::expect_exact_jacobian(model, t, y);
-    }
+    testing::expect_each_wall_acts(s, shape_walled_options(s), y);
+    for (double t : {0.0, 0.7}) testing::expect_exact_jacobian(model, t, y);
 }
 
 TEST_P(ShapeWalled, EnergyChangesOnlyByTheWorkOfGravityAndTheMovingShape) {

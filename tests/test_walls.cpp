@@ -12,6 +12,7 @@
 #include "mesotherm/simulation.hpp"
 #include "support/configurations.hpp"
 #include "support/jacobian_checks.hpp"
+#include "support/wall_checks.hpp"
 #include "support/energy_rates.hpp"
 
 namespace mesotherm {
@@ -73,16 +74,8 @@ TEST_P(Walled, JacobianMatchesFiniteDifferences) {
     const System s = walled_crystal(GetParam());
     Model model(s, walled_options(s));
     const Vector y = model.initial_state();
-    // Each wall reaches some particles.
-    for (std::size_t k = 0; k < 2; ++k) {
-        ModelOptions one = walled_options(s);
-        one.walls.erase(one.walls.begin() + static_cast<std::ptrdiff_t>(k));
-        Model without(s, one);
-        EXPECT_GT((model.total_forces(y.data()) - without.total_forces(y.data())).norm(), 1e-3) << "wall " << k;
-    }
-    for (double t : {0.0, 0.7}) {
-        testing::expect_exact_jacobian(model, t, y);
-    }
+    testing::expect_each_wall_acts(s, walled_options(s), y);
+    for (double t : {0.0, 0.7}) testing::expect_exact_jacobian(model, t, y);
 }
 
 TEST_P(Walled, EnergyChangesOnlyByTheWorkOfGravityAndTheMovingWall) {
