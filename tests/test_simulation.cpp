@@ -242,6 +242,11 @@ IntegratorOptions with(IntegratorOptions o, const SolverChoice& solver) {
 }
 
 TEST(StiffViscousCase, ImplicitMethodsNeedAHundredTimesFewerStepsThanStableVerlet) {
+#ifdef MESOTHERM_SANITIZED_BUILD
+    // It counts the steps of long runs (157 s under ASan); the paths it takes run there in the
+    // faster ImplicitMethods.* and Verlet tests (docs/hardening.md).
+    GTEST_SKIP() << "step counts of long runs: the Release pass checks them";
+#endif
     const ModelOptions model = dissipative_options(4.0e5);
     const double t_end = 2.0;
     Model probe(small_crystal(0.3), model);
