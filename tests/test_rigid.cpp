@@ -34,8 +34,6 @@ double mass_of(const System& system, const std::vector<int>& members) {
 
 // The loaded crystal (support/loaded_crystal.hpp) with its slider rigid on the axes it does not
 // hold (y, and z in 3D) under its normal load, and its top a rigid piston under the scheduled force.
-System rigid_system(int dim) { return testing::loaded_system(dim); }
-
 ModelOptions rigid_options(HeatClosure closure) {
     ModelOptions o = testing::loaded_options(closure);
     o.conditions[0].rigid = true;  // on y (and z): the axes hold_axes leaves free
@@ -56,7 +54,7 @@ TEST_P(RigidModel, JacobianMatchesFiniteDifferencesMidRamp) {
     // A rigid row is the sum of the members' force rows over M: a wrong sum, scale or
     // pattern shows as a v-block error here (and in the product, block "Jv").
     const RigidCase c = GetParam();
-    Model model(rigid_system(c.dim), rigid_options(c.closure));
+    Model model(testing::loaded_system(c.dim), rigid_options(c.closure));
     const Vector y = model.initial_state();
     const double t = 1.3;
     testing::expect_exact_jacobian(model, t, y);
@@ -64,7 +62,7 @@ TEST_P(RigidModel, JacobianMatchesFiniteDifferencesMidRamp) {
 
 TEST_P(RigidModel, ExplicitAndImplicitPartsSumToTheWhole) {
     const RigidCase c = GetParam();
-    Model model(rigid_system(c.dim), rigid_options(c.closure));
+    Model model(testing::loaded_system(c.dim), rigid_options(c.closure));
     const Vector y = model.initial_state();
     const double t = 1.3;
     testing::expect_parts_sum_to_whole(model, t, y);
@@ -72,7 +70,7 @@ TEST_P(RigidModel, ExplicitAndImplicitPartsSumToTheWhole) {
 
 TEST_P(RigidModel, MembersStartAtTheMeanVelocityAndShareTheBodysAcceleration) {
     const RigidCase c = GetParam();
-    const System system = rigid_system(c.dim);
+    const System system = testing::loaded_system(c.dim);
     Model model(system, rigid_options(c.closure));
     const Vector y = model.initial_state();
     const StateLayout L = model.layout();
@@ -113,7 +111,7 @@ TEST_P(RigidModel, EnergyChangesOnlyByTheBoundaryFlowsMidRamp) {
     // The members' constraint forces m_i a - F_i sum to zero along a rigid axis, where the
     // members share one velocity: they do no work, and dH/dt is the flows' rate as without them.
     const RigidCase c = GetParam();
-    Model model(rigid_system(c.dim), rigid_options(c.closure));
+    Model model(testing::loaded_system(c.dim), rigid_options(c.closure));
     Vector y = model.initial_state();
     const StateLayout L = model.layout();
     const double t = 1.3;
@@ -132,7 +130,7 @@ class RigidRun : public ::testing::TestWithParam<Method> {};
 TEST_P(RigidRun, EnergyBudgetClosesAndMembersMoveAsOne) {
     // H(t) - H(0) = reservoir heat + holder's work + the loads' and gravity's work, through the
     // ramps and the table's kink, while the slider slides on x and both bodies move on y.
-    const System system = rigid_system(2);
+    const System system = testing::loaded_system(2);
     const ModelOptions options = rigid_options(HeatClosure::Consistent);
     Simulation sim(system, options, tight(GetParam()));
     const double h0 = sim.energy().total();

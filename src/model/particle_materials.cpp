@@ -18,15 +18,6 @@ std::vector<int> material_of_particles(const System& system, const std::vector<M
     return index;
 }
 
-std::vector<Material> particle_materials(const System& system, const ModelOptions& options) {
-    const Material fallback = options.default_material();
-    std::vector<Material> of;
-    of.reserve(std::size_t(system.size()));
-    for (int k : material_of_particles(system, options.materials))
-        of.push_back(k < 0 ? fallback : options.materials[std::size_t(k)].material);
-    return of;
-}
-
 Vector assign_particle_materials(const System& system, ModelOptions& options) {
     const int n = system.size();
     PotentialParams& potential = options.potential;
@@ -38,10 +29,12 @@ Vector assign_particle_materials(const System& system, ModelOptions& options) {
     dissipation.particle_zeta.clear();
     heat.particle_conductivity.clear();
     if (options.materials.empty()) return Vector::Constant(n, heat.capacity);
-    const std::vector<Material> of = particle_materials(system, options);
+    const Material fallback = options.default_material();
+    const std::vector<int> index = material_of_particles(system, options.materials);
     Vector capacity(n);
     for (int i = 0; i < n; ++i) {
-        const Material& m = of[std::size_t(i)];
+        const int k = index[std::size_t(i)];
+        const Material& m = k < 0 ? fallback : options.materials[std::size_t(k)].material;
         potential.particle_Tm.push_back(m.Tm);
         potential.particle_width.push_back(m.width);
         dissipation.particle_eta.push_back(m.eta);

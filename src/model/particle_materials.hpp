@@ -14,9 +14,6 @@ namespace mesotherm {
 /// default. Throws mesotherm::Error when a particle is in two material groups or a group is missing.
 std::vector<int> material_of_particles(const System& system, const std::vector<MaterialAssignment>& materials);
 
-/// The material of each particle of @p system (default_material() for -1).
-std::vector<Material> particle_materials(const System& system, const ModelOptions& options);
-
 /// Fills (or, with no materials, clears) the per-particle arrays of @p options' potential,
 /// dissipation and heat for @p system's particles; returns each particle's heat capacity.
 Vector assign_particle_materials(const System& system, ModelOptions& options);
